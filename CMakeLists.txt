@@ -1,0 +1,76 @@
+cmake_minimum_required(VERSION 3.25)
+project(roterr VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Rotational error metrics for quadrotor control")
+
+# Simbody's headers do not compile as C++20 with GCC 12; stay at C++17.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ROTERR_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ROTERR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(ROTERR_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Simbody 3.7 REQUIRED CONFIG)
+find_package(spdlog REQUIRED CONFIG)
+find_package(nlohmann_json 3.11 REQUIRED CONFIG)
+find_package(CLI11 REQUIRED CONFIG)
+
+if(ROTERR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Warnings for our own targets only (dependency headers are SYSTEM).
+add_library(roterr_warnings INTERFACE)
+target_compile_options(roterr_warnings INTERFACE -Wall -Wextra)
+
+# Version and git revision, baked in at configure time.
+execute_process(
+  COMMAND git -C "${PROJECT_SOURCE_DIR}" rev-parse --short=12 HEAD
+  OUTPUT_VARIABLE ROTERR_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
+  ERROR_QUIET RESULT_VARIABLE _git_result)
+if(NOT _git_result EQUAL 0 OR ROTERR_GIT_REVISION STREQUAL "")
+  set(ROTERR_GIT_REVISION "unknown")
+endif()
+configure_file(cmake/version.h.in
+               "${PROJECT_BINARY_DIR}/generated/roterr/version.h" @ONLY)
+
+include(cmake/RoterrLibrary.cmake)
+
+add_subdirectory(framework)
+add_subdirectory(blocks)
+add_subdirectory(plants)
+add_subdirectory(diagrams)
+add_subdirectory(tools)
+
+if(ROTERR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# ------------------------------------------------------------------ install
+install(EXPORT roterrTargets
+        NAMESPACE roterr::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/roterr)
+configure_package_config_file(cmake/roterrConfig.cmake.in
+  "${PROJECT_BINARY_DIR}/roterrConfig.cmake"
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/roterr)
+write_basic_package_version_file(
+  "${PROJECT_BINARY_DIR}/roterrConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/roterrConfig.cmake"
+              "${PROJECT_BINARY_DIR}/roterrConfigVersion.cmake"
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/roterr)
+install(FILES "${PROJECT_BINARY_DIR}/generated/roterr/version.h"
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/roterr/roterr)

@@ -1,0 +1,32 @@
+# roterr_add_library(<name> SOURCES ... HEADERS ... [PUBLIC_DEPS ...]
+#                    [PRIVATE_DEPS ...])
+# A static library of one layer, with its headers installed under
+# include/roterr/<layer>/ and the target exported as roterr::<name>.
+function(roterr_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;HEADERS;PUBLIC_DEPS;PRIVATE_DEPS"
+                        ${ARGN})
+  add_library(roterr_${name} STATIC ${ARG_SOURCES})
+  add_library(roterr::${name} ALIAS roterr_${name})
+  set_target_properties(roterr_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(roterr_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/roterr>)
+  target_link_libraries(roterr_${name} PUBLIC ${ARG_PUBLIC_DEPS}
+                        PRIVATE ${ARG_PRIVATE_DEPS} $<BUILD_INTERFACE:roterr_warnings>)
+  file(RELATIVE_PATH rel "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}")
+  foreach(h ${ARG_HEADERS})
+    get_filename_component(sub "${h}" DIRECTORY)
+    install(FILES ${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/roterr/${rel}/${sub})
+  endforeach()
+  install(TARGETS roterr_${name} EXPORT roterrTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()
+
+# Simbody's Debian build keeps its debug checks (no NDEBUG): a translation
+# unit that includes Simbody headers with -DNDEBUG sees a different layout of
+# SimTK::CacheEntryInfo and crashes in realizeTopology(). Undefine it for
+# every Simbody translation unit, after the build type's flags.
+function(roterr_simbody_sources)
+  set_source_files_properties(${ARGN} PROPERTIES COMPILE_OPTIONS "-UNDEBUG")
+endfunction()

@@ -1,0 +1,15 @@
+roterr_add_library(framework
+  SOURCES
+    context.cc csv_writer.cc diagram.cc diagram_builder.cc dot_export.cc
+    leaf_system.cc parameters.cc port.cc simulator.cc system.cc
+    primitives/adder.cc primitives/constant.cc primitives/gain.cc
+    primitives/integrator.cc primitives/logger.cc
+    primitives/zero_order_hold.cc
+  HEADERS
+    abstract_value.h context.h csv_writer.h diagram.h diagram_builder.h
+    dot_export.h errors.h flat_system.h leaf_system.h output_calc.h parameters.h
+    port.h
+    simulator.h system.h
+    primitives/adder.h primitives/constant.h primitives/gain.h
+    primitives/integrator.h primitives/logger.h primitives/zero_order_hold.h
+  PUBLIC_DEPS Eigen3::Eigen)

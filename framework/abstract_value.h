@@ -1,0 +1,47 @@
+#pragma once
+
+#include <memory>
+#include <typeindex>
+#include <typeinfo>
+
+namespace roterr {
+
+/// A type-erased, cloneable value. Carries non-numeric port values,
+/// parameter structs and abstract state (for example a logger's record) in a
+/// Context, so that cloning a Context deep-copies them.
+class AbstractValue {
+ public:
+  virtual ~AbstractValue() = default;
+  virtual std::unique_ptr<AbstractValue> Clone() const = 0;
+  virtual std::type_index type() const = 0;
+  virtual const void* data() const = 0;
+  virtual void* mutable_data() = 0;
+
+  /// Returns the held value; the caller guarantees the type (checked once
+  /// where the value is declared, not on every access).
+  template <typename T>
+  const T& get() const {
+    return *static_cast<const T*>(data());
+  }
+  template <typename T>
+  T& get_mutable() {
+    return *static_cast<T*>(mutable_data());
+  }
+};
+
+template <typename T>
+class Value final : public AbstractValue {
+ public:
+  explicit Value(T v) : value_(std::move(v)) {}
+  std::unique_ptr<AbstractValue> Clone() const override {
+    return std::make_unique<Value<T>>(value_);
+  }
+  std::type_index type() const override { return typeid(T); }
+  const void* data() const override { return &value_; }
+  void* mutable_data() override { return &value_; }
+
+ private:
+  T value_;
+};
+
+}  // namespace roterr

@@ -1,0 +1,318 @@
+#include "framework/context.h"
+
+#include <cstring>
+
+#include "framework/errors.h"
+#include "framework/leaf_system.h"
+#include "framework/system.h"
+
+namespace roterr {
+
+// ---------------------------------------------------------------- LeafContext
+
+double LeafContext::time() const { return root_->time_; }
+
+VectorIn LeafContext::continuous_state() const {
+  return VectorIn(root_->xc_.data() + xc_start_, xc_size_);
+}
+
+VectorOut LeafContext::mutable_continuous_state() {
+  root_->Invalidate();
+  return VectorOut(root_->xc_.data() + xc_start_, xc_size_);
+}
+
+VectorIn LeafContext::discrete_state() const {
+  return VectorIn(root_->xd_.data() + xd_start_, xd_size_);
+}
+
+VectorOut LeafContext::mutable_discrete_state() {
+  root_->Invalidate();
+  return VectorOut(root_->xd_.data() + xd_start_, xd_size_);
+}
+
+const AbstractValue& LeafContext::EvalAbstractInput(int i) const {
+  return root_->EvalAbstractSlot(first_slot_ + i);
+}
+
+void LeafContext::SetParamsUnchecked(const void* p) {
+  const ParamSchema* schema = system_->param_schema();
+  if (schema == nullptr)
+    throw InputError("block '" + root_->flat().leaves[leaf_].path +
+                     "' has no parameters");
+  // Copy field by field through the schema so the concrete type stays the
+  // one DeclareParameters gave.
+  void* dst = root_->params_[leaf_]->mutable_data();
+  for (const auto& f : schema->fields()) f.set(dst, f.get(p));
+  root_->Invalidate();
+}
+
+void LeafContext::SetParam(const std::string& name, const ParamValue& value) {
+  const ParamSchema* schema = system_->param_schema();
+  const std::string& path = root_->flat().leaves[leaf_].path;
+  if (schema == nullptr)
+    throw InputError("block '" + path + "' has no parameters (no '" + name +
+                     "')");
+  void* dst = root_->params_[leaf_]->mutable_data();
+  ParamValue old = schema->Get(dst, name);
+  try {
+    schema->Set(dst, name, value);
+    schema->Validate(dst);
+  } catch (const InputError& e) {
+    schema->field(name).set(dst, old);
+    throw InputError("block '" + path + "': " + e.what());
+  }
+  root_->Invalidate();
+}
+
+ParamValue LeafContext::GetParam(const std::string& name) const {
+  const ParamSchema* schema = system_->param_schema();
+  if (schema == nullptr)
+    throw InputError("block '" + root_->flat().leaves[leaf_].path +
+                     "' has no parameters");
+  return schema->Get(params_, name);
+}
+
+// -------------------------------------------------------------------- Context
+
+Context::Context(const System& system) : system_(&system) {
+  system.flat();  // builds it if needed
+  flat_ = std::shared_ptr<const FlatSystem>(std::shared_ptr<void>(),
+                                            &system.flat());
+  Init();
+}
+
+Context::~Context() = default;
+
+void Context::Init() {
+  const FlatSystem& f = *flat_;
+  const int n_leaves = static_cast<int>(f.leaves.size());
+  int nxc = 0, nxd = 0;
+  for (const auto& l : f.leaves) {
+    nxc += l.system->num_continuous_states();
+    nxd += l.system->num_discrete_states();
+  }
+  xc_.resize(nxc);
+  xd_.resize(nxd);
+  leaves_.resize(n_leaves);
+  params_.resize(n_leaves);
+  abstract_.resize(n_leaves);
+  int ic = 0, id = 0;
+  for (int i = 0; i < n_leaves; ++i) {
+    const LeafSystem& s = *f.leaves[i].system;
+    LeafContext& lc = leaves_[i];
+    lc.system_ = &s;
+    lc.leaf_ = i;
+    lc.xc_start_ = ic;
+    lc.xc_size_ = s.num_continuous_states();
+    lc.xd_start_ = id;
+    lc.xd_size_ = s.num_discrete_states();
+    lc.first_slot_ = f.leaves[i].first_slot;
+    if (lc.xc_size_) xc_.segment(ic, lc.xc_size_) = s.default_continuous_state();
+    if (lc.xd_size_) xd_.segment(id, lc.xd_size_) = s.default_discrete_state();
+    ic += lc.xc_size_;
+    id += lc.xd_size_;
+    if (s.default_params()) params_[i] = s.default_params()->Clone();
+    if (s.default_abstract_state())
+      abstract_[i] = s.default_abstract_state()->Clone();
+  }
+  // Output cache.
+  const int n_out = static_cast<int>(f.outputs.size());
+  out_offset_.resize(n_out);
+  outs_.resize(n_out);
+  out_abstract_.resize(n_out);
+  int off = 0;
+  for (int g = 0; g < n_out; ++g) {
+    const auto& o = f.outputs[g];
+    const LeafSystem& s = *f.leaves[o.leaf].system;
+    const OutputPort& port = s.get_output_port(o.port);
+    out_offset_[g] = off;
+    off += port.size();
+    if (port.type() == PortType::kAbstract)
+      out_abstract_[g] = s.AllocateAbstractOutput(o.port);
+  }
+  out_values_.assign(off, 0.0);
+  const int n_slots = static_cast<int>(f.slots.size());
+  slots_.resize(n_slots);
+  fixed_.resize(n_slots);
+  is_fixed_.assign(n_slots, false);
+  fixed_abstract_.resize(n_slots);
+  RebindLeaves();
+}
+
+void Context::RebindLeaves() {
+  const FlatSystem& f = *flat_;
+  for (int i = 0; i < static_cast<int>(leaves_.size()); ++i) {
+    leaves_[i].root_ = this;
+    leaves_[i].params_ = params_[i] ? params_[i]->data() : nullptr;
+    leaves_[i].abstract_ = abstract_[i] ? abstract_[i]->mutable_data() : nullptr;
+  }
+  for (size_t g = 0; g < outs_.size(); ++g) {
+    const auto& o = f.outputs[g];
+    outs_[g].epoch = 0;
+    outs_[g].data = out_values_.data() + out_offset_[g];
+    outs_[g].leaf = &leaves_[o.leaf];
+    outs_[g].calc = &f.leaves[o.leaf].system->output_calc(o.port);
+  }
+  for (size_t s = 0; s < slots_.size(); ++s) {
+    const auto& slot = f.slots[s];
+    const InputPort& port =
+        f.leaves[slot.leaf].system->get_input_port(slot.port);
+    SlotEntry& e = slots_[s];
+    e = SlotEntry{};
+    if (is_fixed_[s]) {
+      e.value = fixed_[s].data();  // null for abstract fixed values
+    } else if (slot.source_output >= 0) {
+      e.output = slot.source_output;
+    } else if (port.has_default()) {
+      e.value = port.default_value().data();
+    }
+  }
+}
+
+std::unique_ptr<Context> Context::Clone() const {
+  auto c = std::unique_ptr<Context>(new Context(*system_));
+  c->time_ = time_;
+  c->xc_ = xc_;
+  c->xd_ = xd_;
+  for (size_t i = 0; i < params_.size(); ++i) {
+    c->params_[i] = params_[i] ? params_[i]->Clone() : nullptr;
+    c->abstract_[i] = abstract_[i] ? abstract_[i]->Clone() : nullptr;
+  }
+  c->fixed_ = fixed_;
+  c->is_fixed_ = is_fixed_;
+  for (size_t s = 0; s < fixed_abstract_.size(); ++s)
+    c->fixed_abstract_[s] =
+        fixed_abstract_[s] ? fixed_abstract_[s]->Clone() : nullptr;
+  c->RebindLeaves();
+  return c;
+}
+
+void Context::SetTime(double t) {
+  time_ = t;
+  Invalidate();
+}
+
+void Context::SetContinuousState(const Eigen::VectorXd& x) {
+  if (x.size() != xc_.size())
+    throw InputError("Context::SetContinuousState: size " +
+                     std::to_string(x.size()) + ", the system has " +
+                     std::to_string(xc_.size()) + " continuous states");
+  xc_ = x;
+  Invalidate();
+}
+
+void Context::SetTimeAndContinuousState(double t, const Eigen::VectorXd& x) {
+  time_ = t;
+  xc_ = x;
+  Invalidate();
+}
+
+void Context::SetDiscreteState(const Eigen::VectorXd& x) {
+  if (x.size() != xd_.size())
+    throw InputError("Context::SetDiscreteState: size " +
+                     std::to_string(x.size()) + ", the system has " +
+                     std::to_string(xd_.size()) + " discrete states");
+  xd_ = x;
+  Invalidate();
+}
+
+LeafContext& Context::leaf(const System& leaf) {
+  auto it = flat_->leaf_index.find(&leaf);
+  if (it == flat_->leaf_index.end())
+    throw InputError("block '" + leaf.PathName() +
+                     "' is not a leaf of the system of this context ('" +
+                     system_->PathName() + "')");
+  return leaves_[it->second];
+}
+
+const LeafContext& Context::leaf(const System& leaf) const {
+  return const_cast<Context*>(this)->leaf(leaf);
+}
+
+std::vector<int> Context::SlotsOf(const InputPort& port) const {
+  auto it = flat_->input_slots.find(&port);
+  if (it == flat_->input_slots.end())
+    throw InputError("input port '" + port.FullName() +
+                     "' does not belong to the system of this context");
+  return it->second;
+}
+
+void Context::FixInput(const InputPort& port, const Eigen::VectorXd& value) {
+  if (port.type() == PortType::kAbstract)
+    throw InputError("input port '" + port.FullName() +
+                     "' is abstract; use FixAbstractInput");
+  if (value.size() != port.size())
+    throw InputError("input port '" + port.FullName() + "' has size " +
+                     std::to_string(port.size()) +
+                     ", the fixed value has size " +
+                     std::to_string(value.size()));
+  for (int s : SlotsOf(port)) {
+    fixed_[s] = value;
+    is_fixed_[s] = true;
+  }
+  RebindLeaves();
+  Invalidate();
+}
+
+void Context::FixInput(const InputPort& port, double value) {
+  FixInput(port, Eigen::VectorXd::Constant(1, value));
+}
+
+void Context::FixAbstractInput(const InputPort& port,
+                               const AbstractValue& value) {
+  if (port.type() != PortType::kAbstract || value.type() != port.abstract_type())
+    throw InputError("input port '" + port.FullName() + "' (" +
+                     port.TypeDescription() +
+                     ") cannot take a fixed value of type " +
+                     value.type().name());
+  for (int s : SlotsOf(port)) {
+    fixed_abstract_[s] = value.Clone();
+    is_fixed_[s] = true;
+  }
+  RebindLeaves();
+  Invalidate();
+}
+
+const AbstractValue& Context::EvalGlobalAbstractOutput(int g) const {
+  OutEntry& e = outs_[g];
+  if (e.epoch != epoch_) {
+    const auto& o = flat_->outputs[g];
+    leaves_[o.leaf].system_->CalcAbstractOutput(o.port, leaves_[o.leaf],
+                                                out_abstract_[g].get());
+    e.epoch = epoch_;
+  }
+  return *out_abstract_[g];
+}
+
+void Context::ThrowNoValue(int slot) const {
+  throw InputError("input port '" + flat_->SlotName(slot) +
+                   "' has no value: connect it, or fix it in the context");
+}
+
+const AbstractValue& Context::EvalAbstractSlot(int slot) const {
+  if (is_fixed_[slot] && fixed_abstract_[slot]) return *fixed_abstract_[slot];
+  const int g = flat_->slots[slot].source_output;
+  if (!is_fixed_[slot] && g >= 0) return EvalGlobalAbstractOutput(g);
+  ThrowNoValue(slot);
+}
+
+const double* Context::EvalOutput(const OutputPort& port) const {
+  auto it = flat_->output_index.find(&port);
+  if (it == flat_->output_index.end())
+    throw InputError("output port '" + port.FullName() +
+                     "' does not belong to the system of this context");
+  if (port.type() == PortType::kAbstract)
+    throw InputError("output port '" + port.FullName() +
+                     "' is abstract; use EvalAbstractOutput");
+  return EvalGlobalOutput(it->second);
+}
+
+const AbstractValue& Context::EvalAbstractOutput(const OutputPort& port) const {
+  auto it = flat_->output_index.find(&port);
+  if (it == flat_->output_index.end() || port.type() != PortType::kAbstract)
+    throw InputError("output port '" + port.FullName() +
+                     "' is not an abstract output of this context's system");
+  return EvalGlobalAbstractOutput(it->second);
+}
+
+}  // namespace roterr

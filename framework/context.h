@@ -1,0 +1,224 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "framework/abstract_value.h"
+#include "framework/output_calc.h"
+#include "framework/flat_system.h"
+#include "framework/parameters.h"
+#include "framework/port.h"
+
+namespace roterr {
+
+class Context;
+class LeafSystem;
+class System;
+
+/// One leaf's view of a Context: its time, state, parameters and inputs.
+/// Leaf calc methods receive this; it is cheap and never allocates.
+class LeafContext {
+ public:
+  double time() const;
+  const LeafSystem& system() const { return *system_; }
+  /// Where this leaf's states start in the whole context's state vectors.
+  int continuous_state_start() const { return xc_start_; }
+  int num_continuous_states() const { return xc_size_; }
+  int discrete_state_start() const { return xd_start_; }
+  int num_discrete_states() const { return xd_size_; }
+
+  VectorIn continuous_state() const;
+  VectorOut mutable_continuous_state();
+  VectorIn discrete_state() const;
+  VectorOut mutable_discrete_state();
+
+  /// The leaf's parameters (the type its DeclareParameters used).
+  template <typename P>
+  const P& params() const {
+    return *static_cast<const P*>(params_);
+  }
+  /// Replaces the parameters after validating them; throws InputError.
+  template <typename P>
+  void SetParams(const P& p) {
+    p.Validate();
+    SetParamsUnchecked(&p);
+  }
+  /// Sets one parameter by name from its generic value, then validates the
+  /// whole struct (and restores the old value if that fails).
+  void SetParam(const std::string& name, const ParamValue& value);
+  ParamValue GetParam(const std::string& name) const;
+
+  template <typename T>
+  const T& abstract_state() const {
+    return *static_cast<const T*>(abstract_);
+  }
+  template <typename T>
+  T& mutable_abstract_state() {
+    return *static_cast<T*>(abstract_);
+  }
+
+  /// Input port `i` of this leaf (the port's own Eval is the usual way).
+  inline const double* EvalInput(int i) const;
+  const AbstractValue& EvalAbstractInput(int i) const;
+
+ private:
+  friend class Context;
+  void SetParamsUnchecked(const void* p);
+
+  Context* root_ = nullptr;
+  const LeafSystem* system_ = nullptr;
+  int leaf_ = 0;
+  int xc_start_ = 0, xc_size_ = 0;
+  int xd_start_ = 0, xd_size_ = 0;
+  int first_slot_ = 0;
+  const void* params_ = nullptr;
+  void* abstract_ = nullptr;
+};
+
+/// All the data of one run of a system: time, continuous and discrete state,
+/// parameters, abstract state, fixed input values and the cache of output
+/// values. A system can have many contexts; each may run in its own thread.
+/// Any change of time, state, parameters or inputs invalidates the cache.
+class Context {
+ public:
+  /// Use System::CreateDefaultContext.
+  explicit Context(const System& system);
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+  ~Context();
+
+  /// A deep copy: state, parameters, fixed inputs and abstract state.
+  std::unique_ptr<Context> Clone() const;
+
+  const System& system() const { return *system_; }
+  double time() const { return time_; }
+  void SetTime(double t);
+
+  /// All continuous state of the system (the leaves' states concatenated).
+  const Eigen::VectorXd& continuous_state() const { return xc_; }
+  void SetContinuousState(const Eigen::VectorXd& x);
+  /// Sets time and state together (the simulator's stage evaluation).
+  void SetTimeAndContinuousState(double t, const Eigen::VectorXd& x);
+  const Eigen::VectorXd& discrete_state() const { return xd_; }
+  void SetDiscreteState(const Eigen::VectorXd& x);
+
+  /// The view of one leaf below this context's system; throws InputError
+  /// if `leaf` is not one of them.
+  LeafContext& leaf(const System& leaf);
+  const LeafContext& leaf(const System& leaf) const;
+  int num_leaves() const { return static_cast<int>(leaves_.size()); }
+  LeafContext& leaf_at(int i) { return leaves_[i]; }
+  const LeafContext& leaf_at(int i) const { return leaves_[i]; }
+
+  /// Gives an input a fixed value: an input of this context's system (for a
+  /// diagram, an exported input) or any leaf's input below it. Throws
+  /// InputError on a size or type mismatch.
+  void FixInput(const InputPort& port, const Eigen::VectorXd& value);
+  void FixInput(const InputPort& port, double value);
+  void FixAbstractInput(const InputPort& port, const AbstractValue& value);
+
+  /// Evaluates any output port below this context's system.
+  const double* EvalOutput(const OutputPort& port) const;
+  const AbstractValue& EvalAbstractOutput(const OutputPort& port) const;
+
+  /// Internal (used by LeafContext and the simulator).
+  const double* EvalGlobalOutput(int g) const {
+    OutEntry& o = outs_[g];
+    if (o.epoch != epoch_) {
+      o.calc->fn(*o.calc, *o.leaf, o.data);
+      o.epoch = epoch_;
+    }
+    return o.data;
+  }
+  const AbstractValue& EvalGlobalAbstractOutput(int g) const;
+  const double* EvalSlot(int slot) const {
+    const SlotEntry& s = slots_[slot];
+    if (s.output >= 0) return EvalGlobalOutput(s.output);
+    if (s.value != nullptr) return s.value;
+    ThrowNoValue(slot);
+  }
+  const AbstractValue& EvalAbstractSlot(int slot) const;
+  const FlatSystem& flat() const { return *flat_; }
+  /// The numeric output cache, for the simulator's finite-value check.
+  const std::vector<double>& output_buffer() const { return out_values_; }
+  int output_offset(int g) const { return out_offset_[g]; }
+  void Invalidate() { ++epoch_; }
+
+ private:
+  friend class LeafContext;
+  void Init();
+  void RebindLeaves();
+  std::vector<int> SlotsOf(const InputPort& port) const;
+  [[noreturn]] void ThrowNoValue(int slot) const;
+
+  // One per global output: the cache entry and how to compute it.
+  struct OutEntry {
+    uint64_t epoch = 0;
+    double* data = nullptr;
+    const LeafContext* leaf = nullptr;
+    const OutputCalc* calc = nullptr;
+  };
+  // One per leaf input: the output it reads, or a fixed/default value.
+  struct SlotEntry {
+    int output = -1;
+    const double* value = nullptr;
+  };
+
+  const System* system_;
+  std::shared_ptr<const FlatSystem> flat_;
+  double time_ = 0.0;
+  uint64_t epoch_ = 1;
+  Eigen::VectorXd xc_, xd_;
+  std::vector<LeafContext> leaves_;
+  std::vector<std::unique_ptr<AbstractValue>> params_;
+  std::vector<std::unique_ptr<AbstractValue>> abstract_;
+
+  // Output cache, one entry per global output.
+  mutable std::vector<double> out_values_;
+  std::vector<int> out_offset_;
+  mutable std::vector<OutEntry> outs_;
+  mutable std::vector<std::unique_ptr<AbstractValue>> out_abstract_;
+
+  // Where each slot reads from.
+  std::vector<SlotEntry> slots_;
+  std::vector<Eigen::VectorXd> fixed_;  // per slot; empty unless fixed
+  std::vector<bool> is_fixed_;
+  std::vector<std::unique_ptr<AbstractValue>> fixed_abstract_;  // per slot
+};
+
+}  // namespace roterr
+
+namespace roterr {
+
+inline const double* LeafContext::EvalInput(int i) const {
+  return root_->EvalSlot(first_slot_ + i);
+}
+
+inline Eigen::Map<const Eigen::VectorXd> InputPort::Eval(
+    const LeafContext& context) const {
+  return Eigen::Map<const Eigen::VectorXd>(context.EvalInput(index()), size());
+}
+
+inline double InputPort::EvalScalar(const LeafContext& context) const {
+  return *context.EvalInput(index());
+}
+
+inline Eigen::Map<const Eigen::Matrix3d> InputPort::EvalRotation(
+    const LeafContext& context) const {
+  return Eigen::Map<const Eigen::Matrix3d>(context.EvalInput(index()));
+}
+
+template <typename T>
+const T& InputPort::EvalAbstract(const LeafContext& context) const {
+  return context.EvalAbstractInput(index()).get<T>();
+}
+
+template <typename T>
+const T& OutputPort::EvalAbstract(const Context& context) const {
+  return context.EvalAbstractOutput(*this).get<T>();
+}
+
+}  // namespace roterr

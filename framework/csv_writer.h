@@ -1,0 +1,27 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "framework/primitives/logger.h"
+
+namespace roterr {
+
+/// Writes `content` to `path` through a temporary file in the same folder
+/// and a rename, so a reader never sees half a file. Throws InputError
+/// naming the path and the system's reason when it cannot.
+void WriteFileAtomically(const std::string& path, const std::string& content);
+
+/// A number with 17 significant digits (round-trips exactly).
+std::string FormatFull(double x);
+
+/// Writes a log as CSV: a header `time,<logger.column_names()>`, then one
+/// row per sample at full precision. Atomic (see WriteFileAtomically).
+void WriteLogCsv(const std::string& path, const Logger& logger,
+                 const LogData& log);
+
+/// Writes any table as CSV, atomically.
+void WriteCsv(const std::string& path, const std::vector<std::string>& header,
+              const std::vector<std::vector<double>>& rows);
+
+}  // namespace roterr

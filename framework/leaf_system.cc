@@ -1,0 +1,165 @@
+#include "framework/leaf_system.h"
+
+#include <cxxabi.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <typeinfo>
+
+#include "framework/context.h"
+#include "framework/errors.h"
+#include "framework/flat_system.h"
+
+namespace roterr {
+
+LeafSystem::~LeafSystem() = default;
+
+std::string LeafSystem::type_name() const {
+  // Blocks override this with their registered type name; the demangled
+  // C++ name is the fallback.
+  const char* mangled = typeid(*this).name();
+  int status = 0;
+  char* demangled = abi::__cxa_demangle(mangled, nullptr, nullptr, &status);
+  std::string out = status == 0 && demangled ? demangled : mangled;
+  std::free(demangled);
+  const std::string ns = "roterr::";
+  if (out.rfind(ns, 0) == 0) out = out.substr(ns.size());
+  return out;
+}
+
+InputPort& LeafSystem::AddInput(std::string name, PortType type, int size,
+                                std::vector<std::string> components,
+                                std::type_index abstract_type) {
+  CheckNewPortName(name, /*input=*/true);
+  if (type != PortType::kAbstract && size <= 0)
+    throw InputError("block '" + PathName() + "': input port '" + name +
+                     "' must have size > 0, got " + std::to_string(size));
+  inputs_.push_back(std::make_unique<InputPort>(
+      this, num_input_ports(), std::move(name), type, size,
+      std::move(components), abstract_type));
+  return *inputs_.back();
+}
+
+InputPort& LeafSystem::DeclareVectorInputPort(
+    std::string name, int size, std::vector<std::string> components) {
+  return AddInput(std::move(name), PortType::kVector, size,
+                  std::move(components), typeid(void));
+}
+
+InputPort& LeafSystem::DeclareScalarInputPort(std::string name) {
+  return AddInput(std::move(name), PortType::kScalar, 1, {}, typeid(void));
+}
+
+InputPort& LeafSystem::DeclareRotationInputPort(std::string name) {
+  return AddInput(std::move(name), PortType::kRotation, 9, {}, typeid(void));
+}
+
+void LeafSystem::SetInputDefault(InputPort& port, const Eigen::VectorXd& value) {
+  if (value.size() != port.size())
+    throw InputError("block '" + PathName() + "': default of input '" +
+                     port.name() + "' has size " +
+                     std::to_string(value.size()) + ", the port " +
+                     std::to_string(port.size()));
+  port.has_default_ = true;
+  port.default_ = value;
+}
+
+OutputPort& LeafSystem::AddOutput(
+    std::string name, PortType type, int size,
+    std::vector<std::string> components, std::type_index abstract_type,
+    PortDeps deps, OutputCalc calc) {
+  CheckNewPortName(name, /*input=*/false);
+  if (type != PortType::kAbstract && size <= 0)
+    throw InputError("block '" + PathName() + "': output port '" + name +
+                     "' must have size > 0, got " + std::to_string(size));
+  if (!components.empty() && static_cast<int>(components.size()) != size)
+    throw InputError("block '" + PathName() + "': output port '" + name +
+                     "' has " + std::to_string(components.size()) +
+                     " component names for size " + std::to_string(size));
+  for (int i : deps.inputs)
+    if (i < 0 || i >= num_input_ports())
+      throw InputError("block '" + PathName() + "': output port '" + name +
+                       "' depends on input " + std::to_string(i) +
+                       ", which is not declared (declare inputs first)");
+  outputs_.push_back(std::make_unique<OutputPort>(
+      this, num_output_ports(), std::move(name), type, size,
+      std::move(components), abstract_type, std::move(deps)));
+  calcs_.push_back(calc);
+  return *outputs_.back();
+}
+
+void LeafSystem::DeclareContinuousState(const Eigen::VectorXd& initial,
+                                        std::vector<std::string> names) {
+  xc0_ = initial;
+  if (names.empty())
+    for (int i = 0; i < initial.size(); ++i)
+      names.push_back("x[" + std::to_string(i) + "]");
+  xc_names_ = std::move(names);
+}
+
+void LeafSystem::DeclareDiscreteState(const Eigen::VectorXd& initial,
+                                      std::vector<std::string> names) {
+  xd0_ = initial;
+  if (names.empty())
+    for (int i = 0; i < initial.size(); ++i)
+      names.push_back("xd[" + std::to_string(i) + "]");
+  xd_names_ = std::move(names);
+}
+
+void LeafSystem::AddEvent(PeriodicEvent e) {
+  if (!(std::isfinite(e.period_s) && e.period_s > 0))
+    throw InputError("block '" + PathName() + "': period_s (" +
+                     FormatParamValue(e.period_s) + ") must be finite and > 0");
+  if (!(std::isfinite(e.offset_s) && e.offset_s >= 0))
+    throw InputError("block '" + PathName() + "': offset_s (" +
+                     FormatParamValue(e.offset_s) +
+                     ") must be finite and >= 0");
+  events_.push_back(std::move(e));
+}
+
+void LeafSystem::CalcAbstractOutput(int port, const LeafContext& context,
+                                    AbstractValue* out) const {
+  abstract_calcs_[port](context, out);
+}
+
+std::unique_ptr<AbstractValue> LeafSystem::AllocateAbstractOutput(
+    int port) const {
+  return abstract_models_.at(port)->Clone();
+}
+
+void LeafSystem::DoCalcTimeDerivatives(const LeafContext&, VectorOut xdot) const {
+  // Blocks with continuous state override this; a block without has none.
+  xdot.setZero();
+}
+
+void LeafSystem::Reserve(LeafContext&, double) const {}
+
+void LeafSystem::DoFlatten(FlatSystem* flat) const {
+  flat->leaves.push_back(
+      {this, name().empty() ? "<" + type_name() + ">" : name(), 0, 0});
+  flat->leaf_index[this] = 0;
+  for (int i = 0; i < num_input_ports(); ++i) {
+    flat->slots.push_back({0, i, -1});
+    flat->root_input_slots.push_back({i});
+    flat->input_slots[&get_input_port(i)] = {i};
+  }
+  for (int i = 0; i < num_output_ports(); ++i) {
+    flat->outputs.push_back({0, i});
+    flat->root_output.push_back(i);
+    flat->output_index[&get_output_port(i)] = i;
+  }
+}
+
+std::string FlatSystem::SlotName(int slot) const {
+  const Slot& s = slots[slot];
+  const Leaf& l = leaves[s.leaf];
+  return l.path + "." + l.system->get_input_port(s.port).name();
+}
+
+std::string FlatSystem::OutputName(int output) const {
+  const Output& o = outputs[output];
+  const Leaf& l = leaves[o.leaf];
+  return l.path + "." + l.system->get_output_port(o.port).name();
+}
+
+}  // namespace roterr

@@ -1,0 +1,261 @@
+#pragma once
+
+#include <cstring>
+#include <functional>
+#include <memory>
+#include <string>
+#include <typeindex>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "framework/abstract_value.h"
+#include "framework/output_calc.h"
+#include "framework/parameters.h"
+#include "framework/system.h"
+
+namespace roterr {
+
+class LeafContext;
+
+
+/// A periodic event: fires at t = offset + k * period, k = 0, 1, 2, ...
+struct PeriodicEvent {
+  enum class Kind { kDiscreteUpdate, kPublish };
+  Kind kind;
+  double period_s;
+  double offset_s;
+  // Discrete update: writes the next discrete state from the current one.
+  std::function<void(const LeafContext&, VectorOut)> update;
+  // Publish: may change the leaf's abstract state only (e.g. record a log).
+  std::function<void(LeafContext&)> publish;
+};
+
+/// A system that computes: it declares its ports, state, parameters and
+/// events in its constructor, and implements calc methods that read inputs,
+/// state and parameters from a LeafContext. It keeps no mutable data of its
+/// own: everything that changes during a run lives in the context, so
+/// contexts can be cloned and run in parallel.
+class LeafSystem : public System {
+ public:
+  ~LeafSystem() override;
+
+  std::string type_name() const override;
+
+  int num_continuous_states() const { return static_cast<int>(xc0_.size()); }
+  int num_discrete_states() const { return static_cast<int>(xd0_.size()); }
+  const Eigen::VectorXd& default_continuous_state() const { return xc0_; }
+  const Eigen::VectorXd& default_discrete_state() const { return xd0_; }
+  const std::vector<std::string>& continuous_state_names() const {
+    return xc_names_;
+  }
+  const std::vector<std::string>& discrete_state_names() const {
+    return xd_names_;
+  }
+  const std::vector<PeriodicEvent>& periodic_events() const { return events_; }
+
+  /// The parameter schema (nullptr for blocks without parameters).
+  const ParamSchema* param_schema() const { return param_schema_; }
+  const AbstractValue* default_params() const { return params0_.get(); }
+  const AbstractValue* default_abstract_state() const {
+    return abstract0_.get();
+  }
+
+  /// Computes output port `port` into `out` (numeric ports).
+  void CalcOutput(int port, const LeafContext& context, double* out) const {
+    const OutputCalc& c = calcs_[port];
+    c.fn(c, context, out);
+  }
+  const OutputCalc& output_calc(int port) const { return calcs_[port]; }
+  /// Computes abstract output port `port` into `out`.
+  void CalcAbstractOutput(int port, const LeafContext& context,
+                          AbstractValue* out) const;
+  /// A fresh value of abstract output `port`, to allocate the cache.
+  std::unique_ptr<AbstractValue> AllocateAbstractOutput(int port) const;
+
+  /// Time derivatives of the continuous state.
+  void CalcTimeDerivatives(const LeafContext& context, VectorOut xdot) const {
+    DoCalcTimeDerivatives(context, xdot);
+  }
+
+  /// Called once at the start of Simulator::AdvanceTo with the final time,
+  /// so blocks that record can reserve memory before stepping.
+  virtual void Reserve(LeafContext& context, double t_final) const;
+
+ protected:
+  LeafSystem() = default;
+
+  /// Declares an input. `default_value`, when given, is used while the
+  /// input is unconnected (optional inputs such as an external force).
+  InputPort& DeclareVectorInputPort(std::string name, int size,
+                                    std::vector<std::string> components = {});
+  InputPort& DeclareScalarInputPort(std::string name);
+  InputPort& DeclareRotationInputPort(std::string name);
+  template <typename T>
+  InputPort& DeclareAbstractInputPort(std::string name) {
+    return AddInput(std::move(name), PortType::kAbstract, 0, {}, typeid(T));
+  }
+  /// Makes an input optional: while unconnected it reads `value`.
+  void SetInputDefault(InputPort& port, const Eigen::VectorXd& value);
+
+  /// Declares a numeric output computed by `calc(context, out)`.
+  template <typename S>
+  OutputPort& DeclareVectorOutputPort(
+      std::string name, int size,
+      void (S::*calc)(const LeafContext&, VectorOut) const,
+      PortDeps deps = PortDeps::All(),
+      std::vector<std::string> components = {}) {
+    return AddOutput(std::move(name), PortType::kVector, size,
+                     std::move(components), typeid(void), std::move(deps),
+                     MakeCalc(calc, &VectorTrampoline<S>, size));
+  }
+  template <typename S>
+  OutputPort& DeclareScalarOutputPort(
+      std::string name, double (S::*calc)(const LeafContext&) const,
+      PortDeps deps = PortDeps::All()) {
+    return AddOutput(std::move(name), PortType::kScalar, 1, {}, typeid(void),
+                     std::move(deps),
+                     MakeCalc(calc, &ScalarTrampoline<S>, 1));
+  }
+  template <typename S>
+  OutputPort& DeclareRotationOutputPort(
+      std::string name,
+      void (S::*calc)(const LeafContext&, Eigen::Map<Eigen::Matrix3d>) const,
+      PortDeps deps = PortDeps::All()) {
+    return AddOutput(std::move(name), PortType::kRotation, 9, {}, typeid(void),
+                     std::move(deps),
+                     MakeCalc(calc, &RotationTrampoline<S>, 9));
+  }
+  template <typename S, typename T>
+  OutputPort& DeclareAbstractOutputPort(
+      std::string name, const T& model,
+      void (S::*calc)(const LeafContext&, T*) const,
+      PortDeps deps = PortDeps::All()) {
+    const S* self = static_cast<const S*>(this);
+    OutputPort& port = AddOutput(std::move(name), PortType::kAbstract, 0, {},
+                                 typeid(T), std::move(deps), OutputCalc{});
+    abstract_calcs_.resize(outputs_.size());
+    abstract_calcs_.back() = [self, calc](const LeafContext& c,
+                                          AbstractValue* out) {
+      (self->*calc)(c, &out->get_mutable<T>());
+    };
+    abstract_models_.resize(outputs_.size());
+    abstract_models_.back() = std::make_unique<Value<T>>(model);
+    return port;
+  }
+
+  /// Declares the continuous state (once per block): its size, the name of
+  /// each component (for errors and logs) and its default value.
+  void DeclareContinuousState(const Eigen::VectorXd& initial,
+                              std::vector<std::string> names = {});
+  void DeclareDiscreteState(const Eigen::VectorXd& initial,
+                            std::vector<std::string> names = {});
+
+  /// Periodic update of the discrete state at t = offset + k * period.
+  template <typename S>
+  void DeclarePeriodicDiscreteUpdate(
+      double period_s, double offset_s,
+      void (S::*update)(const LeafContext&, VectorOut) const) {
+    const S* self = static_cast<const S*>(this);
+    PeriodicEvent e;
+    e.kind = PeriodicEvent::Kind::kDiscreteUpdate;
+    e.period_s = period_s;
+    e.offset_s = offset_s;
+    e.update = [self, update](const LeafContext& c, VectorOut next) {
+      (self->*update)(c, next);
+    };
+    AddEvent(std::move(e));
+  }
+  /// Periodic publish at t = offset + k * period; may change abstract state.
+  template <typename S>
+  void DeclarePeriodicPublish(double period_s, double offset_s,
+                              void (S::*publish)(LeafContext&) const) {
+    const S* self = static_cast<const S*>(this);
+    PeriodicEvent e;
+    e.kind = PeriodicEvent::Kind::kPublish;
+    e.period_s = period_s;
+    e.offset_s = offset_s;
+    e.publish = [self, publish](LeafContext& c) { (self->*publish)(c); };
+    AddEvent(std::move(e));
+  }
+
+  /// Declares the block's parameters: a `...Params` struct with a static
+  /// `Schema()`. The values given here are the defaults of new contexts;
+  /// they are validated now.
+  template <typename P>
+  void DeclareParameters(const P& defaults) {
+    param_schema_ = &P::Schema();
+    param_schema_->Validate(&defaults);
+    params0_ = std::make_unique<Value<P>>(defaults);
+  }
+
+  /// Declares abstract state (any copyable type), e.g. a logger's record.
+  template <typename T>
+  void DeclareAbstractState(const T& initial) {
+    abstract0_ = std::make_unique<Value<T>>(initial);
+  }
+
+  virtual void DoCalcTimeDerivatives(const LeafContext& context,
+                                     VectorOut xdot) const;
+
+  void DoFlatten(FlatSystem* flat) const override;
+
+ private:
+  InputPort& AddInput(std::string name, PortType type, int size,
+                      std::vector<std::string> components,
+                      std::type_index abstract_type);
+  OutputPort& AddOutput(std::string name, PortType type, int size,
+                        std::vector<std::string> components,
+                        std::type_index abstract_type, PortDeps deps,
+                        OutputCalc calc);
+  template <typename M>
+  OutputCalc MakeCalc(M method, OutputCalc::Fn fn, int size) const {
+    static_assert(sizeof(M) <= sizeof(OutputCalc::method),
+                  "member function pointer too large");
+    OutputCalc c;
+    c.fn = fn;
+    c.self = this;
+    c.size = size;
+    std::memcpy(c.method, &method, sizeof(M));
+    return c;
+  }
+  template <typename S>
+  static void VectorTrampoline(const OutputCalc& c, const LeafContext& ctx,
+                               double* out) {
+    using M = void (S::*)(const LeafContext&, VectorOut) const;
+    M m;
+    std::memcpy(&m, c.method, sizeof(M));
+    (static_cast<const S*>(c.self)->*m)(ctx, VectorOut(out, c.size));
+  }
+  template <typename S>
+  static void ScalarTrampoline(const OutputCalc& c, const LeafContext& ctx,
+                               double* out) {
+    using M = double (S::*)(const LeafContext&) const;
+    M m;
+    std::memcpy(&m, c.method, sizeof(M));
+    *out = (static_cast<const S*>(c.self)->*m)(ctx);
+  }
+  template <typename S>
+  static void RotationTrampoline(const OutputCalc& c, const LeafContext& ctx,
+                                 double* out) {
+    using M = void (S::*)(const LeafContext&, Eigen::Map<Eigen::Matrix3d>) const;
+    M m;
+    std::memcpy(&m, c.method, sizeof(M));
+    (static_cast<const S*>(c.self)->*m)(ctx, Eigen::Map<Eigen::Matrix3d>(out));
+  }
+  void AddEvent(PeriodicEvent e);
+
+  std::vector<OutputCalc> calcs_;
+  std::vector<std::function<void(const LeafContext&, AbstractValue*)>>
+      abstract_calcs_;
+  std::vector<std::unique_ptr<AbstractValue>> abstract_models_;
+  Eigen::VectorXd xc0_, xd0_;
+  std::vector<std::string> xc_names_, xd_names_;
+  std::vector<PeriodicEvent> events_;
+  const ParamSchema* param_schema_ = nullptr;
+  std::unique_ptr<AbstractValue> params0_;
+  std::unique_ptr<AbstractValue> abstract0_;
+};
+
+}  // namespace roterr
+#include "framework/context.h"

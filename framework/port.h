@@ -1,0 +1,125 @@
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <typeindex>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace roterr {
+
+class System;
+class Context;
+class LeafContext;
+
+/// Views of numeric port values and states: no copies, no allocation.
+using VectorOut = Eigen::Map<Eigen::VectorXd>;
+using VectorIn = Eigen::Map<const Eigen::VectorXd>;
+
+/// What a port carries. Numeric values are stored as `size` doubles: a
+/// scalar is 1, a vector N, a rotation matrix 9 (column-major). Abstract
+/// ports carry any copyable C++ type, checked by type when connected.
+enum class PortType { kScalar, kVector, kRotation, kAbstract };
+
+std::string_view PortTypeName(PortType type);
+
+/// Which inputs an output depends on directly (feedthrough). Outputs that
+/// depend on state only (integrators, plants, holds) declare None(), which
+/// is what lets a feedback loop through them be non-algebraic.
+struct PortDeps {
+  static PortDeps All() { return PortDeps{true, {}}; }
+  static PortDeps None() { return PortDeps{false, {}}; }
+  static PortDeps On(std::vector<int> inputs) {
+    return PortDeps{false, std::move(inputs)};
+  }
+  bool all = true;
+  std::vector<int> inputs;
+};
+
+/// What is common to input and output ports.
+class PortBase {
+ public:
+  PortBase(const System* system, int index, std::string name, PortType type,
+           int size, std::vector<std::string> components,
+           std::type_index abstract_type)
+      : system_(system),
+        index_(index),
+        name_(std::move(name)),
+        type_(type),
+        size_(size),
+        components_(std::move(components)),
+        abstract_type_(abstract_type) {}
+
+  const System& system() const { return *system_; }
+  int index() const { return index_; }
+  const std::string& name() const { return name_; }
+  PortType type() const { return type_; }
+  /// Number of doubles (0 for abstract ports).
+  int size() const { return size_; }
+  /// Names of the components, for CSV headers ("x", "y", "z").
+  const std::vector<std::string>& component_names() const {
+    return components_;
+  }
+  std::type_index abstract_type() const { return abstract_type_; }
+  /// "block.port" (with the block's name inside its diagram).
+  std::string FullName() const;
+  /// "vector(3)", "rotation", "scalar", "abstract(T)".
+  std::string TypeDescription() const;
+
+ private:
+  const System* system_;
+  int index_;
+  std::string name_;
+  PortType type_;
+  int size_;
+  std::vector<std::string> components_;
+  std::type_index abstract_type_;
+};
+
+/// An input port. Leaf systems read it inside their calc methods with
+/// Eval / EvalScalar / EvalRotation / EvalAbstract.
+class InputPort : public PortBase {
+ public:
+  using PortBase::PortBase;
+
+  bool has_default() const { return has_default_; }
+  const Eigen::VectorXd& default_value() const { return default_; }
+
+  inline Eigen::Map<const Eigen::VectorXd> Eval(
+      const LeafContext& context) const;
+  inline double EvalScalar(const LeafContext& context) const;
+  inline Eigen::Map<const Eigen::Matrix3d> EvalRotation(
+      const LeafContext& context) const;
+  template <typename T>
+  const T& EvalAbstract(const LeafContext& context) const;
+
+ private:
+  friend class LeafSystem;
+  bool has_default_ = false;
+  Eigen::VectorXd default_;
+};
+
+/// An output port. Evaluate it from the Context of the system that owns it
+/// or of any diagram that contains it.
+class OutputPort : public PortBase {
+ public:
+  OutputPort(const System* system, int index, std::string name, PortType type,
+             int size, std::vector<std::string> components,
+             std::type_index abstract_type, PortDeps deps)
+      : PortBase(system, index, std::move(name), type, size,
+                 std::move(components), abstract_type),
+        deps_(std::move(deps)) {}
+
+  const PortDeps& deps() const { return deps_; }
+
+  Eigen::Map<const Eigen::VectorXd> Eval(const Context& context) const;
+  Eigen::Map<const Eigen::Matrix3d> EvalRotation(const Context& context) const;
+  template <typename T>
+  const T& EvalAbstract(const Context& context) const;
+
+ private:
+  PortDeps deps_;
+};
+
+}  // namespace roterr

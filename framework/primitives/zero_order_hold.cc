@@ -1,0 +1,30 @@
+#include "framework/primitives/zero_order_hold.h"
+
+namespace roterr {
+
+ZeroOrderHold::ZeroOrderHold(int size, double period_s, double offset_s)
+    : ZeroOrderHold(size, period_s, offset_s,
+                    Eigen::VectorXd::Zero(size > 0 ? size : 0)) {}
+
+ZeroOrderHold::ZeroOrderHold(int size, double period_s, double offset_s,
+                             const Eigen::VectorXd& initial_value)
+    : period_s_(period_s) {
+  if (initial_value.size() != size)
+    throw InputError("ZeroOrderHold: initial value has size " +
+                     std::to_string(initial_value.size()) + ", expected " +
+                     std::to_string(size));
+  u_ = &DeclareVectorInputPort("u", size);
+  DeclareVectorOutputPort("y", size, &ZeroOrderHold::CalcY, PortDeps::None());
+  DeclareDiscreteState(initial_value);
+  DeclarePeriodicDiscreteUpdate(period_s, offset_s, &ZeroOrderHold::Sample);
+}
+
+void ZeroOrderHold::CalcY(const LeafContext& context, VectorOut y) const {
+  y = context.discrete_state();
+}
+
+void ZeroOrderHold::Sample(const LeafContext& context, VectorOut next) const {
+  next = u().Eval(context);
+}
+
+}  // namespace roterr

@@ -1,0 +1,368 @@
+#include "framework/simulator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "framework/errors.h"
+#include "framework/flat_system.h"
+
+namespace roterr {
+namespace {
+
+std::string FormatTime(double t) {
+  char buf[48];
+  std::snprintf(buf, sizeof(buf), "%.9g", t);
+  return buf;
+}
+
+// Dormand-Prince 5(4) coefficients (Dormand & Prince 1980; Hairer, Norsett,
+// Wanner, Solving ODEs I, table 5.2).
+constexpr double kC2 = 1.0 / 5, kC3 = 3.0 / 10, kC4 = 4.0 / 5, kC5 = 8.0 / 9;
+constexpr double kA21 = 1.0 / 5;
+constexpr double kA31 = 3.0 / 40, kA32 = 9.0 / 40;
+constexpr double kA41 = 44.0 / 45, kA42 = -56.0 / 15, kA43 = 32.0 / 9;
+constexpr double kA51 = 19372.0 / 6561, kA52 = -25360.0 / 2187,
+                 kA53 = 64448.0 / 6561, kA54 = -212.0 / 729;
+constexpr double kA61 = 9017.0 / 3168, kA62 = -355.0 / 33,
+                 kA63 = 46732.0 / 5247, kA64 = 49.0 / 176,
+                 kA65 = -5103.0 / 18656;
+constexpr double kA71 = 35.0 / 384, kA73 = 500.0 / 1113, kA74 = 125.0 / 192,
+                 kA75 = -2187.0 / 6784, kA76 = 11.0 / 84;
+// Error weights: 5th-order minus embedded 4th-order solution.
+constexpr double kE1 = 71.0 / 57600, kE3 = -71.0 / 16695, kE4 = 71.0 / 1920,
+                 kE5 = -17253.0 / 339200, kE6 = 22.0 / 525, kE7 = -1.0 / 40;
+
+// Times closer than this (relative) are the same event time.
+double TimeTolerance(double t) { return 1e-12 * std::max(1.0, std::abs(t)); }
+
+}  // namespace
+
+void SimulatorOptions::Validate() const {
+  auto bad = [](const char* field, double v, const char* rule) {
+    return InputError(ParamErrorMessage("SimulatorOptions", field, v, rule));
+  };
+  if (!(std::isfinite(step_s) && step_s > 0))
+    throw bad("step_s", step_s, "must be finite and > 0");
+  if (!(std::isfinite(rtol) && rtol > 0))
+    throw bad("rtol", rtol, "must be finite and > 0");
+  if (!(std::isfinite(atol) && atol > 0))
+    throw bad("atol", atol, "must be finite and > 0");
+  if (!(std::isfinite(initial_step_s) && initial_step_s >= 0))
+    throw bad("initial_step_s", initial_step_s, "must be finite and >= 0");
+}
+
+Simulator::Simulator(const System& system, std::unique_ptr<Context> context,
+                     SimulatorOptions options)
+    : system_(system),
+      context_(context ? std::move(context) : system.CreateDefaultContext()),
+      options_(options) {
+  options_.Validate();
+  if (&context_->system() != &system)
+    throw InputError("Simulator: the context given belongs to system '" +
+                     context_->system().PathName() + "', not to '" +
+                     system.PathName() + "'");
+  for (int i = 0; i < context_->num_leaves(); ++i) {
+    const LeafContext& lc = context_->leaf_at(i);
+    for (const auto& e : lc.system().periodic_events()) events_.push_back({i, &e});
+    if (lc.num_continuous_states() > 0) stateful_.push_back(&lc);
+  }
+  const int n = static_cast<int>(context_->continuous_state().size());
+  for (Eigen::VectorXd* v :
+       {&x0_, &xt_, &k1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_, &xnew_, &err_})
+    v->setZero(n);
+  xd_next_.setZero(context_->discrete_state().size());
+}
+
+void Simulator::EvalDerivativesAtContext(Eigen::VectorXd* xdot) {
+  ++num_derivatives_;
+  double* out = xdot->data();
+  for (const LeafContext* lc : stateful_)
+    lc->system().CalcTimeDerivatives(
+        *lc, VectorOut(out + lc->continuous_state_start(),
+                       lc->num_continuous_states()));
+}
+
+void Simulator::EvalDerivatives(double t, const Eigen::VectorXd& x,
+                                Eigen::VectorXd* xdot) {
+  context_->SetTimeAndContinuousState(t, x);
+  EvalDerivativesAtContext(xdot);
+}
+
+double Simulator::NextEventTime(double t) const {
+  double next = std::numeric_limits<double>::infinity();
+  for (const Event& ev : events_) {
+    const double period = ev.event->period_s;
+    const double offset = ev.event->offset_s;
+    double te;
+    if (t < offset - TimeTolerance(offset)) {
+      te = offset;
+    } else {
+      double k = std::ceil((t - offset) / period);
+      te = offset + k * period;
+      if (te <= t + TimeTolerance(t)) te = offset + (k + 1) * period;
+    }
+    next = std::min(next, te);
+  }
+  return next;
+}
+
+void Simulator::FireEvents(double t) {
+  bool any_update = false;
+  auto due = [t](const PeriodicEvent& e) {
+    if (t < e.offset_s - TimeTolerance(e.offset_s)) return false;
+    const double k = std::round((t - e.offset_s) / e.period_s);
+    return std::abs(e.offset_s + k * e.period_s - t) <= TimeTolerance(t);
+  };
+  for (const Event& ev : events_) {
+    if (ev.event->kind != PeriodicEvent::Kind::kDiscreteUpdate) continue;
+    if (!due(*ev.event)) continue;
+    if (!any_update) {
+      xd_next_ = context_->discrete_state();
+      any_update = true;
+    }
+    const LeafContext& lc = context_->leaf_at(ev.leaf);
+    ev.event->update(lc, VectorOut(xd_next_.data() + lc.discrete_state_start(),
+                                   lc.num_discrete_states()));
+  }
+  if (any_update) {
+    context_->SetDiscreteState(xd_next_);
+    fsal_valid_ = false;
+  }
+  for (const Event& ev : events_) {
+    if (ev.event->kind != PeriodicEvent::Kind::kPublish) continue;
+    if (!due(*ev.event)) continue;
+    ev.event->publish(context_->leaf_at(ev.leaf));
+  }
+  if (options_.check_finite) CheckFinite();
+}
+
+void Simulator::Initialize() {
+  if (initialized_) return;
+  initialized_ = true;
+  FireEvents(context_->time());
+}
+
+void Simulator::AdvanceTo(double t_final) {
+  const double t_now = context_->time();
+  if (!std::isfinite(t_final) || t_final < t_now)
+    throw InputError("Simulator::AdvanceTo: t (" + FormatTime(t_final) +
+                     ") must be finite and >= the context's time (" +
+                     FormatTime(t_now) + ")");
+  Initialize();
+  fsal_valid_ = false;  // the user may have changed the context
+  for (int i = 0; i < context_->num_leaves(); ++i) {
+    LeafContext& lc = context_->leaf_at(i);
+    lc.system().Reserve(lc, t_final);
+  }
+  while (context_->time() < t_final) {
+    const double t_event = NextEventTime(context_->time());
+    const bool event_first = t_event <= t_final + TimeTolerance(t_final);
+    const double t_target = event_first ? t_event : t_final;
+    IntegrateTo(t_target);
+    if (event_first) FireEvents(t_target);
+  }
+}
+
+void Simulator::IntegrateTo(double t_target) {
+  if (context_->continuous_state().size() == 0) {
+    context_->SetTime(t_target);
+    return;
+  }
+  if (options_.integrator == IntegratorType::kRk4) {
+    while (context_->time() < t_target) {
+      const double remaining = t_target - context_->time();
+      if (remaining <= TimeTolerance(t_target)) {
+        context_->SetTime(t_target);
+        break;
+      }
+      const bool last = remaining <= options_.step_s * (1 + 1e-9);
+      StepRk4(last ? remaining : options_.step_s);
+      if (last) context_->SetTime(t_target);
+    }
+    return;
+  }
+  while (context_->time() < t_target) {
+    const double t = context_->time();
+    const double remaining = t_target - t;
+    if (remaining <= TimeTolerance(t_target)) {
+      context_->SetTime(t_target);
+      break;
+    }
+    if (h_next_ <= 0) h_next_ = InitialStep(t_target);
+    double h = std::min(h_next_, options_.step_s);
+    const bool last = h >= remaining * (1 - 1e-9);
+    if (last) h = remaining;
+    double err = 0;
+    if (StepDormandPrince(h, &err)) {
+      const double factor =
+          err == 0 ? 5.0 : std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0);
+      // A step shortened to land on an event says nothing about the step
+      // the dynamics allow: keep the larger proposal.
+      h_next_ = last ? std::max(h_next_, h * factor) : h * factor;
+      if (last) context_->SetTime(t_target);
+    } else {
+      ++num_rejected_;
+      h_next_ = h * std::clamp(0.9 * std::pow(err, -0.2), 0.2, 1.0);
+      if (!(h_next_ > 1e-14 * std::max(1.0, std::abs(t))))
+        throw SimulationError(
+            "Simulator: at t = " + FormatTime(t) +
+            " s, the adaptive step fell below 1e-14 s: the dynamics are too "
+            "stiff or not smooth for the tolerances (rtol " +
+            FormatTime(options_.rtol) + ", atol " + FormatTime(options_.atol) +
+            ")");
+    }
+  }
+}
+
+void Simulator::StepRk4(double h) {
+  const double t = context_->time();
+  x0_ = context_->continuous_state();
+  EvalDerivativesAtContext(&k1_);
+  xt_ = x0_ + (0.5 * h) * k1_;
+  EvalDerivatives(t + 0.5 * h, xt_, &k2_);
+  xt_ = x0_ + (0.5 * h) * k2_;
+  EvalDerivatives(t + 0.5 * h, xt_, &k3_);
+  xt_ = x0_ + h * k3_;
+  EvalDerivatives(t + h, xt_, &k4_);
+  xnew_ = x0_ + (h / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
+  context_->SetTimeAndContinuousState(t + h, xnew_);
+  ++num_steps_;
+  if (options_.check_finite) CheckFinite();
+}
+
+double Simulator::InitialStep(double t_target) {
+  if (options_.initial_step_s > 0) return options_.initial_step_s;
+  // Hairer, Norsett & Wanner's starting-step heuristic.
+  const double t = context_->time();
+  x0_ = context_->continuous_state();
+  EvalDerivativesAtContext(&k1_);
+  auto scaled_norm = [&](const Eigen::VectorXd& v) {
+    double s = 0;
+    for (int i = 0; i < v.size(); ++i) {
+      const double sc = options_.atol + options_.rtol * std::abs(x0_[i]);
+      s += (v[i] / sc) * (v[i] / sc);
+    }
+    return std::sqrt(s / std::max<Eigen::Index>(1, v.size()));
+  };
+  const double d0 = scaled_norm(x0_);
+  const double d1 = scaled_norm(k1_);
+  double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
+  h0 = std::min(h0, t_target - t);
+  xt_ = x0_ + h0 * k1_;
+  EvalDerivatives(t + h0, xt_, &k2_);
+  err_ = k2_ - k1_;
+  const double d2 = scaled_norm(err_) / h0;
+  const double dmax = std::max(d1, d2);
+  const double h1 =
+      dmax <= 1e-15 ? std::max(1e-6, h0 * 1e-3) : std::pow(0.01 / dmax, 0.2);
+  context_->SetTimeAndContinuousState(t, x0_);
+  return std::min({100 * h0, h1, options_.step_s});
+}
+
+bool Simulator::StepDormandPrince(double h, double* err_norm) {
+  const double t = context_->time();
+  x0_ = context_->continuous_state();
+  if (fsal_valid_) {
+    k1_ = k7_;
+  } else {
+    EvalDerivativesAtContext(&k1_);
+  }
+  xt_ = x0_ + h * (kA21 * k1_);
+  EvalDerivatives(t + kC2 * h, xt_, &k2_);
+  xt_ = x0_ + h * (kA31 * k1_ + kA32 * k2_);
+  EvalDerivatives(t + kC3 * h, xt_, &k3_);
+  xt_ = x0_ + h * (kA41 * k1_ + kA42 * k2_ + kA43 * k3_);
+  EvalDerivatives(t + kC4 * h, xt_, &k4_);
+  xt_ = x0_ + h * (kA51 * k1_ + kA52 * k2_ + kA53 * k3_ + kA54 * k4_);
+  EvalDerivatives(t + kC5 * h, xt_, &k5_);
+  xt_ = x0_ + h * (kA61 * k1_ + kA62 * k2_ + kA63 * k3_ + kA64 * k4_ +
+                   kA65 * k5_);
+  EvalDerivatives(t + h, xt_, &k6_);
+  xnew_ = x0_ + h * (kA71 * k1_ + kA73 * k3_ + kA74 * k4_ + kA75 * k5_ +
+                     kA76 * k6_);
+  EvalDerivatives(t + h, xnew_, &k7_);
+  err_ = h * (kE1 * k1_ + kE3 * k3_ + kE4 * k4_ + kE5 * k5_ + kE6 * k6_ +
+              kE7 * k7_);
+  double s = 0;
+  for (int i = 0; i < err_.size(); ++i) {
+    const double sc = options_.atol +
+                      options_.rtol * std::max(std::abs(x0_[i]), std::abs(xnew_[i]));
+    s += (err_[i] / sc) * (err_[i] / sc);
+  }
+  const double err = std::sqrt(s / static_cast<double>(err_.size()));
+  *err_norm = err;
+  if (!std::isfinite(err) || err > 1.0) {
+    context_->SetTimeAndContinuousState(t, x0_);
+    fsal_valid_ = false;
+    if (!std::isfinite(err)) {
+      *err_norm = 1e10;  // shrink the step as far as allowed, then report
+      if (options_.check_finite) {
+        context_->SetTimeAndContinuousState(t + h, xnew_);
+        CheckFinite();
+        context_->SetTimeAndContinuousState(t, x0_);
+      }
+    }
+    return false;
+  }
+  // The context already sits at (t + h, xnew) from the k7 evaluation.
+  fsal_valid_ = true;
+  ++num_steps_;
+  if (options_.check_finite) CheckFinite();
+  return true;
+}
+
+void Simulator::CheckFinite() const {
+  const Context& c = *context_;
+  const FlatSystem& f = c.flat();
+  auto state_error = [&](bool continuous, int index, double value) {
+    for (int i = 0; i < c.num_leaves(); ++i) {
+      const LeafContext& lc = c.leaf_at(i);
+      const int start = continuous ? lc.continuous_state_start()
+                                   : lc.discrete_state_start();
+      const int n = continuous ? lc.num_continuous_states()
+                               : lc.num_discrete_states();
+      if (index < start || index >= start + n) continue;
+      const auto& names = continuous ? lc.system().continuous_state_names()
+                                     : lc.system().discrete_state_names();
+      char v[32];
+      std::snprintf(v, sizeof(v), "%g", value);
+      throw SimulationError(
+          "Simulator: at t = " + FormatTime(c.time()) + " s, " +
+          (continuous ? "continuous" : "discrete") + " state '" +
+          names[index - start] + "' (index " + std::to_string(index - start) +
+          ") of block '" + f.leaves[i].path + "' became " + v +
+          "; the run was stopped");
+    }
+  };
+  const Eigen::VectorXd& xc = c.continuous_state();
+  if (!xc.allFinite())
+    for (int i = 0; i < xc.size(); ++i)
+      if (!std::isfinite(xc[i])) state_error(true, i, xc[i]);
+  const Eigen::VectorXd& xd = c.discrete_state();
+  if (!xd.allFinite())
+    for (int i = 0; i < xd.size(); ++i)
+      if (!std::isfinite(xd[i])) state_error(false, i, xd[i]);
+  const std::vector<double>& buf = c.output_buffer();
+  Eigen::Map<const Eigen::VectorXd> all(buf.data(), buf.size());
+  if (all.allFinite()) return;
+  for (int g = 0; g < static_cast<int>(f.outputs.size()); ++g) {
+    const auto& o = f.outputs[g];
+    const OutputPort& port = f.leaves[o.leaf].system->get_output_port(o.port);
+    for (int k = 0; k < port.size(); ++k) {
+      const double v = buf[c.output_offset(g) + k];
+      if (std::isfinite(v)) continue;
+      char vs[32];
+      std::snprintf(vs, sizeof(vs), "%g", v);
+      const std::string comp = port.component_names().empty()
+                                   ? std::to_string(k)
+                                   : port.component_names()[k];
+      throw SimulationError("Simulator: at t = " + FormatTime(c.time()) +
+                            " s, output '" + f.OutputName(g) +
+                            "' component " + comp + " became " + vs +
+                            "; the run was stopped");
+    }
+  }
+}
+
+}  // namespace roterr

@@ -1,0 +1,98 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "framework/context.h"
+#include "framework/leaf_system.h"
+#include "framework/system.h"
+
+namespace roterr {
+
+enum class IntegratorType {
+  kRk4,            ///< classic fixed-step Runge-Kutta 4
+  kDormandPrince,  ///< adaptive embedded Runge-Kutta 5(4), error control
+};
+
+struct SimulatorOptions {
+  IntegratorType integrator = IntegratorType::kRk4;
+  /// RK4: the step. Dormand-Prince: the largest step allowed.
+  double step_s = 1e-3;
+  /// Dormand-Prince tolerances: a step is accepted when every component's
+  /// error is below atol + rtol * |x| (RMS over components).
+  double rtol = 1e-6;
+  double atol = 1e-9;
+  /// Dormand-Prince: the first step tried (0: chosen from the dynamics).
+  double initial_step_s = 0.0;
+  /// Stop with SimulationError when a state or an output becomes NaN or
+  /// infinite, naming the time, the block and the state or port.
+  bool check_finite = true;
+
+  /// Throws InputError naming the field and value.
+  void Validate() const;
+};
+
+/// Advances a system's context in time. Continuous state is integrated by
+/// the chosen integrator; steps end exactly on periodic event times
+/// (offset + k * period), where discrete updates happen first (all computed
+/// from the state before the update), then publishes. No heap allocation
+/// happens inside AdvanceTo once the run has started.
+class Simulator {
+ public:
+  explicit Simulator(const System& system,
+                     std::unique_ptr<Context> context = nullptr,
+                     SimulatorOptions options = {});
+
+  const System& system() const { return system_; }
+  Context& context() { return *context_; }
+  const Context& context() const { return *context_; }
+  const SimulatorOptions& options() const { return options_; }
+
+  /// Fires the events due at the context's current time. AdvanceTo calls
+  /// it on first use; call it yourself to see the state after them.
+  void Initialize();
+  /// Advances to time `t` (>= the context's time).
+  void AdvanceTo(double t);
+
+  /// Integration steps taken (accepted) and rejected so far.
+  int64_t num_steps() const { return num_steps_; }
+  int64_t num_rejected_steps() const { return num_rejected_; }
+  int64_t num_derivative_evaluations() const { return num_derivatives_; }
+
+ private:
+  struct Event {
+    int leaf;
+    const PeriodicEvent* event;
+  };
+  void EvalDerivatives(double t, const Eigen::VectorXd& x,
+                       Eigen::VectorXd* xdot);
+  void EvalDerivativesAtContext(Eigen::VectorXd* xdot);
+  double NextEventTime(double t) const;
+  void FireEvents(double t);
+  void IntegrateTo(double t_target);
+  void StepRk4(double h);
+  bool StepDormandPrince(double h, double* err_norm);
+  double InitialStep(double t_target);
+  void CheckFinite() const;
+
+  const System& system_;
+  std::unique_ptr<Context> context_;
+  SimulatorOptions options_;
+  bool initialized_ = false;
+  std::vector<Event> events_;
+  std::vector<const LeafContext*> stateful_;  // leaves with continuous state
+  int64_t num_steps_ = 0;
+  int64_t num_rejected_ = 0;
+  int64_t num_derivatives_ = 0;
+  double h_next_ = 0.0;  // Dormand-Prince's proposed next step
+  bool fsal_valid_ = false;
+  // Scratch, allocated once.
+  Eigen::VectorXd x0_, xt_, k1_, k2_, k3_, k4_, k5_, k6_, k7_, xnew_, err_;
+  Eigen::VectorXd xd_next_;
+};
+
+}  // namespace roterr

@@ -1,0 +1,92 @@
+#include "framework/system.h"
+
+#include "framework/context.h"
+#include "framework/errors.h"
+#include "framework/flat_system.h"
+
+namespace roterr {
+
+System::~System() = default;
+
+std::string System::PathName() const {
+  std::string path = name_.empty() ? "<" + type_name() + ">" : name_;
+  // The root diagram's name is not part of the path: paths are relative to
+  // the outermost diagram, the way users write connections.
+  for (const System* p = parent_; p != nullptr && p->parent_ != nullptr;
+       p = p->parent_) {
+    path = p->name_ + "/" + path;
+  }
+  return path;
+}
+
+namespace {
+template <typename Ports>
+std::vector<std::string> Names(const Ports& ports) {
+  std::vector<std::string> names;
+  for (const auto& p : ports) names.push_back(p->name());
+  return names;
+}
+
+std::string Describe(const System& s) {
+  return "block '" + s.PathName() + "' (" + s.type_name() + ")";
+}
+}  // namespace
+
+std::vector<std::string> System::input_port_names() const {
+  return Names(inputs_);
+}
+std::vector<std::string> System::output_port_names() const {
+  return Names(outputs_);
+}
+
+bool System::HasInputPort(std::string_view name) const {
+  for (const auto& p : inputs_)
+    if (p->name() == name) return true;
+  return false;
+}
+
+bool System::HasOutputPort(std::string_view name) const {
+  for (const auto& p : outputs_)
+    if (p->name() == name) return true;
+  return false;
+}
+
+const InputPort& System::GetInputPort(std::string_view name) const {
+  for (const auto& p : inputs_)
+    if (p->name() == name) return *p;
+  throw InputError(Describe(*this) + " has no input port '" +
+                   std::string(name) +
+                   "'; input ports are: " + JoinNames(input_port_names()));
+}
+
+const OutputPort& System::GetOutputPort(std::string_view name) const {
+  for (const auto& p : outputs_)
+    if (p->name() == name) return *p;
+  throw InputError(Describe(*this) + " has no output port '" +
+                   std::string(name) +
+                   "'; output ports are: " + JoinNames(output_port_names()));
+}
+
+void System::CheckNewPortName(const std::string& name, bool input) const {
+  if (name.empty() || name.find_first_of("./ ") != std::string::npos)
+    throw InputError(Describe(*this) + ": port name '" + name +
+                     "' must be non-empty without '.', '/' or spaces");
+  if (input ? HasInputPort(name) : HasOutputPort(name))
+    throw InputError(Describe(*this) + ": duplicate " +
+                     (input ? "input" : "output") + " port '" + name + "'");
+}
+
+const FlatSystem& System::flat() const {
+  if (!flat_) {
+    auto f = std::make_shared<FlatSystem>();
+    DoFlatten(f.get());
+    flat_ = f;
+  }
+  return *flat_;
+}
+
+std::unique_ptr<Context> System::CreateDefaultContext() const {
+  return std::make_unique<Context>(*this);
+}
+
+}  // namespace roterr

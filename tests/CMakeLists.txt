@@ -1,0 +1,48 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# roterr_add_test(<name> <sources...> LIBS <libs...>)
+function(roterr_add_test name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest
+                        GTest::gtest_main roterr_warnings)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
+                       PROPERTIES TIMEOUT 300)
+endfunction()
+
+roterr_add_test(framework_test
+  framework/parameters_test.cc
+  framework/diagram_builder_test.cc
+  framework/simulator_test.cc
+  framework/context_test.cc
+  framework/primitives_test.cc
+  framework/dot_export_test.cc
+  LIBS roterr::framework)
+
+# Replaces global operator new to count allocations, so it gets its own
+# executable.
+roterr_add_test(allocation_test framework/allocation_test.cc
+  LIBS roterr::diagrams)
+
+roterr_add_test(plants_test plants/simbody_check_test.cc LIBS roterr::plants)
+
+roterr_add_test(diagrams_test diagrams/mass_spring_damper_test.cc
+  LIBS roterr::diagrams)
+
+# The installed package works from an outside project.
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DROTERR_BUILD_DIR=${PROJECT_BINARY_DIR}
+    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
+
+# The tool's example command runs and writes its files.
+add_test(NAME roterr_example
+  COMMAND $<TARGET_FILE:roterr> example --out ${CMAKE_CURRENT_BINARY_DIR}/example_out --t-end 2)
+
+if(ROTERR_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

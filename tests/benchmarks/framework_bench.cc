@@ -1,0 +1,86 @@
+// Framework overhead: a chain of N blocks (alternating gain and integrator)
+// and the mass-spring-damper, stepped with fixed-step RK4. Reported as
+// nanoseconds per block per step (counter "ns_per_block_step").
+#include <memory>
+
+#include <benchmark/benchmark.h>
+
+#include "diagrams/mass_spring_damper.h"
+#include "framework/diagram_builder.h"
+#include "framework/primitives/gain.h"
+#include "framework/primitives/integrator.h"
+#include "framework/simulator.h"
+
+namespace roterr {
+namespace {
+
+// integ0 -> gain1 -> integ2 -> gain3 -> ... ; the last output feeds integ0,
+// so the chain is a closed loop through integrators (not algebraic).
+std::unique_ptr<Diagram> BuildChain(int n_blocks) {
+  DiagramBuilder b;
+  std::vector<System*> blocks;
+  for (int i = 0; i < n_blocks; ++i) {
+    const std::string name = "b" + std::to_string(i);
+    if (i % 2 == 0) {
+      blocks.push_back(b.AddSystem(
+          name, std::make_unique<Integrator>(1, Eigen::VectorXd::Ones(1))));
+    } else {
+      blocks.push_back(b.AddSystem(name, std::make_unique<Gain>(1, -0.5)));
+    }
+  }
+  for (int i = 0; i < n_blocks; ++i)
+    b.Connect(blocks[i]->get_output_port(0),
+              blocks[(i + 1) % n_blocks]->get_input_port(0));
+  return b.Build("chain");
+}
+
+void BM_Chain(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  auto diagram = BuildChain(n);
+  SimulatorOptions opt;
+  opt.step_s = 1e-3;
+  Simulator sim(*diagram, nullptr, opt);
+  sim.AdvanceTo(0.001);
+  double t = 0.001;
+  const int64_t steps_before = sim.num_steps();
+  for (auto _ : state) {
+    t += 1.0;  // 1000 steps per iteration
+    sim.AdvanceTo(t);
+  }
+  const double steps = static_cast<double>(sim.num_steps() - steps_before);
+  state.counters["steps_per_s"] =
+      benchmark::Counter(steps, benchmark::Counter::kIsRate);
+  state.counters["ns_per_block_step"] = benchmark::Counter(
+      steps * n, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  benchmark::DoNotOptimize(sim.context().continuous_state().data());
+}
+BENCHMARK(BM_Chain)->Arg(2)->Arg(10)->Arg(50)->Unit(benchmark::kMicrosecond);
+
+void BM_MassSpringDamper(benchmark::State& state) {
+  MassSpringDamperParams p;
+  p.log_period_s = 1e9;  // measure stepping, not logging
+  MassSpringDamper msd = BuildMassSpringDamper(p);
+  SimulatorOptions opt;
+  opt.step_s = 1e-3;
+  Simulator sim(*msd.diagram, nullptr, opt);
+  sim.AdvanceTo(0.001);
+  double t = 0.001;
+  const int64_t steps_before = sim.num_steps();
+  for (auto _ : state) {
+    t += 1.0;
+    sim.AdvanceTo(t);
+  }
+  const double steps = static_cast<double>(sim.num_steps() - steps_before);
+  const int n_blocks = msd.diagram->num_subsystems();
+  state.counters["steps_per_s"] =
+      benchmark::Counter(steps, benchmark::Counter::kIsRate);
+  state.counters["ns_per_block_step"] = benchmark::Counter(
+      steps * n_blocks,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_MassSpringDamper)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace roterr
+
+BENCHMARK_MAIN();

@@ -1,0 +1,117 @@
+#include "framework/context.h"
+
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "framework/diagram_builder.h"
+#include "framework/primitives/gain.h"
+#include "framework/primitives/integrator.h"
+#include "framework/primitives/logger.h"
+#include "framework/primitives/zero_order_hold.h"
+#include "framework/simulator.h"
+#include "test_blocks.h"
+
+namespace roterr {
+namespace {
+
+// A sampled feedback loop with a logger: x' = -k * zoh(x) + oscillator.
+struct Loop {
+  std::unique_ptr<Diagram> diagram;
+  const Logger* logger;
+  const Integrator* x;
+};
+
+Loop BuildLoop() {
+  DiagramBuilder b;
+  auto* x = b.AddSystem("x", std::make_unique<Integrator>(1, Eigen::VectorXd::Ones(1)));
+  b.AddSystem("zoh", std::make_unique<ZeroOrderHold>(1, 0.01));
+  b.AddSystem("k", std::make_unique<Gain>(1, -3.0));
+  auto* log = b.AddSystem(
+      "log", std::make_unique<Logger>(
+                 std::vector<LogChannel>{{"x", PortType::kVector, 1, {}}}, 0.005));
+  b.Connect("x.y", "zoh.u");
+  b.Connect("zoh.y", "k.u");
+  b.Connect("k.y", "x.u");
+  b.Connect("x.y", "log.x");
+  return {b.Build(), log, x};
+}
+
+TEST(ContextTest, ClonedContextsGiveBitIdenticalRuns) {
+  Loop loop = BuildLoop();
+  auto original = loop.diagram->CreateDefaultContext();
+  original->leaf(*loop.x).mutable_continuous_state()[0] = 0.7;
+  auto clone = original->Clone();
+  Simulator a(*loop.diagram, std::move(original));
+  Simulator b(*loop.diagram, std::move(clone));
+  a.AdvanceTo(2.0);
+  b.AdvanceTo(2.0);
+  const LogData& la = loop.logger->log(a.context());
+  const LogData& lb = loop.logger->log(b.context());
+  ASSERT_EQ(la.num_samples(), lb.num_samples());
+  EXPECT_EQ(la.values, lb.values);  // bit for bit
+  EXPECT_EQ(la.values.front(), 0.7);
+}
+
+TEST(ContextTest, CloneCopiesStateParamsAndFixedInputs) {
+  Gain gain(1, 2.0);
+  auto c = gain.CreateDefaultContext();
+  c->FixInput(gain.u(), 5.0);
+  c->leaf(gain).SetParam("k", Eigen::VectorXd(Eigen::VectorXd::Constant(1, 4.0)));
+  c->SetTime(3.0);
+  auto d = c->Clone();
+  c->FixInput(gain.u(), 1.0);  // changing the original leaves the clone alone
+  EXPECT_EQ(gain.y().Eval(*d)[0], 20.0);
+  EXPECT_EQ(gain.y().Eval(*c)[0], 4.0);
+  EXPECT_EQ(d->time(), 3.0);
+}
+
+TEST(ContextTest, TwoThreadsMatchSerialRuns) {
+  Loop loop = BuildLoop();
+  auto make = [&](double x0) {
+    auto c = loop.diagram->CreateDefaultContext();
+    c->leaf(*loop.x).mutable_continuous_state()[0] = x0;
+    return c;
+  };
+  auto run = [&](std::unique_ptr<Context> c) {
+    Simulator sim(*loop.diagram, std::move(c));
+    sim.AdvanceTo(5.0);
+    return loop.logger->log(sim.context()).values;
+  };
+  const auto serial1 = run(make(1.0));
+  const auto serial2 = run(make(-2.0));
+  std::vector<double> threaded1, threaded2;
+  std::thread t1([&] { threaded1 = run(make(1.0)); });
+  std::thread t2([&] { threaded2 = run(make(-2.0)); });
+  t1.join();
+  t2.join();
+  EXPECT_EQ(threaded1, serial1);
+  EXPECT_EQ(threaded2, serial2);
+  EXPECT_NE(serial1, serial2);
+}
+
+TEST(ContextTest, LeafLookupRejectsStrangers) {
+  Loop loop = BuildLoop();
+  auto c = loop.diagram->CreateDefaultContext();
+  Gain stranger(1, 1.0);
+  try {
+    c->leaf(stranger);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "block '<Gain>' is not a leaf of the system of this "
+                           "context ('<Diagram>')");
+  }
+}
+
+TEST(ContextTest, CacheIsInvalidatedByStateChanges) {
+  Integrator x(1, Eigen::VectorXd::Constant(1, 1.0));
+  auto c = x.CreateDefaultContext();
+  EXPECT_EQ(x.y().Eval(*c)[0], 1.0);
+  c->leaf(x).mutable_continuous_state()[0] = 2.0;
+  EXPECT_EQ(x.y().Eval(*c)[0], 2.0);
+  c->SetContinuousState(Eigen::VectorXd::Constant(1, 3.0));
+  EXPECT_EQ(x.y().Eval(*c)[0], 3.0);
+}
+
+}  // namespace
+}  // namespace roterr

@@ -1,0 +1,40 @@
+#include "framework/dot_export.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "framework/diagram_builder.h"
+#include "framework/primitives/gain.h"
+#include "framework/primitives/integrator.h"
+
+namespace roterr {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(DotExportTest, NestedDiagramsBecomeClusters) {
+  DiagramBuilder inner_b;
+  auto* k = inner_b.AddSystem("k", std::make_unique<Gain>(1, -2.0));
+  inner_b.ExportInput(k->u(), "in");
+  inner_b.ExportOutput(k->y(), "out");
+  DiagramBuilder b;
+  b.AddSystem("inner", inner_b.Build("inner"));
+  auto* x = b.AddSystem("x", std::make_unique<Integrator>(1));
+  b.Connect("x.y", "inner.in");
+  b.Connect("inner.out", "x.u");
+  auto d = b.Build("outer");
+  const std::string dot = ToDot(*d);
+  EXPECT_THAT(dot, HasSubstr("digraph roterr {"));
+  EXPECT_THAT(dot, HasSubstr("subgraph cluster_"));
+  EXPECT_THAT(dot, HasSubstr("label=\"inner\""));
+  EXPECT_THAT(dot, HasSubstr("k\\n(Gain)"));
+  EXPECT_THAT(dot, HasSubstr("x\\n(Integrator)"));
+  // Edges go leaf port to leaf port, through the nested diagram's exports.
+  const std::string x_id = "s" + std::to_string(reinterpret_cast<uintptr_t>(x));
+  const std::string k_id = "s" + std::to_string(reinterpret_cast<uintptr_t>(k));
+  EXPECT_THAT(dot, HasSubstr(x_id + ":o0 -> " + k_id + ":i0;"));
+  EXPECT_THAT(dot, HasSubstr(k_id + ":o0 -> " + x_id + ":i0;"));
+}
+
+}  // namespace
+}  // namespace roterr

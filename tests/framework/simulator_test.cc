@@ -1,0 +1,222 @@
+#include "framework/simulator.h"
+
+#include <cmath>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "framework/diagram_builder.h"
+#include "framework/primitives/gain.h"
+#include "framework/primitives/integrator.h"
+#include "framework/primitives/logger.h"
+#include "test_blocks.h"
+
+namespace roterr {
+namespace {
+
+using ::testing::HasSubstr;
+
+// x' = -lambda x as a gain feeding an integrator: x(t) = x0 exp(-lambda t).
+std::unique_ptr<Diagram> Decay(double lambda, double x0) {
+  DiagramBuilder b;
+  auto* x = b.AddSystem("x", std::make_unique<Integrator>(1, Eigen::VectorXd::Constant(1, x0)));
+  auto* k = b.AddSystem("k", std::make_unique<Gain>(1, -lambda));
+  b.Connect(x->y(), k->u());
+  b.Connect(k->y(), x->u());
+  return b.Build("decay");
+}
+
+double FinalDecayError(double step, IntegratorType type) {
+  auto d = Decay(2.0, 1.0);
+  SimulatorOptions opt;
+  opt.integrator = type;
+  opt.step_s = step;
+  Simulator sim(*d, nullptr, opt);
+  sim.AdvanceTo(1.0);
+  return std::abs(sim.context().continuous_state()[0] - std::exp(-2.0));
+}
+
+TEST(SimulatorTest, Rk4ExponentialDecay) {
+  EXPECT_LT(FinalDecayError(1e-3, IntegratorType::kRk4), 1e-13);
+}
+
+TEST(SimulatorTest, Rk4HarmonicOscillator) {
+  test::Oscillator osc(3.0, 1.0, 0.0);
+  SimulatorOptions opt;
+  opt.step_s = 1e-3;
+  Simulator sim(osc, nullptr, opt);
+  sim.AdvanceTo(2.0);
+  const auto x = sim.context().continuous_state();
+  EXPECT_NEAR(x[0], std::cos(6.0), 1e-10);
+  EXPECT_NEAR(x[1], -3.0 * std::sin(6.0), 1e-10);
+  EXPECT_EQ(sim.num_steps(), 2000);
+}
+
+TEST(SimulatorTest, Rk4ConvergesWithOrderFour) {
+  // Halving the step divides the error by 2^p; measure p on the oscillator.
+  auto error = [](double h) {
+    test::Oscillator osc(3.0, 1.0, 0.0);
+    SimulatorOptions opt;
+    opt.step_s = h;
+    Simulator sim(osc, nullptr, opt);
+    sim.AdvanceTo(2.0);
+    return std::abs(sim.context().continuous_state()[0] - std::cos(6.0));
+  };
+  const double e1 = error(0.02), e2 = error(0.01), e3 = error(0.005);
+  const double p1 = std::log2(e1 / e2), p2 = std::log2(e2 / e3);
+  EXPECT_NEAR(p1, 4.0, 0.2);
+  EXPECT_NEAR(p2, 4.0, 0.2);
+}
+
+TEST(SimulatorTest, DormandPrinceMeetsToleranceAndAdaptsStepCount) {
+  auto run = [](double tol, int64_t* steps) {
+    test::Oscillator osc(3.0, 1.0, 0.0);
+    SimulatorOptions opt;
+    opt.integrator = IntegratorType::kDormandPrince;
+    opt.rtol = tol;
+    opt.atol = tol;
+    opt.step_s = 10.0;
+    Simulator sim(osc, nullptr, opt);
+    sim.AdvanceTo(2.0);
+    *steps = sim.num_steps();
+    return std::abs(sim.context().continuous_state()[0] - std::cos(6.0));
+  };
+  int64_t tight = 0, loose = 0;
+  const double e_tight = run(1e-10, &tight);
+  const double e_loose = run(1e-5, &loose);
+  // Local error control keeps the global error within a small multiple of
+  // the tolerance over a few periods.
+  EXPECT_LT(e_tight, 1e-8);
+  EXPECT_LT(e_loose, 1e-3);
+  EXPECT_LT(loose, tight);
+  EXPECT_GT(tight, 3 * loose);
+}
+
+TEST(SimulatorTest, DormandPrinceExponentialDecay) {
+  auto d = Decay(2.0, 1.0);
+  SimulatorOptions opt;
+  opt.integrator = IntegratorType::kDormandPrince;
+  opt.rtol = 1e-9;
+  opt.atol = 1e-12;
+  opt.step_s = 1.0;
+  Simulator sim(*d, nullptr, opt);
+  sim.AdvanceTo(1.0);
+  EXPECT_NEAR(sim.context().continuous_state()[0], std::exp(-2.0), 1e-8);
+  EXPECT_LT(sim.num_steps(), 100);
+}
+
+// Periodic updates land exactly on offset + k * period, also when the RK4
+// step (0.003) does not divide the period (0.01).
+TEST(SimulatorTest, PeriodicUpdatesFireAtExactTimes) {
+  for (IntegratorType type : {IntegratorType::kRk4, IntegratorType::kDormandPrince}) {
+    DiagramBuilder b;
+    auto* ticks = b.AddSystem("ticks", std::make_unique<test::TickCounter>(0.01, 0.0025));
+    b.AddSystem("x", std::make_unique<test::Oscillator>(3.0, 1.0, 0.0));
+    auto* log = b.AddSystem(
+        "log", std::make_unique<Logger>(
+                   std::vector<LogChannel>{LogChannel::Like(ticks->get_output_port(0))},
+                   0.01));
+    b.Connect("ticks.ticks", "log.ticks");
+    auto d = b.Build();
+    SimulatorOptions opt;
+    opt.integrator = type;
+    opt.step_s = 0.003;
+    Simulator sim(*d, nullptr, opt);
+    sim.AdvanceTo(1.0);
+    // Ticks at 0.0025, 0.0125, ..., 0.9925: 100 of them.
+    const LeafContext& lc = sim.context().leaf(*ticks);
+    EXPECT_EQ(lc.discrete_state()[0], 100);
+    EXPECT_EQ(lc.discrete_state()[1], 0.0025 + 99 * 0.01);
+    const LogData& data = log->log(sim.context());
+    ASSERT_EQ(data.num_samples(), 101);
+    for (int k = 0; k < data.num_samples(); ++k) {
+      EXPECT_EQ(data.times[k], k * 0.01) << "sample " << k;
+      // At t = k * 0.01 the tick of 0.0025 + (k-1) * 0.01 is the last one.
+      if (k > 0) {
+        EXPECT_EQ(data.at(k, 1), 0.0025 + (k - 1) * 0.01);
+      }
+    }
+  }
+}
+
+TEST(SimulatorTest, AdvanceToInPiecesEqualsOneCall) {
+  auto run = [](bool pieces) {
+    DiagramBuilder b;
+    b.AddSystem("ticks", std::make_unique<test::TickCounter>(0.01, 0.0));
+    b.AddSystem("x", std::make_unique<test::Oscillator>(3.0, 1.0, 0.0));
+    auto d = b.Build();
+    Simulator sim(*d);
+    if (pieces) {
+      for (int i = 1; i <= 7; ++i) sim.AdvanceTo(0.1 * i);
+    } else {
+      sim.AdvanceTo(0.7);
+    }
+    return std::make_pair(sim.context().continuous_state(),
+                          sim.context().discrete_state());
+  };
+  const auto a = run(true), b = run(false);
+  EXPECT_EQ(a.second, b.second);
+  EXPECT_NEAR((a.first - b.first).norm(), 0.0, 1e-14);
+}
+
+TEST(SimulatorTest, StateBecomingInfiniteStopsTheRun) {
+  test::BlowUp blow(1.0);  // x(t) = 1 / (1 - t)
+  SimulatorOptions opt;
+  opt.step_s = 0.01;
+  Simulator sim(blow, nullptr, opt);
+  try {
+    sim.AdvanceTo(2.0);
+    FAIL() << "no error";
+  } catch (const SimulationError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("Simulator: at t = "));
+    EXPECT_THAT(e.what(), HasSubstr("continuous state 'height' (index 0) of "
+                                    "block '<BlowUp>' became "));
+    EXPECT_THAT(e.what(), HasSubstr("; the run was stopped"));
+  }
+  EXPECT_GT(sim.context().time(), 0.9);
+  EXPECT_LT(sim.context().time(), 1.2);
+}
+
+TEST(SimulatorTest, OutputBecomingNanStopsTheRun) {
+  DiagramBuilder b;
+  b.AddSystem("source", std::make_unique<test::NanAfter>(0.5));
+  auto* log = b.AddSystem(
+      "log", std::make_unique<Logger>(
+                 std::vector<LogChannel>{{"s", PortType::kVector, 2, {}}}, 0.1));
+  b.Connect("source.signal", "log.s");
+  auto d = b.Build();
+  Simulator sim(*d);
+  try {
+    sim.AdvanceTo(1.0);
+    FAIL() << "no error";
+  } catch (const SimulationError& e) {
+    EXPECT_STREQ(e.what(),
+                 "Simulator: at t = 0.6 s, output 'source.signal' component b "
+                 "became nan; the run was stopped");
+  }
+  EXPECT_EQ(log->log(sim.context()).num_samples(), 7);
+}
+
+TEST(SimulatorTest, BadOptionsAndTimesAreRejected) {
+  test::Oscillator osc(1, 1, 0);
+  SimulatorOptions opt;
+  opt.step_s = -1;
+  try {
+    Simulator sim(osc, nullptr, opt);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "SimulatorOptions: step_s (-1) must be finite and > 0");
+  }
+  Simulator sim(osc);
+  sim.AdvanceTo(1.0);
+  try {
+    sim.AdvanceTo(0.5);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "Simulator::AdvanceTo: t (0.5) must be finite and >= "
+                           "the context's time (1)");
+  }
+}
+
+}  // namespace
+}  // namespace roterr

@@ -1,0 +1,101 @@
+#pragma once
+
+// Small blocks used only by the framework tests.
+
+#include <cmath>
+#include <limits>
+
+#include "framework/leaf_system.h"
+
+namespace roterr::test {
+
+/// xdot = x^2: blows up at t = 1 / x0, so its state becomes infinite.
+class BlowUp final : public LeafSystem {
+ public:
+  explicit BlowUp(double x0) {
+    DeclareContinuousState(Eigen::VectorXd::Constant(1, x0), {"height"});
+    DeclareVectorOutputPort("y", 1, &BlowUp::CalcY, PortDeps::None());
+  }
+  std::string type_name() const override { return "BlowUp"; }
+
+ private:
+  void CalcY(const LeafContext& c, VectorOut y) const {
+    y = c.continuous_state();
+  }
+  void DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot) const override {
+    xdot[0] = c.continuous_state()[0] * c.continuous_state()[0];
+  }
+};
+
+/// Outputs NaN once t > t_bad (and 0 before), with no state of its own.
+class NanAfter final : public LeafSystem {
+ public:
+  explicit NanAfter(double t_bad) : t_bad_(t_bad) {
+    DeclareVectorOutputPort("signal", 2, &NanAfter::CalcY, PortDeps::None(),
+                            {"a", "b"});
+  }
+  std::string type_name() const override { return "NanAfter"; }
+
+ private:
+  void CalcY(const LeafContext& c, VectorOut y) const {
+    y[0] = 0.0;
+    y[1] = c.time() > t_bad_ ? std::numeric_limits<double>::quiet_NaN() : 0.0;
+  }
+  double t_bad_;
+};
+
+/// Counts its periodic updates and keeps the time of the last one:
+/// discrete state [count, last_time].
+class TickCounter final : public LeafSystem {
+ public:
+  TickCounter(double period, double offset) {
+    DeclareDiscreteState(Eigen::Vector2d(0, -1), {"count", "last_time"});
+    DeclarePeriodicDiscreteUpdate(period, offset, &TickCounter::Tick);
+    DeclareVectorOutputPort("ticks", 2, &TickCounter::CalcY, PortDeps::None());
+  }
+  std::string type_name() const override { return "TickCounter"; }
+
+ private:
+  void Tick(const LeafContext& c, VectorOut next) const {
+    next[0] = c.discrete_state()[0] + 1;
+    next[1] = c.time();
+  }
+  void CalcY(const LeafContext& c, VectorOut y) const { y = c.discrete_state(); }
+};
+
+/// x'' = -w^2 x as a two-state block: state [x, v].
+class Oscillator final : public LeafSystem {
+ public:
+  Oscillator(double omega, double x0, double v0) : omega_(omega) {
+    DeclareContinuousState(Eigen::Vector2d(x0, v0), {"x", "v"});
+    DeclareVectorOutputPort("state", 2, &Oscillator::CalcY, PortDeps::None());
+  }
+  std::string type_name() const override { return "Oscillator"; }
+
+ private:
+  void CalcY(const LeafContext& c, VectorOut y) const { y = c.continuous_state(); }
+  void DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot) const override {
+    const auto x = c.continuous_state();
+    xdot[0] = x[1];
+    xdot[1] = -omega_ * omega_ * x[0];
+  }
+  double omega_;
+};
+
+/// A block with one rotation input and one abstract-free vector output,
+/// used to test type checks.
+class RotationSink final : public LeafSystem {
+ public:
+  RotationSink() {
+    DeclareRotationInputPort("R_WB");
+    DeclareVectorOutputPort("trace", 1, &RotationSink::CalcY);
+  }
+  std::string type_name() const override { return "RotationSink"; }
+
+ private:
+  void CalcY(const LeafContext& c, VectorOut y) const {
+    y[0] = get_input_port(0).EvalRotation(c).trace();
+  }
+};
+
+}  // namespace roterr::test

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.25)
+project(roterr_consumer LANGUAGES CXX)
+find_package(roterr REQUIRED CONFIG)
+add_executable(consumer main.cc)
+target_link_libraries(consumer PRIVATE roterr::framework)

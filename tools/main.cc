@@ -1,0 +1,49 @@
+// roterr: the command-line tool. Exit codes: 0 success, 2 bad input (file,
+// value, usage), 1 internal failure.
+
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "framework/errors.h"
+#include "roterr/version.h"
+#include "tools/commands.h"
+
+int main(int argc, char** argv) {
+  // Messages go to standard error so standard output stays for data.
+  auto logger = spdlog::stderr_color_mt("roterr");
+  spdlog::set_default_logger(logger);
+  spdlog::set_pattern("%^%l%$: %v");
+
+  CLI::App app{"roterr: rotational error metrics for quadrotor control"};
+  app.require_subcommand(1);
+  bool verbose = false, quiet = false;
+  app.add_flag("-v,--verbose", verbose, "more messages");
+  app.add_flag("-q,--quiet", quiet, "errors only");
+  app.set_version_flag("--version", std::string("roterr ") + ROTERR_VERSION +
+                                        " (" + ROTERR_GIT_REVISION + ")");
+  app.parse_complete_callback([&]() {
+    spdlog::set_level(quiet     ? spdlog::level::err
+                      : verbose ? spdlog::level::debug
+                                : spdlog::level::info);
+  });
+  roterr::cli::AddExampleCommand(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  } catch (const roterr::InputError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+  return 0;
+}
