@@ -1,2 +1,4 @@
-# Quadrotor control blocks (metrics, controllers, mixer) arrive with their
-# issues; this layer is empty in the foundation.
+roterr_add_library(blocks
+  SOURCES rotation_metrics.cc
+  HEADERS rotation_metrics.h
+  PUBLIC_DEPS roterr::framework)
