@@ -25,9 +25,13 @@ roterr_add_test(framework_test
 roterr_add_test(allocation_test framework/allocation_test.cc
   LIBS roterr::diagrams)
 
-roterr_add_test(blocks_test blocks/rotation_metrics_test.cc LIBS roterr::blocks)
+roterr_add_test(blocks_test blocks/rotation_metrics_test.cc
+  blocks/quadrotor_params_test.cc blocks/mixer_math_test.cc
+  LIBS roterr::blocks)
 
-roterr_add_test(plants_test plants/simbody_check_test.cc LIBS roterr::plants)
+roterr_add_test(plants_test plants/simbody_check_test.cc
+  plants/rigid_body_dynamics_test.cc plants/simbody_quadrotor_test.cc
+  LIBS roterr::plants)
 
 roterr_add_test(diagrams_test diagrams/mass_spring_damper_test.cc
   LIBS roterr::diagrams)

@@ -1,0 +1,333 @@
+// Simbody translation unit: compile with -UNDEBUG (see SIMBODY.md), or
+// Simbody's CacheEntryInfo layout differs from the library's and
+// realizeTopology() segfaults.
+#include "framework/errors.h"
+#include "plants/simbody_quadrotor.h"
+
+#include <cmath>
+#include <cstring>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <Simbody.h>
+
+#include "plants/rigid_body_dynamics.h"
+
+namespace roterr {
+namespace {
+
+// Layout offsets documented in the header; the constructor checks that
+// Simbody really assigns them.
+constexpr int kFrameQuaternion = 0;
+constexpr int kFramePosition = 4;
+constexpr int kFrameNq = 7;
+constexpr int kFrameAngularVelocity = 0;  // relative to the u block
+constexpr int kFrameVelocity = 3;
+constexpr int kFrameNu = 6;
+
+// Share of mass_kg given to each rotor body in kBodies (motor bell and
+// propeller of a ~0.7 kg vehicle: ~13 g).
+constexpr double kRotorMassFraction = 0.02;
+
+// Throws unless J is a physically possible inertia, naming what it is.
+void CheckInertia(const std::string& what, const Eigen::Matrix3d& J) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(J);
+  const Eigen::Vector3d m = eig.eigenvalues();
+  if (!(m(0) > 0.0) || m(2) > m(0) + m(1) + 1e-12 * m(2)) {
+    std::ostringstream out;
+    out << "SimbodyQuadrotorModel: " << what << " has principal moments ("
+        << m.transpose()
+        << "), which must be > 0 and satisfy the triangle inequality";
+    throw InputError(out.str());
+  }
+}
+
+// Signed so that a reversed (negative) thrust means a reversed rotor and the
+// rate stays continuous through zero.
+double RotorRateForThrust(const QuadrotorParams& p, int i, double T) {
+  return p.spin_directions(i) * (T < 0 ? -1.0 : 1.0) *
+         std::sqrt(std::abs(T) / p.rotor_thrust_coefficient);
+}
+
+SimTK::Inertia ToInertia(const Eigen::Matrix3d& J) {
+  return SimTK::Inertia(J(0, 0), J(1, 1), J(2, 2), J(0, 1), J(0, 2), J(1, 2));
+}
+
+}  // namespace
+
+// Lives on the heap and never moves: the force element keeps a pointer to
+// it, and Simbody handles refer into its system.
+struct SimbodyQuadrotorModel::Impl {
+  Impl(const QuadrotorParams& params, RotorModel rotor_model,
+       double tracking_rate_per_s);
+
+  class Forces;
+
+  QuadrotorParams params;
+  bool rotor_bodies;
+  double tracking_rate_per_s;
+
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter;
+  SimTK::GeneralForceSubsystem forces;
+  SimTK::MobilizedBody::Free frame;
+  SimTK::MobilizedBody::Pin rotors[4];
+  // The inputs live in the State as discrete variables that invalidate
+  // Dynamics: a value in a member would let Simbody reuse forces cached
+  // for an older input (SIMBODY.md).
+  SimTK::Measure_<SimTK::Vec4>::Variable thrust_input;
+  SimTK::Measure_<SimTK::Vec3>::Variable external_force_input;
+  // The one scratch State; copying a State costs ~30 us.
+  SimTK::State state;
+};
+
+// All rotor and external forces. Reads the inputs from the State only.
+class SimbodyQuadrotorModel::Impl::Forces
+    : public SimTK::Force::Custom::Implementation {
+ public:
+  explicit Forces(const Impl* impl) : impl_(impl) {}
+
+  void calcForce(const SimTK::State& s,
+                 SimTK::Vector_<SimTK::SpatialVec>& body_forces,
+                 SimTK::Vector_<SimTK::Vec3>& /*particle_forces*/,
+                 SimTK::Vector& mobility_forces) const override {
+    const QuadrotorParams& p = impl_->params;
+    const SimTK::MobilizedBody& frame = impl_->frame;
+    const SimTK::Vec4& thrust_N = impl_->thrust_input.getValue(s);
+    const SimTK::Vec3& external_N_W = impl_->external_force_input.getValue(s);
+    const SimTK::Vec3 z_W = frame.getBodyRotation(s).z();
+
+    double drag_torque_z = 0.0;
+    for (int i = 0; i < 4; ++i) {
+      const SimTK::Vec3 r_B(p.rotor_positions_m_B(0, i),
+                            p.rotor_positions_m_B(1, i),
+                            p.rotor_positions_m_B(2, i));
+      frame.applyForceToBodyPoint(s, r_B, thrust_N[i] * z_W, body_forces);
+      drag_torque_z -=
+          p.spin_directions(i) * p.rotor_drag_torque_ratio_m * thrust_N[i];
+    }
+    frame.applyBodyTorque(s, drag_torque_z * z_W, body_forces);
+
+    const SimTK::Vec3& v_W = frame.getBodyOriginVelocity(s);
+    frame.applyBodyForce(
+        s,
+        SimTK::SpatialVec(SimTK::Vec3(0),
+                          external_N_W - p.linear_drag_coefficient_Ns_per_m * v_W),
+        body_forces);
+
+    if (impl_->rotor_bodies) {
+      // A joint mobility force acts between the frame and the rotor: the
+      // frame receives the opposite torque without further work here.
+      const double gain =
+          p.rotor_spin_inertia_kgm2 * impl_->tracking_rate_per_s;
+      for (int i = 0; i < 4; ++i) {
+        const double omega_cmd = RotorRateForThrust(p, i, thrust_N[i]);
+        const double omega = impl_->rotors[i].getOneU(s, 0);
+        impl_->rotors[i].applyOneMobilityForce(s, 0, gain * (omega_cmd - omega),
+                                               mobility_forces);
+      }
+    }
+  }
+
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override {
+    return 0.0;
+  }
+
+ private:
+  const Impl* impl_;
+};
+
+SimbodyQuadrotorModel::Impl::Impl(const QuadrotorParams& p, RotorModel model,
+                                  double rate)
+    : params(p),
+      rotor_bodies(model == RotorModel::kBodies),
+      tracking_rate_per_s(rate),
+      matter(system),
+      forces(system) {
+  using namespace SimTK;
+
+  const double J_r = p.rotor_spin_inertia_kgm2;
+  // A thin disc: transverse moments half the axial one.
+  const Eigen::Vector3d rotor_moments_B(0.5 * J_r, 0.5 * J_r, J_r);
+  // Simbody rejects a massless body with inertia. Since each rotor's centre
+  // of mass is fixed in B, how the mass is split between frame and rotors
+  // does not change the dynamics; a fixed share keeps it simple.
+  const double m_r = rotor_bodies ? kRotorMassFraction * p.mass_kg : 0.0;
+  const double m_frame = p.mass_kg - 4.0 * m_r;
+  // Inertias about the body origin (Simbody's convention), which is the
+  // centre of mass of the whole vehicle: the frame gets what the rotors
+  // (own inertia plus parallel-axis term) do not carry.
+  Eigen::Matrix3d J_frame_B = p.inertia_kgm2;
+  Eigen::Vector3d first_moment_B = Eigen::Vector3d::Zero();
+  if (rotor_bodies) {
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector3d r = p.rotor_positions_m_B.col(i);
+      J_frame_B -= rotor_moments_B.asDiagonal().toDenseMatrix() +
+                   m_r * (r.squaredNorm() * Eigen::Matrix3d::Identity() -
+                          r * r.transpose());
+      first_moment_B += m_r * r;
+    }
+  }
+  // Keeps the vehicle's centre of mass at the body origin even when the
+  // rotors sit above or below it.
+  const Eigen::Vector3d frame_com_B = -first_moment_B / m_frame;
+  if (rotor_bodies) {
+    const Eigen::Matrix3d J_frame_com =
+        J_frame_B - m_frame * (frame_com_B.squaredNorm() *
+                                   Eigen::Matrix3d::Identity() -
+                               frame_com_B * frame_com_B.transpose());
+    CheckInertia("the frame inertia without the rotors (inertia_kgm2 minus "
+                 "the rotor bodies)",
+                 J_frame_com);
+  }
+
+  const Body::Rigid frame_body(MassProperties(
+      m_frame, Vec3(frame_com_B(0), frame_com_B(1), frame_com_B(2)),
+      ToInertia(J_frame_B)));
+  frame = MobilizedBody::Free(matter.Ground(), Transform(), frame_body,
+                              Transform());
+  if (rotor_bodies) {
+    // Rotor body origin at its hub (its centre of mass), on the spin axis.
+    const Body::Rigid rotor_body(MassProperties(
+        m_r, Vec3(0),
+        Inertia(rotor_moments_B(0), rotor_moments_B(1), rotor_moments_B(2))));
+    for (int i = 0; i < 4; ++i) {
+      const Vec3 r_B(p.rotor_positions_m_B(0, i), p.rotor_positions_m_B(1, i),
+                     p.rotor_positions_m_B(2, i));
+      // Pin axis is the common z of the joint frames: z_B.
+      rotors[i] = MobilizedBody::Pin(frame, Transform(r_B), rotor_body,
+                                     Transform());
+    }
+  }
+
+  Force::Gravity(forces, matter, UnitVec3(0, 0, -1), p.gravity_mps2);
+  thrust_input = Measure_<Vec4>::Variable(forces, Stage::Dynamics, Vec4(0));
+  external_force_input =
+      Measure_<Vec3>::Variable(forces, Stage::Dynamics, Vec3(0));
+  Force::Custom(forces, new Forces(this));
+
+  system.realizeTopology();
+  state = system.getDefaultState();
+  system.realizeModel(state);
+}
+
+SimbodyQuadrotorModel::SimbodyQuadrotorModel(const QuadrotorParams& params,
+                                             RotorModel rotor_model,
+                                             double tracking_rate_per_s)
+    : params_(params), rotor_model_(rotor_model) {
+  params_.Validate();
+  if (!std::isfinite(tracking_rate_per_s) || !(tracking_rate_per_s > 0.0)) {
+    std::ostringstream out;
+    out << "SimbodyQuadrotorModel: rotor_speed_tracking_rate_per_s ("
+        << tracking_rate_per_s << ") must be finite and > 0";
+    throw InputError(out.str());
+  }
+  impl_ = std::make_unique<Impl>(params_, rotor_model, tracking_rate_per_s);
+
+  const SimTK::State& s = impl_->state;
+  num_q_ = s.getNQ();
+  num_u_ = s.getNU();
+  const int rotor_dofs = rotor_model == RotorModel::kBodies ? 4 : 0;
+  // The raw-vector interface relies on this layout; fail loudly if a
+  // Simbody version orders things differently.
+  bool layout_ok = num_q_ == kFrameNq + rotor_dofs &&
+                   num_u_ == kFrameNu + rotor_dofs && s.getNZ() == 0 &&
+                   impl_->frame.getFirstQIndex(s) == 0 &&
+                   impl_->frame.getFirstUIndex(s) == 0 &&
+                   s.getY().hasContiguousData();
+  for (int i = 0; i < rotor_dofs; ++i) {
+    layout_ok = layout_ok && impl_->rotors[i].getFirstQIndex(s) == kFrameNq + i &&
+                impl_->rotors[i].getFirstUIndex(s) == kFrameNu + i;
+  }
+  if (!layout_ok) {
+    throw std::logic_error(
+        "SimbodyQuadrotorModel: Simbody's state layout differs from the "
+        "documented [q_WB p_W rotor angles; w_W v_W rotor rates]");
+  }
+}
+
+SimbodyQuadrotorModel::~SimbodyQuadrotorModel() = default;
+SimbodyQuadrotorModel::SimbodyQuadrotorModel(SimbodyQuadrotorModel&&) noexcept =
+    default;
+SimbodyQuadrotorModel& SimbodyQuadrotorModel::operator=(
+    SimbodyQuadrotorModel&&) noexcept = default;
+
+Eigen::Vector4d SimbodyQuadrotorModel::RotorRatesForThrust(
+    const Eigen::Vector4d& rotor_thrust_N) const {
+  Eigen::Vector4d omega;
+  for (int i = 0; i < 4; ++i) {
+    omega(i) = RotorRateForThrust(params_, i, rotor_thrust_N(i));
+  }
+  return omega;
+}
+
+void SimbodyQuadrotorModel::SetInitialState(
+    const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W,
+    const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& w_B,
+    const Eigen::Vector4d& rotor_thrust_N, double* x) const {
+  CheckRotationMatrix("SimbodyQuadrotorModel::SetInitialState", R_WB);
+  Eigen::Quaterniond q(R_WB);
+  q.normalize();
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  x[kFrameQuaternion + 0] = q.w();
+  x[kFrameQuaternion + 1] = q.x();
+  x[kFrameQuaternion + 2] = q.y();
+  x[kFrameQuaternion + 3] = q.z();
+  Eigen::Map<Eigen::Vector3d>(x + kFramePosition) = p_W;
+  double* u = x + num_q_;
+  Eigen::Map<Eigen::Vector3d>(u + kFrameAngularVelocity) = R_WB * w_B;
+  Eigen::Map<Eigen::Vector3d>(u + kFrameVelocity) = v_W;
+  if (rotor_model_ == RotorModel::kBodies) {
+    const Eigen::Vector4d omega = RotorRatesForThrust(rotor_thrust_N);
+    for (int i = 0; i < 4; ++i) {
+      x[kFrameNq + i] = 0.0;
+      u[kFrameNu + i] = omega(i);
+    }
+  }
+}
+
+void SimbodyQuadrotorModel::CalcDerivatives(
+    const double* x, const Eigen::Vector4d& rotor_thrust_N,
+    const Eigen::Vector3d& external_force_N_W, double* xdot) {
+  SimTK::State& s = impl_->state;
+  const int n = num_states();
+  std::memcpy(s.updY().updContiguousScalarData(), x, n * sizeof(double));
+  impl_->thrust_input.setValue(
+      s, SimTK::Vec4(rotor_thrust_N(0), rotor_thrust_N(1), rotor_thrust_N(2),
+                     rotor_thrust_N(3)));
+  impl_->external_force_input.setValue(
+      s, SimTK::Vec3(external_force_N_W(0), external_force_N_W(1),
+                     external_force_N_W(2)));
+  impl_->system.realize(s, SimTK::Stage::Acceleration);
+  const SimTK::Vector& ydot = s.getYDot();
+  std::memcpy(xdot, ydot.getContiguousScalarData(), n * sizeof(double));
+}
+
+void SimbodyQuadrotorModel::ReadOutputs(const double* x, Eigen::Vector3d* p_W,
+                                        Eigen::Vector3d* v_W,
+                                        Eigen::Matrix3d* R_WB,
+                                        Eigen::Vector3d* w_B) const {
+  const Eigen::Matrix3d R =
+      Eigen::Quaterniond(x[kFrameQuaternion + 0], x[kFrameQuaternion + 1],
+                         x[kFrameQuaternion + 2], x[kFrameQuaternion + 3])
+          .normalized()
+          .toRotationMatrix();
+  const double* u = x + num_q_;
+  if (p_W != nullptr) *p_W = Eigen::Map<const Eigen::Vector3d>(x + kFramePosition);
+  if (v_W != nullptr) *v_W = Eigen::Map<const Eigen::Vector3d>(u + kFrameVelocity);
+  if (R_WB != nullptr) *R_WB = R;
+  if (w_B != nullptr) {
+    *w_B = R.transpose() *
+           Eigen::Map<const Eigen::Vector3d>(u + kFrameAngularVelocity);
+  }
+}
+
+Eigen::Vector4d SimbodyQuadrotorModel::ReadRotorRates(const double* x) const {
+  if (rotor_model_ != RotorModel::kBodies) return Eigen::Vector4d::Zero();
+  return Eigen::Map<const Eigen::Vector4d>(x + num_q_ + kFrameNu);
+}
+
+}  // namespace roterr
