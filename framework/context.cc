@@ -1,5 +1,6 @@
 #include "framework/context.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "framework/errors.h"
@@ -10,20 +11,12 @@ namespace roterr {
 
 // ---------------------------------------------------------------- LeafContext
 
-double LeafContext::time() const { return root_->time_; }
-
-VectorIn LeafContext::continuous_state() const {
-  return VectorIn(root_->xc_.data() + xc_start_, xc_size_);
-}
 
 VectorOut LeafContext::mutable_continuous_state() {
   root_->Invalidate();
   return VectorOut(root_->xc_.data() + xc_start_, xc_size_);
 }
 
-VectorIn LeafContext::discrete_state() const {
-  return VectorIn(root_->xd_.data() + xd_start_, xd_size_);
-}
 
 VectorOut LeafContext::mutable_discrete_state() {
   root_->Invalidate();
@@ -146,6 +139,8 @@ void Context::RebindLeaves() {
     leaves_[i].params_ = params_[i] ? params_[i]->data() : nullptr;
     leaves_[i].abstract_ = abstract_[i] ? abstract_[i]->mutable_data() : nullptr;
   }
+  for (size_t i = 0; i < leaves_.size(); ++i)
+    leaves_[i].slots_ = slots_.data() + leaves_[i].first_slot_;
   for (size_t g = 0; g < outs_.size(); ++g) {
     const auto& o = f.outputs[g];
     outs_[g].epoch = 0;
@@ -162,7 +157,7 @@ void Context::RebindLeaves() {
     if (is_fixed_[s]) {
       e.value = fixed_[s].data();  // null for abstract fixed values
     } else if (slot.source_output >= 0) {
-      e.output = slot.source_output;
+      e.out = &outs_[slot.source_output];
     } else if (port.has_default()) {
       e.value = port.default_value().data();
     }
@@ -203,7 +198,7 @@ void Context::SetContinuousState(const Eigen::VectorXd& x) {
 
 void Context::SetTimeAndContinuousState(double t, const Eigen::VectorXd& x) {
   time_ = t;
-  xc_ = x;
+  std::copy_n(x.data(), xc_.size(), xc_.data());  // same size: the simulator's
   Invalidate();
 }
 

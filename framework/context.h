@@ -18,11 +18,26 @@ class Context;
 class LeafSystem;
 class System;
 
+namespace detail {
+// One per global output of a context: the cache entry and how to compute it.
+struct OutEntry {
+  uint64_t epoch = 0;
+  double* data = nullptr;
+  const LeafContext* leaf = nullptr;
+  const OutputCalc* calc = nullptr;
+};
+// One per leaf input: the output it reads, or a fixed/default value.
+struct SlotEntry {
+  OutEntry* out = nullptr;
+  const double* value = nullptr;
+};
+}  // namespace detail
+
 /// One leaf's view of a Context: its time, state, parameters and inputs.
 /// Leaf calc methods receive this; it is cheap and never allocates.
 class LeafContext {
  public:
-  double time() const;
+  inline double time() const;
   const LeafSystem& system() const { return *system_; }
   /// Where this leaf's states start in the whole context's state vectors.
   int continuous_state_start() const { return xc_start_; }
@@ -30,9 +45,9 @@ class LeafContext {
   int discrete_state_start() const { return xd_start_; }
   int num_discrete_states() const { return xd_size_; }
 
-  VectorIn continuous_state() const;
+  inline VectorIn continuous_state() const;
   VectorOut mutable_continuous_state();
-  VectorIn discrete_state() const;
+  inline VectorIn discrete_state() const;
   VectorOut mutable_discrete_state();
 
   /// The leaf's parameters (the type its DeclareParameters used).
@@ -74,6 +89,7 @@ class LeafContext {
   int xc_start_ = 0, xc_size_ = 0;
   int xd_start_ = 0, xd_size_ = 0;
   int first_slot_ = 0;
+  const detail::SlotEntry* slots_ = nullptr;  // this leaf's input slots
   const void* params_ = nullptr;
   void* abstract_ = nullptr;
 };
@@ -136,7 +152,14 @@ class Context {
   const AbstractValue& EvalGlobalAbstractOutput(int g) const;
   const double* EvalSlot(int slot) const {
     const SlotEntry& s = slots_[slot];
-    if (s.output >= 0) return EvalGlobalOutput(s.output);
+    if (s.out != nullptr) {
+      OutEntry& o = *s.out;
+      if (o.epoch != epoch_) {
+        o.calc->fn(*o.calc, *o.leaf, o.data);
+        o.epoch = epoch_;
+      }
+      return o.data;
+    }
     if (s.value != nullptr) return s.value;
     ThrowNoValue(slot);
   }
@@ -154,18 +177,8 @@ class Context {
   std::vector<int> SlotsOf(const InputPort& port) const;
   [[noreturn]] void ThrowNoValue(int slot) const;
 
-  // One per global output: the cache entry and how to compute it.
-  struct OutEntry {
-    uint64_t epoch = 0;
-    double* data = nullptr;
-    const LeafContext* leaf = nullptr;
-    const OutputCalc* calc = nullptr;
-  };
-  // One per leaf input: the output it reads, or a fixed/default value.
-  struct SlotEntry {
-    int output = -1;
-    const double* value = nullptr;
-  };
+  using OutEntry = detail::OutEntry;
+  using SlotEntry = detail::SlotEntry;
 
   const System* system_;
   std::shared_ptr<const FlatSystem> flat_;
@@ -193,8 +206,28 @@ class Context {
 
 namespace roterr {
 
+inline double LeafContext::time() const { return root_->time_; }
+
+inline VectorIn LeafContext::continuous_state() const {
+  return VectorIn(root_->xc_.data() + xc_start_, xc_size_);
+}
+
+inline VectorIn LeafContext::discrete_state() const {
+  return VectorIn(root_->xd_.data() + xd_start_, xd_size_);
+}
+
 inline const double* LeafContext::EvalInput(int i) const {
-  return root_->EvalSlot(first_slot_ + i);
+  const detail::SlotEntry& s = slots_[i];
+  if (s.out != nullptr) {
+    detail::OutEntry& o = *s.out;
+    if (o.epoch != root_->epoch_) {
+      o.calc->fn(*o.calc, *o.leaf, o.data);
+      o.epoch = root_->epoch_;
+    }
+    return o.data;
+  }
+  if (s.value != nullptr) return s.value;
+  root_->ThrowNoValue(first_slot_ + i);
 }
 
 inline Eigen::Map<const Eigen::VectorXd> InputPort::Eval(

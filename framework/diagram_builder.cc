@@ -99,10 +99,16 @@ void DiagramBuilder::Connect(const OutputPort& source,
                          destination.FullName() +
                          "' is already exported as diagram input '" + e.name +
                          "'");
+  // A scalar and a vector of size 1 carry the same one number.
+  auto one_number = [](const PortBase& p) {
+    return p.type() == PortType::kScalar ||
+           (p.type() == PortType::kVector && p.size() == 1);
+  };
   const bool same_type =
-      source.type() == destination.type() &&
-      (source.type() != PortType::kAbstract ||
-       source.abstract_type() == destination.abstract_type());
+      (source.type() == destination.type() &&
+       (source.type() != PortType::kAbstract ||
+        source.abstract_type() == destination.abstract_type())) ||
+      (one_number(source) && one_number(destination));
   if (!same_type)
     throw InputError("DiagramBuilder: cannot connect '" + source.FullName() +
                      "' (" + source.TypeDescription() + ") to '" +

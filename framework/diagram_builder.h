@@ -41,7 +41,8 @@ class DiagramBuilder {
 
   /// Connects an output to an input. Checks, in order: not built yet, both
   /// systems belong to this builder, the input is not connected yet, the
-  /// types are equal, the sizes are equal.
+  /// types are equal (a scalar and a vector of size 1 count as equal), the
+  /// sizes are equal.
   void Connect(const OutputPort& source, const InputPort& destination);
   /// Connects "block.port" to "block.port".
   void Connect(std::string_view source, std::string_view destination);

@@ -54,7 +54,12 @@ InputPort& LeafSystem::DeclareRotationInputPort(std::string name) {
   return AddInput(std::move(name), PortType::kRotation, 9, {}, typeid(void));
 }
 
-void LeafSystem::SetInputDefault(InputPort& port, const Eigen::VectorXd& value) {
+void LeafSystem::SetInputDefault(const InputPort& declared,
+                                 const Eigen::VectorXd& value) {
+  if (&declared.system() != this)
+    throw InputError("block '" + PathName() + "': SetInputDefault on port '" +
+                     declared.FullName() + "' of another block");
+  InputPort& port = *inputs_[declared.index()];
   if (value.size() != port.size())
     throw InputError("block '" + PathName() + "': default of input '" +
                      port.name() + "' has size " +

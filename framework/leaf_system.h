@@ -96,7 +96,7 @@ class LeafSystem : public System {
     return AddInput(std::move(name), PortType::kAbstract, 0, {}, typeid(T));
   }
   /// Makes an input optional: while unconnected it reads `value`.
-  void SetInputDefault(InputPort& port, const Eigen::VectorXd& value);
+  void SetInputDefault(const InputPort& port, const Eigen::VectorXd& value);
 
   /// Declares a numeric output computed by `calc(context, out)`.
   template <typename S>
@@ -108,6 +108,21 @@ class LeafSystem : public System {
     return AddOutput(std::move(name), PortType::kVector, size,
                      std::move(components), typeid(void), std::move(deps),
                      MakeCalc(calc, &VectorTrampoline<S>, size));
+  }
+  /// The same, with the calc method as a template argument:
+  /// `DeclareVectorOutputPort<&MyBlock::CalcY>("y", 3)`. The compiler can
+  /// then inline the method into the call the context makes, which saves
+  /// an indirect call per evaluation: use it for cheap, hot blocks.
+  template <auto Calc>
+  OutputPort& DeclareVectorOutputPort(std::string name, int size,
+                                      PortDeps deps = PortDeps::All(),
+                                      std::vector<std::string> components = {}) {
+    OutputCalc c;
+    c.fn = &DirectVectorTrampoline<Calc>;
+    c.self = this;
+    c.size = size;
+    return AddOutput(std::move(name), PortType::kVector, size,
+                     std::move(components), typeid(void), std::move(deps), c);
   }
   template <typename S>
   OutputPort& DeclareScalarOutputPort(
@@ -226,6 +241,18 @@ class LeafSystem : public System {
     M m;
     std::memcpy(&m, c.method, sizeof(M));
     (static_cast<const S*>(c.self)->*m)(ctx, VectorOut(out, c.size));
+  }
+  template <typename M>
+  struct MemberClass;
+  template <typename S>
+  struct MemberClass<void (S::*)(const LeafContext&, VectorOut) const> {
+    using type = S;
+  };
+  template <auto Calc>
+  static void DirectVectorTrampoline(const OutputCalc& c, const LeafContext& ctx,
+                                     double* out) {
+    using S = typename MemberClass<decltype(Calc)>::type;
+    (static_cast<const S*>(c.self)->*Calc)(ctx, VectorOut(out, c.size));
   }
   template <typename S>
   static void ScalarTrampoline(const OutputCalc& c, const LeafContext& ctx,

@@ -216,17 +216,24 @@ void Simulator::IntegrateTo(double t_target) {
 }
 
 void Simulator::StepRk4(double h) {
+  // Plain loops over raw arrays: for the state sizes of block diagrams
+  // they are measurably cheaper than Eigen's dynamic-size expressions.
   const double t = context_->time();
-  x0_ = context_->continuous_state();
+  const int n = static_cast<int>(x0_.size());
+  double* x0 = x0_.data();
+  double* xt = xt_.data();
+  const double *k1 = k1_.data(), *k2 = k2_.data(), *k3 = k3_.data(), *k4 = k4_.data();
+  std::copy_n(context_->continuous_state().data(), n, x0);
   EvalDerivativesAtContext(&k1_);
-  xt_ = x0_ + (0.5 * h) * k1_;
+  for (int i = 0; i < n; ++i) xt[i] = x0[i] + 0.5 * h * k1[i];
   EvalDerivatives(t + 0.5 * h, xt_, &k2_);
-  xt_ = x0_ + (0.5 * h) * k2_;
+  for (int i = 0; i < n; ++i) xt[i] = x0[i] + 0.5 * h * k2[i];
   EvalDerivatives(t + 0.5 * h, xt_, &k3_);
-  xt_ = x0_ + h * k3_;
+  for (int i = 0; i < n; ++i) xt[i] = x0[i] + h * k3[i];
   EvalDerivatives(t + h, xt_, &k4_);
-  xnew_ = x0_ + (h / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
-  context_->SetTimeAndContinuousState(t + h, xnew_);
+  const double h6 = h / 6.0;
+  for (int i = 0; i < n; ++i) xt[i] = x0[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+  context_->SetTimeAndContinuousState(t + h, xt_);
   ++num_steps_;
   if (options_.check_finite) CheckFinite();
 }

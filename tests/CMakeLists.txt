@@ -27,13 +27,17 @@ roterr_add_test(allocation_test framework/allocation_test.cc
 
 roterr_add_test(blocks_test blocks/rotation_metrics_test.cc
   blocks/quadrotor_params_test.cc blocks/mixer_math_test.cc
+  blocks/controller_blocks_test.cc
+  blocks/metric_block_test.cc
   LIBS roterr::blocks)
 
 roterr_add_test(plants_test plants/simbody_check_test.cc
   plants/rigid_body_dynamics_test.cc plants/simbody_quadrotor_test.cc
+  plants/quadrotor_plant_test.cc
   LIBS roterr::plants)
 
 roterr_add_test(diagrams_test diagrams/mass_spring_damper_test.cc
+  diagrams/paper_findings_test.cc
   LIBS roterr::diagrams)
 
 # The installed package works from an outside project.
@@ -48,6 +52,13 @@ set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
 # The tool's example command runs and writes its files.
 add_test(NAME roterr_example
   COMMAND $<TARGET_FILE:roterr> example --out ${CMAKE_CURRENT_BINARY_DIR}/example_out --t-end 2)
+
+# `roterr metrics eval` and `roterr metrics curve`, run as programs.
+roterr_add_test(metrics_cli_test tools/cmd_metrics_test.cc)
+target_compile_definitions(metrics_cli_test PRIVATE
+  ROTERR_EXE="$<TARGET_FILE:roterr>"
+  TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/metrics_cli")
+add_dependencies(metrics_cli_test roterr)
 
 if(ROTERR_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -1,4 +1,16 @@
-add_executable(roterr main.cc cli_common.cc cmd_example.cc)
+add_executable(roterr main.cc cli_common.cc plot_runner.cc cmd_example.cc
+  cmd_reproduce.cc)
+target_sources(roterr PRIVATE cmd_metrics.cc)
 target_link_libraries(roterr PRIVATE roterr::diagrams CLI11::CLI11
-                      spdlog::spdlog roterr_warnings)
+                      spdlog::spdlog nlohmann_json::nlohmann_json roterr_warnings)
 install(TARGETS roterr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The plot scripts (plot_metrics.py, plot_paper.py) are installed to
+# <prefix>/share/roterr and found relative to the installed tool, or in this
+# source folder when run from the build tree (tools/plot_runner.cc).
+file(RELATIVE_PATH ROTERR_BIN_TO_DATA_DIR "/${CMAKE_INSTALL_BINDIR}"
+     "/${CMAKE_INSTALL_DATADIR}/roterr")
+install(PROGRAMS plot_metrics.py DESTINATION ${CMAKE_INSTALL_DATADIR}/roterr)
+set_source_files_properties(plot_runner.cc PROPERTIES COMPILE_DEFINITIONS
+  "ROTERR_SOURCE_TOOLS_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}\";ROTERR_BIN_TO_DATA_DIR=\"${ROTERR_BIN_TO_DATA_DIR}\"")
+install(PROGRAMS plot_paper.py DESTINATION ${CMAKE_INSTALL_DATADIR}/roterr)

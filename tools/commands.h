@@ -8,5 +8,8 @@ namespace roterr::cli {
 
 /// Each subcommand of `roterr` registers itself on the app.
 void AddExampleCommand(CLI::App& app);
+void AddReproduceCommand(CLI::App& app);
+/// `roterr metrics eval` and `roterr metrics curve` (tools/cmd_metrics.cc).
+void AddMetricsCommand(CLI::App& app);
 
 }  // namespace roterr::cli

@@ -32,6 +32,8 @@ int main(int argc, char** argv) {
                                 : spdlog::level::info);
   });
   roterr::cli::AddExampleCommand(app);
+  roterr::cli::AddReproduceCommand(app);
+  roterr::cli::AddMetricsCommand(app);
 
   try {
     app.parse(argc, argv);

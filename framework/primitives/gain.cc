@@ -20,16 +20,20 @@ Gain::Gain(int size, const GainParams& params) {
                                            std::to_string(size)));
   DeclareParameters(params);
   u_ = &DeclareVectorInputPort("u", size);
-  DeclareVectorOutputPort("y", size, &Gain::CalcY);
+  DeclareVectorOutputPort<&Gain::CalcY>("y", size);
 }
 
 void Gain::CalcY(const LeafContext& context, VectorOut y) const {
-  const auto u = this->u().Eval(context);
+  // Plain loops: for the short vectors blocks carry, Eigen's dynamic-size
+  // machinery costs more than the arithmetic (see docs/performance.md).
+  const double* u = context.EvalInput(0);
   const Eigen::VectorXd& k = context.params<GainParams>().k;
+  const Eigen::Index n = y.size();
   if (k.size() == 1) {
-    y = k[0] * u;
-  } else if (k.size() == y.size()) {
-    y = k.cwiseProduct(u);
+    const double k0 = k[0];
+    for (Eigen::Index i = 0; i < n; ++i) y[i] = k0 * u[i];
+  } else if (k.size() == n) {
+    for (Eigen::Index i = 0; i < n; ++i) y[i] = k[i] * u[i];
   } else {
     throw InputError(ParamErrorMessage("block '" + PathName() + "': GainParams",
                                        "k", k,

@@ -11,17 +11,19 @@ Integrator::Integrator(int size, const Eigen::VectorXd& initial_value) {
                      std::to_string(initial_value.size()) + ", expected " +
                      std::to_string(size));
   u_ = &DeclareVectorInputPort("u", size);
-  DeclareVectorOutputPort("y", size, &Integrator::CalcY, PortDeps::None());
+  DeclareVectorOutputPort<&Integrator::CalcY>("y", size, PortDeps::None());
   DeclareContinuousState(initial_value);
 }
 
 void Integrator::CalcY(const LeafContext& context, VectorOut y) const {
-  y = context.continuous_state();
+  const double* x = context.continuous_state().data();
+  for (Eigen::Index i = 0; i < y.size(); ++i) y[i] = x[i];
 }
 
 void Integrator::DoCalcTimeDerivatives(const LeafContext& context,
                                        VectorOut xdot) const {
-  xdot = u().Eval(context);
+  const double* u = context.EvalInput(0);
+  for (Eigen::Index i = 0; i < xdot.size(); ++i) xdot[i] = u[i];
 }
 
 }  // namespace roterr

@@ -1,0 +1,114 @@
+#include "blocks/attitude_command.h"
+
+#include <algorithm>
+
+#include "blocks/attitude_command_math.h"
+
+namespace roterr {
+
+const ParamSchema& AttitudeCommandParams::Schema() {
+  static const ParamSchema s =
+      ParamSchemaBuilder<AttitudeCommandParams>("AttitudeCommandParams")
+          .Real("mass_kg", &AttitudeCommandParams::mass_kg, "kg",
+                "vehicle mass (thrust force = m u)", Positive())
+          .Real("gravity_mps2", &AttitudeCommandParams::gravity_mps2, "m/s^2",
+                "gravity along -z", NonNegative())
+          .Choice("thrust_mode", &AttitudeCommandParams::thrust_mode,
+                  {{"project_z", ThrustMode::kProjectZ}, {"norm", ThrustMode::kNorm}},
+                  "project_z: u = f . z_B (current body z); norm: u = |f|")
+          .Real("thrust_min_N", &AttitudeCommandParams::thrust_min_N, "N",
+                "lower limit of the total thrust")
+          .Real("thrust_max_N", &AttitudeCommandParams::thrust_max_N, "N",
+                "upper limit of the total thrust")
+          .Bool("tracking_feedforward", &AttitudeCommandParams::tracking_feedforward,
+                "desired body rate and acceleration from jerk and snap")
+          .Rule([](const AttitudeCommandParams& p) {
+            if (p.thrust_min_N > p.thrust_max_N)
+              throw InputError("AttitudeCommandParams: thrust_min_N (" +
+                               FormatParamValue(p.thrust_min_N) +
+                               ") must be <= thrust_max_N (" +
+                               FormatParamValue(p.thrust_max_N) + ")");
+          })
+          .Build();
+  return s;
+}
+
+AttitudeCommand::AttitudeCommand(const AttitudeCommandParams& params) {
+  DeclareParameters(params);
+  const std::vector<std::string> xyz = {"x", "y", "z"};
+  a_des_ = &DeclareVectorInputPort("a_des_W", 3, xyz);
+  R_WB_ = &DeclareRotationInputPort("R_WB");
+  yaw_ = &DeclareVectorInputPort("yaw_des", 3, {"yaw", "rate", "accel"});
+  j_ = &DeclareVectorInputPort("j_ref_W", 3, xyz);
+  s_ = &DeclareVectorInputPort("s_ref_W", 3, xyz);
+  a_ref_ = &DeclareVectorInputPort("a_ref_W", 3, xyz);
+  SetInputDefault(*j_, Eigen::Vector3d::Zero());
+  SetInputDefault(*s_, Eigen::Vector3d::Zero());
+  SetInputDefault(*a_ref_, Eigen::Vector3d::Zero());
+  DeclareRotationOutputPort("R_WD", &AttitudeCommand::CalcAttitude);
+  DeclareScalarOutputPort("thrust_N", &AttitudeCommand::CalcThrust);
+  DeclareVectorOutputPort("w_des_B", 3, &AttitudeCommand::CalcRate,
+                          PortDeps::All(), xyz);
+  DeclareVectorOutputPort("alpha_des_B", 3, &AttitudeCommand::CalcAccel,
+                          PortDeps::All(), xyz);
+}
+
+Eigen::Matrix3d AttitudeCommand::DesiredAttitude(const LeafContext& c) const {
+  const auto& p = c.params<AttitudeCommandParams>();
+  const Eigen::Vector3d f_W =
+      Eigen::Vector3d(a_des_->Eval(c)) + p.gravity_mps2 * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d z_B_W = R_WB_->EvalRotation(c).col(2);
+  return DesiredAttitudeFromThrustAndYaw(ThrustDirection(f_W, z_B_W),
+                                         yaw_->Eval(c)[0]);
+}
+
+void AttitudeCommand::CalcAttitude(const LeafContext& c,
+                                   Eigen::Map<Eigen::Matrix3d> R_WD) const {
+  R_WD = DesiredAttitude(c);
+}
+
+double AttitudeCommand::CalcThrust(const LeafContext& c) const {
+  const auto& p = c.params<AttitudeCommandParams>();
+  const Eigen::Vector3d f_W =
+      Eigen::Vector3d(a_des_->Eval(c)) + p.gravity_mps2 * Eigen::Vector3d::UnitZ();
+  const double u = p.thrust_mode == ThrustMode::kProjectZ
+                       ? f_W.dot(R_WB_->EvalRotation(c).col(2))
+                       : f_W.norm();
+  return std::clamp(p.mass_kg * u, p.thrust_min_N, p.thrust_max_N);
+}
+
+namespace {
+// The rates of the reference's own attitude (built from a_ref, not from
+// the feedback-corrected a_des: feedback has no known derivatives).
+DesiredRates ReferenceRates(const LeafContext& c, const InputPort& a_ref,
+                            const InputPort& j, const InputPort& s,
+                            const InputPort& yaw, double g) {
+  const Eigen::Vector3d f_W = Eigen::Vector3d(a_ref.Eval(c)) + g * Eigen::Vector3d::UnitZ();
+  const auto y = yaw.Eval(c);
+  return DesiredRatesFromFlatOutputs(f_W, j.Eval(c), s.Eval(c), y[0], y[1], y[2]);
+}
+}  // namespace
+
+void AttitudeCommand::CalcRate(const LeafContext& c, VectorOut w_des_B) const {
+  const auto& p = c.params<AttitudeCommandParams>();
+  if (!p.tracking_feedforward) {
+    w_des_B.setZero();
+    return;
+  }
+  const DesiredRates r = ReferenceRates(c, *a_ref_, *j_, *s_, *yaw_, p.gravity_mps2);
+  const Eigen::Matrix3d R_BD = R_WB_->EvalRotation(c).transpose() * DesiredAttitude(c);
+  w_des_B = R_BD * r.w_D;
+}
+
+void AttitudeCommand::CalcAccel(const LeafContext& c, VectorOut alpha_des_B) const {
+  const auto& p = c.params<AttitudeCommandParams>();
+  if (!p.tracking_feedforward) {
+    alpha_des_B.setZero();
+    return;
+  }
+  const DesiredRates r = ReferenceRates(c, *a_ref_, *j_, *s_, *yaw_, p.gravity_mps2);
+  const Eigen::Matrix3d R_BD = R_WB_->EvalRotation(c).transpose() * DesiredAttitude(c);
+  alpha_des_B = R_BD * r.alpha_D;
+}
+
+}  // namespace roterr

@@ -1,0 +1,39 @@
+#include "blocks/position_controller.h"
+
+namespace roterr {
+
+const ParamSchema& PositionControllerParams::Schema() {
+  static const ParamSchema s =
+      ParamSchemaBuilder<PositionControllerParams>("PositionControllerParams")
+          .Vector("kp_per_s2", &PositionControllerParams::kp_per_s2, "1/s^2",
+                  "position gain K_p (diagonal)", NonNegative())
+          .Vector("kv_per_s", &PositionControllerParams::kv_per_s, "1/s",
+                  "velocity gain K_v (diagonal)", NonNegative())
+          .Build();
+  return s;
+}
+
+PositionController::PositionController(const PositionControllerParams& params) {
+  DeclareParameters(params);
+  const std::vector<std::string> xyz = {"x", "y", "z"};
+  p_ = &DeclareVectorInputPort("position_W", 3, xyz);
+  v_ = &DeclareVectorInputPort("velocity_W", 3, xyz);
+  p_des_ = &DeclareVectorInputPort("p_des_W", 3, xyz);
+  v_des_ = &DeclareVectorInputPort("v_des_W", 3, xyz);
+  a_ff_ = &DeclareVectorInputPort("a_ff_W", 3, xyz);
+  SetInputDefault(*v_des_, Eigen::Vector3d::Zero());
+  SetInputDefault(*a_ff_, Eigen::Vector3d::Zero());
+  DeclareVectorOutputPort("a_des_W", 3, &PositionController::CalcAccel,
+                          PortDeps::All(), xyz);
+}
+
+void PositionController::CalcAccel(const LeafContext& context,
+                                   VectorOut a_des) const {
+  const auto& k = context.params<PositionControllerParams>();
+  const Eigen::Vector3d e_p = p_->Eval(context) - p_des_->Eval(context);
+  const Eigen::Vector3d e_v = v_->Eval(context) - v_des_->Eval(context);
+  a_des = -k.kp_per_s2.cwiseProduct(e_p) - k.kv_per_s.cwiseProduct(e_v) +
+          Eigen::Vector3d(a_ff_->Eval(context));
+}
+
+}  // namespace roterr

@@ -1,0 +1,179 @@
+#include "diagrams/cascade.h"
+
+#include <chrono>
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "blocks/rotation_metrics.h"
+#include "framework/diagram_builder.h"
+#include "framework/primitives/zero_order_hold.h"
+
+namespace roterr {
+
+void CascadeConfig::Validate() const {
+  MetricFromName(metric);  // throws listing the valid names
+  metric_params.Validate();
+  position.Validate();
+  attitude.Validate();
+  command.Validate();
+  vehicle.Validate();
+  simulator.Validate();
+  auto positive = [](const char* field, double v) {
+    if (!(std::isfinite(v) && v > 0))
+      throw InputError(ParamErrorMessage("CascadeConfig", field, v,
+                                         "must be finite and > 0"));
+  };
+  positive("control_rate_hz", control_rate_hz);
+  positive("duration_s", duration_s);
+  positive("log_period_s", log_period_s);
+}
+
+Cascade BuildCascade(const CascadeConfig& cfg) {
+  cfg.Validate();
+  DiagramBuilder b;
+  const ReferenceConfig& r = cfg.reference;
+  ReferenceSource* ref = nullptr;
+  switch (r.kind) {
+    case ReferenceConfig::Kind::kSetpoint:
+      ref = b.AddSystem("reference", std::make_unique<SetpointReference>(r.p_W, r.yaw_rad));
+      break;
+    case ReferenceConfig::Kind::kStep:
+      ref = b.AddSystem("reference", std::make_unique<StepReference>(
+                                         r.p_before_W, r.yaw_before_rad, r.p_W,
+                                         r.yaw_rad, r.t_step_s));
+      break;
+    case ReferenceConfig::Kind::kMinimumJerk:
+      ref = b.AddSystem("reference", std::make_unique<MinimumJerkTrajectory>(
+                                         r.times_s, r.positions_W, r.yaws_rad));
+      break;
+  }
+  auto* pos = b.AddSystem("position_controller",
+                          std::make_unique<PositionController>(cfg.position));
+  AttitudeCommandParams cmd_params = cfg.command;
+  cmd_params.mass_kg = cfg.vehicle.mass_kg;
+  cmd_params.gravity_mps2 = cfg.vehicle.gravity_mps2;
+  auto* cmd = b.AddSystem("attitude_command",
+                          std::make_unique<AttitudeCommand>(cmd_params));
+  auto* metric = b.AddSystem("metric", MakeMetricBlock(cfg.metric, cfg.metric_params));
+  AttitudeControllerParams att_params = cfg.attitude;
+  att_params.inertia_kgm2 = cfg.vehicle.inertia_kgm2;
+  auto* att = b.AddSystem("attitude_controller",
+                          std::make_unique<AttitudeController>(att_params));
+  const double period = 1.0 / cfg.control_rate_hz;
+  auto* thrust_hold = b.AddSystem("thrust_hold",
+                                  std::make_unique<ZeroOrderHold>(1, period));
+  auto* torque_hold = b.AddSystem("torque_hold",
+                                  std::make_unique<ZeroOrderHold>(3, period));
+  auto* mixer = b.AddSystem("mixer", std::make_unique<Mixer>(cfg.vehicle, cfg.mixer_mode));
+  QuadrotorPlant* plant = nullptr;
+  if (cfg.plant == PlantType::kSimbody) {
+    plant = b.AddSystem("plant", std::make_unique<SimbodyQuadrotorPlant>(
+                                     cfg.vehicle, cfg.rotor_model, cfg.initial));
+  } else {
+    plant = b.AddSystem("plant", std::make_unique<RigidBodyQuadrotorPlant>(
+                                     cfg.vehicle, cfg.initial));
+  }
+
+  b.Connect(ref->p_des_output(), pos->p_des_input());
+  b.Connect(ref->v_des_output(), pos->v_des_input());
+  b.Connect(ref->a_ref_output(), pos->a_ff_input());
+  b.Connect(plant->position_output(), pos->position_input());
+  b.Connect(plant->velocity_output(), pos->velocity_input());
+  b.Connect(pos->a_des_output(), cmd->a_des_input());
+  b.Connect(plant->attitude_output(), cmd->attitude_input());
+  b.Connect(ref->yaw_output(), cmd->yaw_input());
+  b.Connect(ref->j_ref_output(), cmd->jerk_input());
+  b.Connect(ref->s_ref_output(), cmd->snap_input());
+  b.Connect(ref->a_ref_output(), cmd->a_ref_input());
+  b.Connect(plant->attitude_output(), metric->R_WB_input());
+  b.Connect(cmd->R_WD_output(), metric->R_WD_input());
+  b.Connect(metric->e_R_B_output(), att->e_R_input());
+  b.Connect(plant->angular_velocity_output(), att->w_input());
+  b.Connect(cmd->w_des_output(), att->w_des_input());
+  b.Connect(cmd->alpha_des_output(), att->alpha_des_input());
+  // The scalar thrust becomes the 1-vector the hold carries.
+  b.Connect("attitude_command.thrust_N", "thrust_hold.u");
+  b.Connect(att->torque_output(), torque_hold->u());
+  b.Connect("thrust_hold.y", "mixer.thrust_N");
+  b.Connect(torque_hold->y(), mixer->torque_input());
+  b.Connect(mixer->rotor_thrust_output(), plant->rotor_thrust_cmd_input());
+
+  std::vector<LogChannel> channels = {
+      LogChannel::Like(plant->state_output(), "state"),
+      LogChannel::Like(metric->e_R_B_output(), "e_R"),
+      LogChannel::Like(cmd->R_WD_output(), "R_WD"),
+      LogChannel{"thrust_N", PortType::kVector, 1, {}},
+      LogChannel::Like(torque_hold->y(), "torque_Nm_B"),
+      LogChannel::Like(plant->rotor_thrust_output(), "rotor_thrust_N")};
+  channels[4].components = {"x", "y", "z"};
+  auto* logger = b.AddSystem("logger", std::make_unique<Logger>(channels, cfg.log_period_s));
+  b.Connect(plant->state_output(), logger->GetInputPort("state"));
+  b.Connect(metric->e_R_B_output(), logger->GetInputPort("e_R"));
+  b.Connect(cmd->R_WD_output(), logger->GetInputPort("R_WD"));
+  b.Connect(thrust_hold->y(), logger->GetInputPort("thrust_N"));
+  b.Connect(torque_hold->y(), logger->GetInputPort("torque_Nm_B"));
+  b.Connect(plant->rotor_thrust_output(), logger->GetInputPort("rotor_thrust_N"));
+
+  Cascade out;
+  out.plant = plant;
+  out.metric = metric;
+  out.logger = logger;
+  out.diagram = b.Build("cascade");
+  return out;
+}
+
+CascadeRun RunCascade(const CascadeConfig& config) {
+  Cascade c = BuildCascade(config);
+  CascadeRun run;
+  run.config = config;
+  run.columns = c.logger->column_names();
+  const auto t0 = std::chrono::steady_clock::now();
+  Simulator sim(*c.diagram, nullptr, config.simulator);
+  sim.AdvanceTo(config.duration_s);
+  run.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  run.steps = sim.num_steps();
+  run.log = c.logger->log(sim.context());
+  return run;
+}
+
+std::vector<std::string> RunCsvHeader() {
+  return {"time_s",   "x_m",      "y_m",      "z_m",       "vx_mps",    "vy_mps",
+          "vz_mps",   "qw",       "qx",       "qy",        "qz",        "roll_deg",
+          "pitch_deg", "yaw_deg", "wx_radps", "wy_radps",  "wz_radps",  "eR_x",
+          "eR_y",     "eR_z",     "qdes_w",   "qdes_x",    "qdes_y",    "qdes_z",
+          "thrust_N", "tau_x_Nm", "tau_y_Nm", "tau_z_Nm",  "rotor0_N",  "rotor1_N",
+          "rotor2_N", "rotor3_N"};
+}
+
+std::vector<std::vector<double>> RunCsvRows(const CascadeRun& run) {
+  // Logger columns: state(13) e_R(3) R_WD(9) thrust(1) torque(3) rotors(4).
+  std::vector<std::vector<double>> rows;
+  rows.reserve(run.log.num_samples());
+  constexpr double kDeg = 180.0 / M_PI;
+  for (int i = 0; i < run.log.num_samples(); ++i) {
+    const double* v = &run.log.values[static_cast<size_t>(i) * run.log.row_size];
+    std::vector<double> r;
+    r.reserve(32);
+    r.push_back(run.log.times[i]);
+    for (int k = 0; k < 10; ++k) r.push_back(v[k]);  // p, v, q
+    const Eigen::Quaterniond q(v[6], v[7], v[8], v[9]);
+    const Eigen::Vector3d rpy = EulerZYXFromRotation(q.normalized().toRotationMatrix());
+    for (int k = 0; k < 3; ++k) r.push_back(rpy[k] * kDeg);
+    for (int k = 10; k < 13; ++k) r.push_back(v[k]);  // w_B
+    for (int k = 13; k < 16; ++k) r.push_back(v[k]);  // e_R
+    const Eigen::Map<const Eigen::Matrix3d> R_WD(v + 16);
+    Eigen::Quaterniond qd(R_WD);
+    if (qd.w() < 0) qd.coeffs() *= -1;
+    r.push_back(qd.w());
+    r.push_back(qd.x());
+    r.push_back(qd.y());
+    r.push_back(qd.z());
+    for (int k = 25; k < 33; ++k) r.push_back(v[k]);  // thrust, torque, rotors
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+}  // namespace roterr

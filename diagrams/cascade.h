@@ -1,0 +1,100 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "blocks/attitude_command.h"
+#include "blocks/attitude_controller.h"
+#include "blocks/metric_block.h"
+#include "blocks/mixer.h"
+#include "blocks/position_controller.h"
+#include "blocks/quadrotor_params.h"
+#include "blocks/reference_sources.h"
+#include "framework/diagram.h"
+#include "framework/primitives/logger.h"
+#include "framework/simulator.h"
+#include "plants/quadrotor_plant.h"
+
+namespace roterr {
+
+enum class PlantType { kSimbody, kRigidBody };
+
+/// What the reference source of a cascade does.
+struct ReferenceConfig {
+  enum class Kind { kSetpoint, kStep, kMinimumJerk };
+  Kind kind = Kind::kSetpoint;
+  /// Setpoint: the goal. Step: the value from t_step_s on.
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  double yaw_rad = 0.0;
+  /// Step: the value before t_step_s.
+  Eigen::Vector3d p_before_W = Eigen::Vector3d::Zero();
+  double yaw_before_rad = 0.0;
+  double t_step_s = 0.0;
+  /// Minimum-jerk trajectory: waypoint times, positions, yaws.
+  std::vector<double> times_s;
+  std::vector<Eigen::Vector3d> positions_W;
+  std::vector<double> yaws_rad;
+};
+
+/// Everything that defines one closed-loop run of the standard cascade:
+///
+///   reference -> position_controller -> attitude_command -> metric
+///     -> attitude_controller -> (thrust_hold, torque_hold at control_rate)
+///     -> mixer -> plant -> (state back to the controllers)
+struct CascadeConfig {
+  std::string metric = "E";  ///< metric name or paper letter
+  MetricParams metric_params;
+  PositionControllerParams position;
+  /// Gains and limits; inertia is taken from `vehicle`.
+  AttitudeControllerParams attitude;
+  /// Thrust mode and limits; mass and gravity are taken from `vehicle`.
+  AttitudeCommandParams command;
+  QuadrotorParams vehicle;
+  PlantType plant = PlantType::kSimbody;
+  RotorModel rotor_model = RotorModel::kForces;
+  MixerParams::Mode mixer_mode = MixerParams::Mode::kIdeal;
+  double control_rate_hz = 1000.0;
+  SimulatorOptions simulator;  ///< RK4, 1 ms by default
+  PlantInitialState initial;
+  ReferenceConfig reference;
+  double duration_s = 5.0;
+  double log_period_s = 0.001;
+
+  /// Throws InputError naming the field and value.
+  void Validate() const;
+};
+
+/// A built cascade and handles to its parts.
+struct Cascade {
+  std::unique_ptr<Diagram> diagram;
+  const QuadrotorPlant* plant = nullptr;
+  const RotationErrorMetric* metric = nullptr;
+  const Logger* logger = nullptr;
+};
+
+/// Builds the whole loop of DESIGN.md from one config. The logger records
+/// `plant.state` (p, v, q_WB wxyz, w_B), `e_R` (the metric's output),
+/// `R_WD`, `thrust_N`, `torque_Nm_B` (held, as applied) and
+/// `rotor_thrust_N` (actual) every log_period_s.
+Cascade BuildCascade(const CascadeConfig& config);
+
+/// One finished run: the record and how long it took.
+struct CascadeRun {
+  CascadeConfig config;
+  std::vector<std::string> columns;  ///< logger column names
+  LogData log;
+  double wall_time_s = 0;
+  int64_t steps = 0;
+};
+
+/// Builds and simulates a cascade for config.duration_s.
+CascadeRun RunCascade(const CascadeConfig& config);
+
+/// Column names and values of the per-run CSV: time, position, velocity,
+/// quaternion, roll/pitch/yaw (deg), body rate, e_R, R_des quaternion,
+/// thrust, torque, rotor thrusts.
+std::vector<std::string> RunCsvHeader();
+std::vector<std::vector<double>> RunCsvRows(const CascadeRun& run);
+
+}  // namespace roterr

@@ -1,0 +1,140 @@
+#include "diagrams/paper_experiments.h"
+
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <thread>
+
+#include <Eigen/Geometry>
+
+namespace roterr {
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+}
+
+std::vector<ExperimentSpec> PaperExperiments() {
+  using M = MetricId;
+  std::vector<ExperimentSpec> out(3);
+  out[0].number = 1;
+  out[0].key = "exp1_direction_change";
+  out[0].title = "Exp. 1: direction change";
+  out[0].initial.v_W = Eigen::Vector3d(0, -5, 0);
+  out[0].initial.R_WB = PlantInitialState::FromRollPitchYaw(80 * kDeg, 0, 0);
+  out[0].goal_W = Eigen::Vector3d(0, 3, 0);
+  out[0].paper_metrics = {M::kA, M::kB, M::kC, M::kE};
+
+  out[1].number = 2;
+  out[1].key = "exp2_yaw_step";
+  out[1].title = "Exp. 2: position and yaw step";
+  out[1].initial.R_WB = PlantInitialState::FromRollPitchYaw(0, 0, 90 * kDeg);
+  out[1].goal_W = Eigen::Vector3d(0, 3, 0);
+  out[1].paper_metrics = {M::kA, M::kB, M::kC, M::kE, M::kF, M::kG, M::kZYX};
+
+  out[2].number = 3;
+  out[2].key = "exp3_diagonal";
+  out[2].title = "Exp. 3: diagonal step";
+  out[2].goal_W = Eigen::Vector3d(3, 3, 0);
+  out[2].paper_metrics = {M::kA, M::kB, M::kC, M::kE, M::kF, M::kG, M::kZYX};
+  return out;
+}
+
+std::vector<MetricId> PaperMetrics() {
+  return std::vector<MetricId>(kAllMetricIds.begin(), kAllMetricIds.end());
+}
+
+CascadeConfig PaperConfig(const ExperimentSpec& e, MetricId metric, PlantType plant) {
+  CascadeConfig c;
+  c.metric = std::string(MetricLetter(metric));
+  c.metric_params.a_yaw = 0.5;
+  c.metric_params.d_yaw = DYawTerm::kSin;
+  c.vehicle.motor_time_constant_s = 0.0;  // ideal motors
+  c.plant = plant;
+  c.rotor_model = RotorModel::kForces;
+  c.mixer_mode = MixerParams::Mode::kIdeal;
+  c.control_rate_hz = 1000.0;
+  c.simulator.integrator = IntegratorType::kRk4;
+  c.simulator.step_s = 1e-3;
+  c.command.thrust_min_N = 0.0;
+  c.command.thrust_max_N = 200.0;
+  c.attitude.max_torque_norm_Nm = 50.0;
+  c.initial = e.initial;
+  c.reference.kind = ReferenceConfig::Kind::kSetpoint;
+  c.reference.p_W = e.goal_W;
+  c.reference.yaw_rad = e.goal_yaw_rad;
+  c.duration_s = 5.0;
+  c.log_period_s = 0.001;
+  return c;
+}
+
+RunSummary Summarize(const ExperimentSpec& e, const CascadeRun& run) {
+  RunSummary s;
+  s.experiment = e.number;
+  s.metric = MetricFromName(run.config.metric);
+  s.wall_time_s = run.wall_time_s;
+  const LogData& log = run.log;
+  const Eigen::Vector3d p0 = e.initial.p_W;
+  const Eigen::Vector3d line = (e.goal_W - p0).normalized();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  double last_roll_out = -1, last_far = -1;
+  for (int i = 0; i < log.num_samples(); ++i) {
+    const double* v = &log.values[static_cast<size_t>(i) * log.row_size];
+    const Eigen::Vector3d p(v[0], v[1], v[2]);
+    const Eigen::Quaterniond q = Eigen::Quaterniond(v[6], v[7], v[8], v[9]).normalized();
+    const Eigen::Matrix3d R_WB = q.toRotationMatrix();
+    const Eigen::Map<const Eigen::Matrix3d> R_WD(v + 16);
+    const double roll = EulerZYXFromRotation(R_WB)[0];
+    if (std::abs(roll) >= 5 * kDeg) last_roll_out = log.times[i];
+    const Eigen::Vector3d z_B = R_WB.col(2), z_D = R_WD.col(2);
+    const double tilt = std::atan2(z_B.cross(z_D).norm(), z_B.dot(z_D));
+    s.max_tilt_error_deg = std::max(s.max_tilt_error_deg, tilt / kDeg);
+    s.max_abs_x_m = std::max(s.max_abs_x_m, std::abs(p.x()));
+    // Horizontal distance from the line (the paper's Fig. 4 is a top view;
+    // altitude changes are not a departure from the diagonal).
+    const Eigen::Vector2d d = (p - p0).head<2>();
+    const Eigen::Vector2d l = line.head<2>().normalized();
+    s.max_line_deviation_m = std::max(s.max_line_deviation_m, (d - d.dot(l) * l).norm());
+    if ((p - e.goal_W).norm() >= 0.1) last_far = log.times[i];
+  }
+  const double t_end = log.times.empty() ? 0 : log.times.back();
+  // The time after the last sample outside the band: the band is entered
+  // for good at the next sample. Never entered by the end: NaN.
+  const double dt = run.config.log_period_s;
+  s.roll_settling_s = last_roll_out < 0 ? 0 : (last_roll_out >= t_end ? nan : last_roll_out + dt);
+  s.time_to_0p1m_s = last_far < 0 ? 0 : (last_far >= t_end ? nan : last_far + dt);
+  if (log.num_samples() > 0) {
+    const double* v = &log.values[static_cast<size_t>(log.num_samples() - 1) * log.row_size];
+    s.final_position_error_m = (Eigen::Vector3d(v[0], v[1], v[2]) - e.goal_W).norm();
+    const Eigen::Quaterniond q = Eigen::Quaterniond(v[6], v[7], v[8], v[9]).normalized();
+    const double yaw = EulerZYXFromRotation(q.toRotationMatrix())[2];
+    s.final_yaw_error_deg = std::abs(WrapToPi(yaw - e.goal_yaw_rad)) / kDeg;
+  }
+  return s;
+}
+
+std::vector<CascadeRun> RunAll(const std::vector<CascadeConfig>& configs, int jobs) {
+  std::vector<CascadeRun> runs(configs.size());
+  std::atomic<size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto worker = [&]() {
+    for (size_t i = next++; i < configs.size(); i = next++) {
+      try {
+        runs[i] = RunCascade(configs[i]);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next = configs.size();  // stop handing out work
+      }
+    }
+  };
+  const int n = std::max(1, std::min<int>(jobs, static_cast<int>(configs.size())));
+  std::vector<std::thread> threads;
+  for (int t = 0; t < n; ++t) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+  return runs;
+}
+
+}  // namespace roterr

@@ -1,0 +1,227 @@
+#include "plants/quadrotor_plant.h"
+
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "plants/rigid_body_dynamics.h"
+#include "plants/simbody_quadrotor.h"
+
+namespace roterr {
+
+Eigen::Matrix3d PlantInitialState::FromRollPitchYaw(double roll, double pitch,
+                                                    double yaw) {
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+Eigen::Matrix3d PlantInitialState::FromQuaternion(double w, double x, double y,
+                                                  double z) {
+  Eigen::Quaterniond q(w, x, y, z);
+  const double n = q.norm();
+  if (!(std::isfinite(n) && n > 1e-12))
+    throw InputError("PlantInitialState: quaternion (" + FormatParamValue(w) + ", " +
+                     FormatParamValue(x) + ", " + FormatParamValue(y) + ", " +
+                     FormatParamValue(z) + ") must be finite and non-zero");
+  return q.normalized().toRotationMatrix();
+}
+
+QuadrotorPlant::QuadrotorPlant(const QuadrotorParams& params, int engine_states,
+                               std::vector<std::string> engine_state_names)
+    : params_(params),
+      engine_states_(engine_states),
+      engine_state_names_(std::move(engine_state_names)) {
+  params_.Validate();
+  const std::vector<std::string> xyz = {"x", "y", "z"};
+  cmd_ = &DeclareVectorInputPort("rotor_thrust_cmd_N", 4, {"0", "1", "2", "3"});
+  f_ext_ = &DeclareVectorInputPort("external_force_N_W", 3, xyz);
+  SetInputDefault(*f_ext_, Eigen::Vector3d::Zero());
+  DeclareVectorOutputPort("position_W", 3, &QuadrotorPlant::CalcPosition,
+                          PortDeps::None(), xyz);
+  DeclareVectorOutputPort("velocity_W", 3, &QuadrotorPlant::CalcVelocity,
+                          PortDeps::None(), xyz);
+  DeclareRotationOutputPort("R_WB", &QuadrotorPlant::CalcAttitude, PortDeps::None());
+  DeclareVectorOutputPort("w_B", 3, &QuadrotorPlant::CalcRate, PortDeps::None(), xyz);
+  DeclareVectorOutputPort("rotor_thrust_N", 4, &QuadrotorPlant::CalcRotors,
+                          has_motor_state() ? PortDeps::None() : PortDeps::On({0}),
+                          {"0", "1", "2", "3"});
+  DeclareVectorOutputPort(
+      "state", 13, &QuadrotorPlant::CalcState, PortDeps::None(),
+      {"px", "py", "pz", "vx", "vy", "vz", "qw", "qx", "qy", "qz", "wx", "wy", "wz"});
+}
+
+Eigen::VectorXd QuadrotorPlant::InitialVector(const PlantInitialState& s) const {
+  if (!s.p_W.allFinite() || !s.v_W.allFinite() || !s.w_B.allFinite() ||
+      !s.R_WB.allFinite() || !s.rotor_thrust_N.allFinite())
+    throw InputError("block '" + PathName() + "': initial state must be finite");
+  const double err = (s.R_WB.transpose() * s.R_WB - Eigen::Matrix3d::Identity()).norm();
+  if (err > 1e-6 || s.R_WB.determinant() < 0)
+    throw InputError("block '" + PathName() +
+                     "': initial R_WB is not a rotation (orthonormality error " +
+                     FormatParamValue(err) + ", det " +
+                     FormatParamValue(s.R_WB.determinant()) + ")");
+  Eigen::Vector4d thrust = s.rotor_thrust_N;
+  if ((thrust.array() < 0).any())
+    thrust.setConstant(params_.mass_kg * params_.gravity_mps2 / 4.0);
+  const int n = engine_states_ + (has_motor_state() ? 4 : 0);
+  Eigen::VectorXd x(n);
+  EngineInitialState(s, thrust, x.data());
+  if (has_motor_state()) x.tail<4>() = thrust;
+  return x;
+}
+
+void QuadrotorPlant::Init(const PlantInitialState& initial) {
+  std::vector<std::string> names = engine_state_names_;
+  if (has_motor_state())
+    for (int i = 0; i < 4; ++i) names.push_back("rotor_thrust_" + std::to_string(i));
+  DeclareContinuousState(InitialVector(initial), names);
+}
+
+void QuadrotorPlant::SetInitialState(LeafContext& context,
+                                     const PlantInitialState& s) const {
+  context.mutable_continuous_state() = InitialVector(s);
+}
+
+Eigen::Vector4d QuadrotorPlant::ActualThrust(const LeafContext& c) const {
+  if (has_motor_state()) return c.continuous_state().tail<4>();
+  return cmd_->Eval(c);
+}
+
+void QuadrotorPlant::DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot) const {
+  const auto x = c.continuous_state();
+  const Eigen::Vector4d thrust = ActualThrust(c);
+  EngineDerivatives(x.data(), thrust, f_ext_->Eval(c), xdot.data());
+  if (has_motor_state())
+    xdot.tail<4>() = (Eigen::Vector4d(cmd_->Eval(c)) - thrust) /
+                     params_.motor_time_constant_s;
+}
+
+void QuadrotorPlant::CalcPosition(const LeafContext& c, VectorOut y) const {
+  Eigen::Vector3d p;
+  EngineOutputs(c.continuous_state().data(), &p, nullptr, nullptr, nullptr);
+  y = p;
+}
+void QuadrotorPlant::CalcVelocity(const LeafContext& c, VectorOut y) const {
+  Eigen::Vector3d v;
+  EngineOutputs(c.continuous_state().data(), nullptr, &v, nullptr, nullptr);
+  y = v;
+}
+void QuadrotorPlant::CalcAttitude(const LeafContext& c,
+                                  Eigen::Map<Eigen::Matrix3d> R) const {
+  Eigen::Matrix3d R_WB;
+  EngineOutputs(c.continuous_state().data(), nullptr, nullptr, &R_WB, nullptr);
+  R = R_WB;
+}
+void QuadrotorPlant::CalcRate(const LeafContext& c, VectorOut y) const {
+  Eigen::Vector3d w;
+  EngineOutputs(c.continuous_state().data(), nullptr, nullptr, nullptr, &w);
+  y = w;
+}
+void QuadrotorPlant::CalcRotors(const LeafContext& c, VectorOut y) const {
+  y = ActualThrust(c);
+}
+void QuadrotorPlant::CalcState(const LeafContext& c, VectorOut y) const {
+  Eigen::Vector3d p, v, w;
+  Eigen::Matrix3d R;
+  EngineOutputs(c.continuous_state().data(), &p, &v, &R, &w);
+  Eigen::Quaterniond q(R);
+  if (q.w() < 0) q.coeffs() *= -1;  // one of q, -q: the one with w >= 0
+  y << p, v, q.w(), q.x(), q.y(), q.z(), w;
+}
+
+// ------------------------------------------------------------- rigid body
+
+namespace {
+std::vector<std::string> RigidBodyStateNames() {
+  return {"p_W.x", "p_W.y", "p_W.z", "v_W.x", "v_W.y", "v_W.z", "q_WB.w",
+          "q_WB.x", "q_WB.y", "q_WB.z", "w_B.x", "w_B.y", "w_B.z"};
+}
+}  // namespace
+
+RigidBodyQuadrotorPlant::RigidBodyQuadrotorPlant(const QuadrotorParams& params,
+                                                 const PlantInitialState& initial)
+    : QuadrotorPlant(params, RigidBodyState::kSize, RigidBodyStateNames()) {
+  Init(initial);
+}
+
+void RigidBodyQuadrotorPlant::EngineInitialState(const PlantInitialState& s,
+                                                 const Eigen::Vector4d&,
+                                                 double* x) const {
+  SetRigidBodyState(s.p_W, s.v_W, s.R_WB, s.w_B, x);
+}
+
+void RigidBodyQuadrotorPlant::EngineDerivatives(const double* x,
+                                                const Eigen::Vector4d& thrust_N,
+                                                const Eigen::Vector3d& f_ext_N_W,
+                                                double* xdot) const {
+  RigidBodyDerivatives(params(), x, thrust_N, f_ext_N_W, xdot);
+}
+
+void RigidBodyQuadrotorPlant::EngineOutputs(const double* x, Eigen::Vector3d* p_W,
+                                            Eigen::Vector3d* v_W,
+                                            Eigen::Matrix3d* R_WB,
+                                            Eigen::Vector3d* w_B) const {
+  if (p_W) *p_W = Eigen::Map<const Eigen::Vector3d>(x + RigidBodyState::kPositionW);
+  if (v_W) *v_W = Eigen::Map<const Eigen::Vector3d>(x + RigidBodyState::kVelocityW);
+  if (R_WB) *R_WB = RigidBodyRotationWB(x);
+  if (w_B) *w_B = Eigen::Map<const Eigen::Vector3d>(x + RigidBodyState::kAngularVelocityB);
+}
+
+// ---------------------------------------------------------------- Simbody
+
+namespace {
+SimbodyQuadrotorModel::RotorModel ToModel(RotorModel m) {
+  return m == RotorModel::kBodies ? SimbodyQuadrotorModel::RotorModel::kBodies
+                                  : SimbodyQuadrotorModel::RotorModel::kForces;
+}
+std::vector<std::string> SimbodyStateNames(RotorModel m) {
+  std::vector<std::string> n = {"q_WB.w", "q_WB.x", "q_WB.y", "q_WB.z",
+                                "p_W.x",  "p_W.y",  "p_W.z"};
+  if (m == RotorModel::kBodies)
+    for (int i = 0; i < 4; ++i) n.push_back("rotor_angle_" + std::to_string(i));
+  for (const char* s : {"w_W.x", "w_W.y", "w_W.z", "v_W.x", "v_W.y", "v_W.z"})
+    n.push_back(s);
+  if (m == RotorModel::kBodies)
+    for (int i = 0; i < 4; ++i) n.push_back("rotor_rate_" + std::to_string(i));
+  return n;
+}
+}  // namespace
+
+SimbodyQuadrotorPlant::SimbodyQuadrotorPlant(const QuadrotorParams& params,
+                                             RotorModel rotor_model,
+                                             const PlantInitialState& initial)
+    : QuadrotorPlant(params, rotor_model == RotorModel::kBodies ? 21 : 13,
+                     SimbodyStateNames(rotor_model)),
+      rotor_model_(rotor_model),
+      model_(std::make_unique<SimbodyQuadrotorModel>(params, ToModel(rotor_model))) {
+  if (model_->num_states() != engine_states())
+    throw std::logic_error("SimbodyQuadrotorPlant: the Simbody model has " +
+                           std::to_string(model_->num_states()) + " states, expected " +
+                           std::to_string(engine_states()));
+  Init(initial);
+}
+
+SimbodyQuadrotorPlant::~SimbodyQuadrotorPlant() = default;
+
+void SimbodyQuadrotorPlant::EngineInitialState(const PlantInitialState& s,
+                                               const Eigen::Vector4d& thrust,
+                                               double* x) const {
+  model_->SetInitialState(s.p_W, s.v_W, s.R_WB, s.w_B, thrust, x);
+}
+
+void SimbodyQuadrotorPlant::EngineDerivatives(const double* x,
+                                              const Eigen::Vector4d& thrust_N,
+                                              const Eigen::Vector3d& f_ext_N_W,
+                                              double* xdot) const {
+  model_->CalcDerivatives(x, thrust_N, f_ext_N_W, xdot);
+}
+
+void SimbodyQuadrotorPlant::EngineOutputs(const double* x, Eigen::Vector3d* p_W,
+                                          Eigen::Vector3d* v_W, Eigen::Matrix3d* R_WB,
+                                          Eigen::Vector3d* w_B) const {
+  model_->ReadOutputs(x, p_W, v_W, R_WB, w_B);
+}
+
+}  // namespace roterr

@@ -1,0 +1,139 @@
+#pragma once
+
+#include <memory>
+
+#include "blocks/quadrotor_params.h"
+#include "framework/leaf_system.h"
+
+namespace roterr {
+
+/// Where a quadrotor starts. The attitude may be given as a rotation matrix
+/// here; helpers convert roll/pitch/yaw and quaternions.
+struct PlantInitialState {
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d w_B = Eigen::Vector3d::Zero();
+  /// Actual rotor thrusts at t = 0 (motor state); negative = hover, m g / 4.
+  Eigen::Vector4d rotor_thrust_N = Eigen::Vector4d::Constant(-1.0);
+
+  /// R_WB from roll, pitch, yaw (ZYX, radians).
+  static Eigen::Matrix3d FromRollPitchYaw(double roll, double pitch, double yaw);
+  /// R_WB from a quaternion w, x, y, z (normalized here; must not be 0).
+  static Eigen::Matrix3d FromQuaternion(double w, double x, double y, double z);
+};
+
+/// What the two plants share: ports, motor model and initial conditions.
+///
+///     rotor_thrust_cmd_N, external_force_N_W (optional, default 0)
+///         -> [QuadrotorPlant] -> position_W, velocity_W, R_WB, w_B,
+///                                rotor_thrust_N, state
+///
+/// `state` is (p_W, v_W, quaternion q_WB as w x y z, w_B): 13 numbers for
+/// logging. Motors are first-order lags from commanded to actual rotor
+/// thrust with params.motor_time_constant_s, integrated with the rest; with
+/// a time constant of 0 the actual thrust is the command (rotor_thrust_N
+/// then depends on the input directly). Every output except that one
+/// depends on the state only, so loops through the plant are not algebraic.
+class QuadrotorPlant : public LeafSystem {
+ public:
+  const QuadrotorParams& params() const { return params_; }
+  bool has_motor_state() const { return params_.motor_time_constant_s > 0; }
+
+  const InputPort& rotor_thrust_cmd_input() const { return *cmd_; }
+  const InputPort& external_force_input() const { return *f_ext_; }
+  const OutputPort& position_output() const { return get_output_port(0); }
+  const OutputPort& velocity_output() const { return get_output_port(1); }
+  const OutputPort& attitude_output() const { return get_output_port(2); }
+  const OutputPort& angular_velocity_output() const { return get_output_port(3); }
+  const OutputPort& rotor_thrust_output() const { return get_output_port(4); }
+  const OutputPort& state_output() const { return get_output_port(5); }
+
+  /// Writes an initial state into the plant's part of `context`.
+  void SetInitialState(LeafContext& context, const PlantInitialState& s) const;
+
+ protected:
+  QuadrotorPlant(const QuadrotorParams& params, int engine_states,
+                 std::vector<std::string> engine_state_names);
+  /// Finishes construction: declares the state from `initial`.
+  void Init(const PlantInitialState& initial);
+
+  int engine_states() const { return engine_states_; }
+  virtual void EngineInitialState(const PlantInitialState& s,
+                                  const Eigen::Vector4d& rotor_thrust_N,
+                                  double* x) const = 0;
+  virtual void EngineDerivatives(const double* x, const Eigen::Vector4d& thrust_N,
+                                 const Eigen::Vector3d& f_ext_N_W,
+                                 double* xdot) const = 0;
+  virtual void EngineOutputs(const double* x, Eigen::Vector3d* p_W,
+                             Eigen::Vector3d* v_W, Eigen::Matrix3d* R_WB,
+                             Eigen::Vector3d* w_B) const = 0;
+
+ private:
+  void DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot) const override;
+  Eigen::Vector4d ActualThrust(const LeafContext& c) const;
+  void CalcPosition(const LeafContext& c, VectorOut y) const;
+  void CalcVelocity(const LeafContext& c, VectorOut y) const;
+  void CalcAttitude(const LeafContext& c, Eigen::Map<Eigen::Matrix3d> R) const;
+  void CalcRate(const LeafContext& c, VectorOut y) const;
+  void CalcRotors(const LeafContext& c, VectorOut y) const;
+  void CalcState(const LeafContext& c, VectorOut y) const;
+  Eigen::VectorXd InitialVector(const PlantInitialState& s) const;
+
+  QuadrotorParams params_;
+  int engine_states_;
+  std::vector<std::string> engine_state_names_;
+  const InputPort *cmd_, *f_ext_;
+};
+
+/// The plain Newton-Euler plant (unit quaternion): fast, and the
+/// cross-check of the Simbody plant.
+class RigidBodyQuadrotorPlant final : public QuadrotorPlant {
+ public:
+  explicit RigidBodyQuadrotorPlant(const QuadrotorParams& params = {},
+                                   const PlantInitialState& initial = {});
+  std::string type_name() const override { return "RigidBodyQuadrotorPlant"; }
+
+ private:
+  void EngineInitialState(const PlantInitialState& s, const Eigen::Vector4d& thrust,
+                          double* x) const override;
+  void EngineDerivatives(const double* x, const Eigen::Vector4d& thrust_N,
+                         const Eigen::Vector3d& f_ext_N_W, double* xdot) const override;
+  void EngineOutputs(const double* x, Eigen::Vector3d* p_W, Eigen::Vector3d* v_W,
+                     Eigen::Matrix3d* R_WB, Eigen::Vector3d* w_B) const override;
+};
+
+class SimbodyQuadrotorModel;
+
+enum class RotorModel {
+  kForces,  ///< rotors as forces at the arm positions
+  kBodies,  ///< four rotor bodies on pin joints (gyroscopic effects)
+};
+
+/// The Simbody multibody plant. Simbody computes the derivatives of
+/// x = [q; u] (set q and u, realize Acceleration, read qdot and udot); the
+/// framework's integrator advances them. Each plant owns its own Simbody
+/// System and one scratch State, so a plant object must be used by one
+/// thread at a time: give every parallel run its own plant (SIMBODY.md).
+class SimbodyQuadrotorPlant final : public QuadrotorPlant {
+ public:
+  explicit SimbodyQuadrotorPlant(const QuadrotorParams& params = {},
+                                 RotorModel rotor_model = RotorModel::kForces,
+                                 const PlantInitialState& initial = {});
+  ~SimbodyQuadrotorPlant() override;
+  std::string type_name() const override { return "SimbodyQuadrotorPlant"; }
+  RotorModel rotor_model() const { return rotor_model_; }
+
+ private:
+  void EngineInitialState(const PlantInitialState& s, const Eigen::Vector4d& thrust,
+                          double* x) const override;
+  void EngineDerivatives(const double* x, const Eigen::Vector4d& thrust_N,
+                         const Eigen::Vector3d& f_ext_N_W, double* xdot) const override;
+  void EngineOutputs(const double* x, Eigen::Vector3d* p_W, Eigen::Vector3d* v_W,
+                     Eigen::Matrix3d* R_WB, Eigen::Vector3d* w_B) const override;
+  RotorModel rotor_model_;
+  // Simbody's scratch State is written on every derivative evaluation.
+  mutable std::unique_ptr<SimbodyQuadrotorModel> model_;
+};
+
+}  // namespace roterr

@@ -1,0 +1,158 @@
+#!/usr/bin/python3
+"""Figures of `roterr reproduce`: Fig. 2-4 of the paper and |e_R| over time.
+
+Reads DIR/runs/<experiment>_<letter>.csv (written by roterr) and writes
+DIR/figures/*.png and *.svg. Exit code 3 when matplotlib is missing.
+"""
+import argparse
+import csv
+import math
+import os
+import sys
+
+try:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError:
+    sys.stderr.write("plot_paper.py: matplotlib is missing "
+                     "(Debian package python3-matplotlib)\n")
+    sys.exit(3)
+
+EXPERIMENTS = [
+    ("exp1_direction_change", "Exp. 1: direction change"),
+    ("exp2_yaw_step", "Exp. 2: position step with a 90 deg yaw step"),
+    ("exp3_diagonal", "Exp. 3: diagonal step to (3, 3, 0)"),
+]
+# The metrics each of the paper's figures shows; the others are drawn thin.
+PAPER_METRICS = {
+    "exp1_direction_change": {"A", "B", "C", "E"},
+    "exp2_yaw_step": {"A", "B", "C", "E", "F", "G", "ZYX"},
+    "exp3_diagonal": {"A", "B", "C", "E", "F", "G", "ZYX"},
+}
+COLORS = {"A": "#d62728", "B": "#1f77b4", "C": "#2ca02c", "D": "#8c564b",
+          "E": "#ff7f0e", "F": "#9467bd", "G": "#17becf", "ZYX": "#7f7f7f"}
+STYLES = {"B": (0, (5, 2)), "E": "-"}  # B and E coincide in exp. 1
+
+
+def read_run(path, every=5):
+    """The run's columns, every `every`-th sample (5 ms at the 1 ms log)."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    header, data = rows[0], rows[1::every]
+    cols = {name: [float(r[i]) for r in data] for i, name in enumerate(header)}
+    return cols
+
+
+def style(letter, key):
+    in_paper = letter in PAPER_METRICS[key]
+    return dict(color=COLORS.get(letter, "k"),
+                linestyle=STYLES.get(letter, "-") if in_paper else ":",
+                linewidth=1.8 if in_paper else 1.0,
+                alpha=1.0 if in_paper else 0.7)
+
+
+def save(fig, out_dir, name):
+    for ext in ("png", "svg"):
+        fig.savefig(os.path.join(out_dir, name + "." + ext), dpi=130)
+    plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--dir", required=True)
+    ap.add_argument("--names", required=True,
+                    help="comma-separated LETTER:name pairs, in plot order")
+    args = ap.parse_args()
+    metrics = [tuple(p.split(":", 1)) for p in args.names.split(",")]
+    out_dir = os.path.join(args.dir, "figures")
+    os.makedirs(out_dir, exist_ok=True)
+
+    runs = {}
+    for key, _ in EXPERIMENTS:
+        for letter, _ in metrics:
+            path = os.path.join(args.dir, "runs", f"{key}_{letter}.csv")
+            runs[(key, letter)] = read_run(path)
+
+    def label(letter, name):
+        return f"{letter} ({name})"
+
+    # Fig. 2: side view (y-z) and roll over time.
+    key = "exp1_direction_change"
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7.5, 8), constrained_layout=True)
+    for letter, name in metrics:
+        r = runs[(key, letter)]
+        ax1.plot(r["y_m"], r["z_m"], label=label(letter, name), **style(letter, key))
+        ax2.plot(r["time_s"], r["roll_deg"], **style(letter, key))
+    ax1.plot([0], [0], "ko", ms=4)
+    ax1.plot([3], [0], "k*", ms=10, label="goal")
+    ax1.set_xlabel("y (m)")
+    ax1.set_ylabel("z (m)")
+    ax1.set_title("Fig. 2: direction change, side view\n"
+                  "(start at the origin with v0 = -5 m/s along y and 80 deg roll)")
+    ax1.grid(alpha=0.3)
+    ax1.legend(fontsize=8, ncol=2)
+    ax2.axhspan(-5, 5, color="0.9", zorder=0)
+    ax2.set_xlabel("time (s)")
+    ax2.set_ylabel("roll (deg)")
+    ax2.set_title("roll over time (grey band: |roll| < 5 deg)")
+    ax2.grid(alpha=0.3)
+    save(fig, out_dir, "fig2_direction_change")
+
+    # Fig. 3: side view (y-z), top view (x-y) and x over time.
+    key = "exp2_yaw_step"
+    fig, axes = plt.subplots(3, 1, figsize=(7.5, 10), constrained_layout=True)
+    for letter, name in metrics:
+        r = runs[(key, letter)]
+        axes[0].plot(r["y_m"], r["z_m"], label=label(letter, name), **style(letter, key))
+        axes[1].plot(r["y_m"], r["x_m"], **style(letter, key))
+        axes[2].plot(r["time_s"], r["x_m"], **style(letter, key))
+    axes[0].set_xlabel("y (m)")
+    axes[0].set_ylabel("z (m)")
+    axes[0].set_title("Fig. 3: 3 m step in y with a 90 deg yaw step, side view")
+    axes[0].legend(fontsize=8, ncol=2)
+    axes[1].set_xlabel("y (m)")
+    axes[1].set_ylabel("x (m)")
+    axes[1].set_title("top view: x should stay at 0")
+    axes[2].set_xlabel("time (s)")
+    axes[2].set_ylabel("x (m)")
+    axes[2].set_title("x over time")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    save(fig, out_dir, "fig3_yaw_step")
+
+    # Fig. 4: top view of the diagonal step.
+    key = "exp3_diagonal"
+    fig, ax = plt.subplots(figsize=(7, 7), constrained_layout=True)
+    ax.plot([0, 3], [0, 3], color="k", lw=0.8, ls="--", label="straight line")
+    for letter, name in metrics:
+        r = runs[(key, letter)]
+        ax.plot(r["x_m"], r["y_m"], label=label(letter, name), **style(letter, key))
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title("Fig. 4: diagonal step to (3, 3, 0), top view")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, out_dir, "fig4_diagonal")
+
+    # |e_R| over time, one figure per experiment.
+    for key, title in EXPERIMENTS:
+        fig, ax = plt.subplots(figsize=(7.5, 4), constrained_layout=True)
+        for letter, name in metrics:
+            r = runs[(key, letter)]
+            norm = [math.sqrt(x * x + y * y + z * z)
+                    for x, y, z in zip(r["eR_x"], r["eR_y"], r["eR_z"])]
+            ax.plot(r["time_s"], norm, label=label(letter, name), **style(letter, key))
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel("|e_R| (metric's own units)")
+        ax.set_title(f"{title}: attitude error magnitude")
+        ax.set_xlim(0, 2.5)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, ncol=2)
+        save(fig, out_dir, f"eR_{key}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,78 @@
+#include "tools/plot_runner.h"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <system_error>
+
+#include "framework/errors.h"
+
+extern char** environ;
+
+namespace roterr::cli {
+
+std::string FindToolScript(const std::string& name) {
+  std::vector<std::filesystem::path> candidates;
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec)
+    candidates.push_back(exe.parent_path() / ROTERR_BIN_TO_DATA_DIR / name);
+  candidates.push_back(std::filesystem::path(ROTERR_SOURCE_TOOLS_DIR) / name);
+  std::vector<std::string> tried;
+  for (const auto& p : candidates) {
+    if (std::filesystem::is_regular_file(p, ec)) return p.lexically_normal();
+    tried.push_back("'" + p.lexically_normal().string() + "'");
+  }
+  throw std::runtime_error("cannot find " + name + "; looked at " +
+                           JoinNames(tried));
+}
+
+int RunProgram(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  std::fflush(stdout);
+  std::fflush(stderr);
+  pid_t pid = 0;
+  const int err = posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
+  if (err != 0)
+    throw std::runtime_error("cannot run " + args[0] + ": " + std::strerror(err));
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR)
+      throw std::runtime_error("waiting for " + args[0] + ": " + std::strerror(errno));
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+void RunPlotScript(const std::string& script_name,
+                   const std::vector<std::string>& args,
+                   const std::string& written) {
+  if (access(kPython, X_OK) != 0)
+    throw std::runtime_error(std::string("cannot draw the figures: ") + kPython +
+                             " not found; install the Debian packages python3 "
+                             "and python3-matplotlib (scripts/install-deps.sh "
+                             "does). " + written);
+  const std::string script = FindToolScript(script_name);
+  std::vector<std::string> argv = {kPython, script};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const int code = RunProgram(argv);
+  if (code == kPlotExitNoMatplotlib)
+    throw std::runtime_error(std::string("cannot draw the figures: the Python "
+                                         "package matplotlib is missing for ") +
+                             kPython +
+                             "; install the Debian package python3-matplotlib "
+                             "(scripts/install-deps.sh does). " + written);
+  if (code != 0)
+    throw std::runtime_error("cannot draw the figures: " + script +
+                             " failed (exit code " + std::to_string(code) + "). " +
+                             written);
+}
+
+}  // namespace roterr::cli
