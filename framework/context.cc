@@ -46,6 +46,10 @@ void LeafContext::SetParam(const std::string& name, const ParamValue& value) {
     throw InputError("block '" + path + "' has no parameters (no '" + name +
                      "')");
   void* dst = root_->params_[leaf_]->mutable_data();
+  if (!schema->has_field(name))
+    throw InputError("block '" + path + "': " + schema->struct_name() +
+                     ": no parameter '" + name + "'; valid parameters are: " +
+                     JoinNames(schema->field_names()));
   ParamValue old = schema->Get(dst, name);
   try {
     schema->Set(dst, name, value);

@@ -63,3 +63,8 @@ add_dependencies(metrics_cli_test roterr)
 if(ROTERR_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+
+# The C++ example of docs/ is built and run, so it cannot rot.
+add_executable(docs_example_cascade ${PROJECT_SOURCE_DIR}/docs/examples/cascade_by_hand.cc)
+target_link_libraries(docs_example_cascade PRIVATE roterr::plants roterr_warnings)
+add_test(NAME docs_example_cascade COMMAND docs_example_cascade)

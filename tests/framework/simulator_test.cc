@@ -139,6 +139,21 @@ TEST(SimulatorTest, PeriodicUpdatesFireAtExactTimes) {
   }
 }
 
+// With a period that is exact in binary, t / period is exactly an integer
+// at every event: each event must still fire once.
+TEST(SimulatorTest, EventsOnExactBinaryTimesFireOnce) {
+  DiagramBuilder b;
+  auto* ticks = b.AddSystem("ticks", std::make_unique<test::TickCounter>(0.25, 0.0));
+  b.AddSystem("x", std::make_unique<test::Oscillator>(3.0, 1.0, 0.0));
+  auto d = b.Build();
+  Simulator sim(*d);
+  sim.AdvanceTo(1.0);
+  // t = 0, 0.25, 0.5, 0.75, 1.0.
+  EXPECT_EQ(sim.context().leaf(*ticks).discrete_state()[0], 5);
+  sim.AdvanceTo(1.0);  // nothing more at the same time
+  EXPECT_EQ(sim.context().leaf(*ticks).discrete_state()[0], 5);
+}
+
 TEST(SimulatorTest, AdvanceToInPiecesEqualsOneCall) {
   auto run = [](bool pieces) {
     DiagramBuilder b;
