@@ -1,6 +1,7 @@
 #include "framework/simulator.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 
@@ -343,6 +344,14 @@ void Simulator::CheckFinite() const {
     }
   };
   const Eigen::VectorXd& xc = c.continuous_state();
+  const Eigen::VectorXd& xd_all = c.discrete_state();
+  const std::vector<double>& out_all = c.output_buffer();
+  // Fast path, one branch: |v| <= DBL_MAX is false exactly for NaN and inf.
+  bool bad = false;
+  for (Eigen::Index i = 0; i < xc.size(); ++i) bad |= !(std::abs(xc[i]) <= DBL_MAX);
+  for (Eigen::Index i = 0; i < xd_all.size(); ++i) bad |= !(std::abs(xd_all[i]) <= DBL_MAX);
+  for (double v : out_all) bad |= !(std::abs(v) <= DBL_MAX);
+  if (!bad) return;
   if (!xc.allFinite())
     for (int i = 0; i < xc.size(); ++i)
       if (!std::isfinite(xc[i])) state_error(true, i, xc[i]);
