@@ -115,3 +115,37 @@ TEST(ContextTest, CacheIsInvalidatedByStateChanges) {
 
 }  // namespace
 }  // namespace roterr
+
+namespace roterr {
+namespace {
+
+TEST(AbstractPortTest, CarriesAnyTypeAndChecksIt) {
+  DiagramBuilder b;
+  auto* src = b.AddSystem("src", std::make_unique<test::TextSource>());
+  auto* len = b.AddSystem("len", std::make_unique<test::TextLength>());
+  b.Connect(src->get_output_port(0), len->get_input_port(0));
+  auto d = b.Build();
+  auto c = d->CreateDefaultContext();
+  c->SetTime(12.0);
+  EXPECT_EQ(src->get_output_port(0).EvalAbstract<std::string>(*c), "t=12");
+  EXPECT_EQ(len->get_output_port(0).Eval(*c)[0], 4.0);
+  // A fixed abstract value of the right type works; another type does not.
+  test::TextLength alone;
+  auto c2 = alone.CreateDefaultContext();
+  c2->FixAbstractInput(alone.get_input_port(0), Value<std::string>("hello"));
+  EXPECT_EQ(alone.get_output_port(0).Eval(*c2)[0], 5.0);
+  EXPECT_THROW(c2->FixAbstractInput(alone.get_input_port(0), Value<int>(3)), InputError);
+  // Connecting an abstract output to a numeric input is a type mismatch.
+  DiagramBuilder b2;
+  auto* s2 = b2.AddSystem("src", std::make_unique<test::TextSource>());
+  auto* g = b2.AddSystem("g", std::make_unique<Gain>(1, 1.0));
+  try {
+    b2.Connect(s2->get_output_port(0), g->u());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the types differ"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace roterr

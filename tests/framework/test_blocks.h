@@ -99,3 +99,37 @@ class RotationSink final : public LeafSystem {
 };
 
 }  // namespace roterr::test
+
+namespace roterr::test {
+
+/// Carries a std::string through abstract ports: a source with the time in
+/// text, and a sink that outputs the string's length.
+class TextSource final : public LeafSystem {
+ public:
+  TextSource() {
+    DeclareAbstractOutputPort("text", std::string(), &TextSource::CalcText,
+                              PortDeps::None());
+  }
+  std::string type_name() const override { return "TextSource"; }
+
+ private:
+  void CalcText(const LeafContext& c, std::string* out) const {
+    *out = "t=" + std::to_string(static_cast<int>(c.time()));
+  }
+};
+
+class TextLength final : public LeafSystem {
+ public:
+  TextLength() {
+    DeclareAbstractInputPort<std::string>("text");
+    DeclareVectorOutputPort("length", 1, &TextLength::CalcLength);
+  }
+  std::string type_name() const override { return "TextLength"; }
+
+ private:
+  void CalcLength(const LeafContext& c, VectorOut y) const {
+    y[0] = static_cast<double>(get_input_port(0).EvalAbstract<std::string>(c).size());
+  }
+};
+
+}  // namespace roterr::test
