@@ -147,10 +147,26 @@ void Context::RebindLeaves() {
     leaves_[i].slots_ = slots_.data() + leaves_[i].first_slot_;
   for (size_t g = 0; g < outs_.size(); ++g) {
     const auto& o = f.outputs[g];
+    const LeafSystem& sys = *f.leaves[o.leaf].system;
+    const OutputPort& port = sys.get_output_port(o.port);
+    const LeafContext& lc = leaves_[o.leaf];
     outs_[g].epoch = 0;
     outs_[g].data = out_values_.data() + out_offset_[g];
-    outs_[g].leaf = &leaves_[o.leaf];
-    outs_[g].calc = &f.leaves[o.leaf].system->output_calc(o.port);
+    outs_[g].leaf = &lc;
+    outs_[g].calc = &sys.output_calc(o.port);
+    if (port.state_view() != OutputPort::StateView::kNone) {
+      const bool cont = port.state_view() == OutputPort::StateView::kContinuous;
+      const int n = cont ? lc.xc_size_ : lc.xd_size_;
+      if (port.state_offset() < 0 || port.state_offset() + port.size() > n)
+        throw InputError("block '" + f.leaves[o.leaf].path + "': output '" +
+                         port.name() + "' views " + (cont ? "continuous" : "discrete") +
+                         " state [" + std::to_string(port.state_offset()) + ", " +
+                         std::to_string(port.state_offset() + port.size()) +
+                         "), but the block has " + std::to_string(n) + " such states");
+      double* base = cont ? xc_.data() + lc.xc_start_ : xd_.data() + lc.xd_start_;
+      outs_[g].data = base + port.state_offset();
+      outs_[g].epoch = UINT64_MAX;
+    }
   }
   for (size_t s = 0; s < slots_.size(); ++s) {
     const auto& slot = f.slots[s];
@@ -197,12 +213,6 @@ void Context::SetContinuousState(const Eigen::VectorXd& x) {
                      std::to_string(x.size()) + ", the system has " +
                      std::to_string(xc_.size()) + " continuous states");
   xc_ = x;
-  Invalidate();
-}
-
-void Context::SetTimeAndContinuousState(double t, const Eigen::VectorXd& x) {
-  time_ = t;
-  std::copy_n(x.data(), xc_.size(), xc_.data());  // same size: the simulator's
   Invalidate();
 }
 
@@ -274,7 +284,7 @@ void Context::FixAbstractInput(const InputPort& port,
 
 const AbstractValue& Context::EvalGlobalAbstractOutput(int g) const {
   OutEntry& e = outs_[g];
-  if (e.epoch != epoch_) {
+  if (e.epoch < epoch_) {
     const auto& o = flat_->outputs[g];
     leaves_[o.leaf].system_->CalcAbstractOutput(o.port, leaves_[o.leaf],
                                                 out_abstract_[g].get());

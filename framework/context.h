@@ -20,6 +20,8 @@ class System;
 
 namespace detail {
 // One per global output of a context: the cache entry and how to compute it.
+// It is current when epoch >= the context's epoch; outputs that view state
+// in place have epoch = max and are never computed.
 struct OutEntry {
   uint64_t epoch = 0;
   double* data = nullptr;
@@ -116,8 +118,15 @@ class Context {
   /// All continuous state of the system (the leaves' states concatenated).
   const Eigen::VectorXd& continuous_state() const { return xc_; }
   void SetContinuousState(const Eigen::VectorXd& x);
-  /// Sets time and state together (the simulator's stage evaluation).
-  void SetTimeAndContinuousState(double t, const Eigen::VectorXd& x);
+  /// Sets time and state together (the simulator's stage evaluation);
+  /// `x` must have the context's state size.
+  void SetTimeAndContinuousState(double t, const Eigen::VectorXd& x) {
+    time_ = t;
+    const double* src = x.data();
+    double* dst = xc_.data();
+    for (Eigen::Index i = 0, n = xc_.size(); i < n; ++i) dst[i] = src[i];
+    ++epoch_;
+  }
   const Eigen::VectorXd& discrete_state() const { return xd_; }
   void SetDiscreteState(const Eigen::VectorXd& x);
 
@@ -143,7 +152,7 @@ class Context {
   /// Internal (used by LeafContext and the simulator).
   const double* EvalGlobalOutput(int g) const {
     OutEntry& o = outs_[g];
-    if (o.epoch != epoch_) {
+    if (o.epoch < epoch_) {
       o.calc->fn(*o.calc, *o.leaf, o.data);
       o.epoch = epoch_;
     }
@@ -154,7 +163,7 @@ class Context {
     const SlotEntry& s = slots_[slot];
     if (s.out != nullptr) {
       OutEntry& o = *s.out;
-      if (o.epoch != epoch_) {
+      if (o.epoch < epoch_) {
         o.calc->fn(*o.calc, *o.leaf, o.data);
         o.epoch = epoch_;
       }
@@ -220,7 +229,7 @@ inline const double* LeafContext::EvalInput(int i) const {
   const detail::SlotEntry& s = slots_[i];
   if (s.out != nullptr) {
     detail::OutEntry& o = *s.out;
-    if (o.epoch != root_->epoch_) {
+    if (o.epoch < root_->epoch_) {
       o.calc->fn(*o.calc, *o.leaf, o.data);
       o.epoch = root_->epoch_;
     }

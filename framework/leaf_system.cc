@@ -93,6 +93,27 @@ OutputPort& LeafSystem::AddOutput(
   return *outputs_.back();
 }
 
+OutputPort& LeafSystem::DeclareStateOutputPort(std::string name, int offset,
+                                              int size,
+                                              std::vector<std::string> components) {
+  OutputPort& port = AddOutput(std::move(name), PortType::kVector, size,
+                               std::move(components), typeid(void),
+                               PortDeps::None(), OutputCalc{});
+  port.state_view_ = OutputPort::StateView::kContinuous;
+  port.state_offset_ = offset;
+  return port;
+}
+
+OutputPort& LeafSystem::DeclareDiscreteStateOutputPort(
+    std::string name, int offset, int size, std::vector<std::string> components) {
+  OutputPort& port = AddOutput(std::move(name), PortType::kVector, size,
+                               std::move(components), typeid(void),
+                               PortDeps::None(), OutputCalc{});
+  port.state_view_ = OutputPort::StateView::kDiscrete;
+  port.state_offset_ = offset;
+  return port;
+}
+
 void LeafSystem::DeclareContinuousState(const Eigen::VectorXd& initial,
                                         std::vector<std::string> names) {
   xc0_ = initial;

@@ -124,6 +124,14 @@ class LeafSystem : public System {
     return AddOutput(std::move(name), PortType::kVector, size,
                      std::move(components), typeid(void), std::move(deps), c);
   }
+  /// An output that is `size` entries of this block's continuous (or
+  /// discrete) state starting at `offset`: read in place, no calc method.
+  /// It depends on the state only. The state must be declared by the time
+  /// a context is made; the slice is checked then.
+  OutputPort& DeclareStateOutputPort(std::string name, int offset, int size,
+                                     std::vector<std::string> components = {});
+  OutputPort& DeclareDiscreteStateOutputPort(std::string name, int offset, int size,
+                                             std::vector<std::string> components = {});
   template <typename S>
   OutputPort& DeclareScalarOutputPort(
       std::string name, double (S::*calc)(const LeafContext&) const,

@@ -113,13 +113,22 @@ class OutputPort : public PortBase {
 
   const PortDeps& deps() const { return deps_; }
 
+  /// Outputs that are a slice of their block's own state are read in place
+  /// (no calc method, no copy): which state, and where the slice starts.
+  enum class StateView { kNone, kContinuous, kDiscrete };
+  StateView state_view() const { return state_view_; }
+  int state_offset() const { return state_offset_; }
+
   Eigen::Map<const Eigen::VectorXd> Eval(const Context& context) const;
   Eigen::Map<const Eigen::Matrix3d> EvalRotation(const Context& context) const;
   template <typename T>
   const T& EvalAbstract(const Context& context) const;
 
  private:
+  friend class LeafSystem;
   PortDeps deps_;
+  StateView state_view_ = StateView::kNone;
+  int state_offset_ = 0;
 };
 
 }  // namespace roterr

@@ -18,18 +18,16 @@ Adder::Adder(const std::vector<double>& signs, int size) : signs_(signs) {
                        FormatParamValue(s));
   for (size_t i = 0; i < signs.size(); ++i)
     DeclareVectorInputPort("u" + std::to_string(i), size);
-  DeclareVectorOutputPort("y", size, &Adder::CalcY);
+  DeclareVectorOutputPort<&Adder::CalcY>("y", size);
 }
 
 void Adder::CalcY(const LeafContext& context, VectorOut y) const {
-  y.setZero();
-  for (int i = 0; i < num_input_ports(); ++i) {
-    const auto u = get_input_port(i).Eval(context);
-    if (signs_[i] > 0) {
-      y += u;
-    } else {
-      y -= u;
-    }
+  const Eigen::Index n = y.size();
+  for (Eigen::Index k = 0; k < n; ++k) y[k] = 0.0;
+  for (size_t i = 0; i < signs_.size(); ++i) {
+    const double* u = context.EvalInput(static_cast<int>(i));
+    const double s = signs_[i];
+    for (Eigen::Index k = 0; k < n; ++k) y[k] += s * u[k];
   }
 }
 

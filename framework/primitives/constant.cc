@@ -22,8 +22,8 @@ Constant::Constant(const Eigen::VectorXd& value)
 
 Constant::Constant(const ConstantParams& params) {
   DeclareParameters(params);
-  DeclareVectorOutputPort("y", static_cast<int>(params.value.size()),
-                          &Constant::CalcY, PortDeps::None());
+  DeclareVectorOutputPort<&Constant::CalcY>(
+      "y", static_cast<int>(params.value.size()), PortDeps::None());
 }
 
 void Constant::CalcY(const LeafContext& context, VectorOut y) const {

@@ -11,13 +11,9 @@ Integrator::Integrator(int size, const Eigen::VectorXd& initial_value) {
                      std::to_string(initial_value.size()) + ", expected " +
                      std::to_string(size));
   u_ = &DeclareVectorInputPort("u", size);
-  DeclareVectorOutputPort<&Integrator::CalcY>("y", size, PortDeps::None());
+  // y is the state itself, read in place.
+  DeclareStateOutputPort("y", 0, size);
   DeclareContinuousState(initial_value);
-}
-
-void Integrator::CalcY(const LeafContext& context, VectorOut y) const {
-  const double* x = context.continuous_state().data();
-  for (Eigen::Index i = 0; i < y.size(); ++i) y[i] = x[i];
 }
 
 void Integrator::DoCalcTimeDerivatives(const LeafContext& context,

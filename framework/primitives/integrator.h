@@ -19,7 +19,6 @@ class Integrator final : public LeafSystem {
   const OutputPort& y() const { return get_output_port(0); }
 
  private:
-  void CalcY(const LeafContext& context, VectorOut y) const;
   const InputPort* u_ = nullptr;
   void DoCalcTimeDerivatives(const LeafContext& context,
                              VectorOut xdot) const override;

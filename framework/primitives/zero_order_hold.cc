@@ -14,13 +14,9 @@ ZeroOrderHold::ZeroOrderHold(int size, double period_s, double offset_s,
                      std::to_string(initial_value.size()) + ", expected " +
                      std::to_string(size));
   u_ = &DeclareVectorInputPort("u", size);
-  DeclareVectorOutputPort("y", size, &ZeroOrderHold::CalcY, PortDeps::None());
+  DeclareDiscreteStateOutputPort("y", 0, size);  // the held value, in place
   DeclareDiscreteState(initial_value);
   DeclarePeriodicDiscreteUpdate(period_s, offset_s, &ZeroOrderHold::Sample);
-}
-
-void ZeroOrderHold::CalcY(const LeafContext& context, VectorOut y) const {
-  y = context.discrete_state();
 }
 
 void ZeroOrderHold::Sample(const LeafContext& context, VectorOut next) const {

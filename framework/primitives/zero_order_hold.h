@@ -21,7 +21,6 @@ class ZeroOrderHold final : public LeafSystem {
   double period_s() const { return period_s_; }
 
  private:
-  void CalcY(const LeafContext& context, VectorOut y) const;
   const InputPort* u_ = nullptr;
   void Sample(const LeafContext& context, VectorOut next) const;
   double period_s_;
