@@ -12,6 +12,11 @@ function(roterr_add_library name)
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/roterr>)
+  if(ROTERR_SANITIZE)
+    # A sanitized library needs the sanitizer runtimes in whatever links it,
+    # including an outside project using the installed package.
+    target_link_options(roterr_${name} INTERFACE -fsanitize=address,undefined)
+  endif()
   target_link_libraries(roterr_${name} PUBLIC ${ARG_PUBLIC_DEPS}
                         PRIVATE ${ARG_PRIVATE_DEPS} $<BUILD_INTERFACE:roterr_warnings>)
   file(RELATIVE_PATH rel "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}")

@@ -75,6 +75,8 @@ Simulator::Simulator(const System& system, std::unique_ptr<Context> context,
   xd_next_.setZero(context_->discrete_state().size());
 }
 
+Simulator::~Simulator() = default;
+
 void Simulator::EvalDerivativesAtContext(Eigen::VectorXd* xdot) {
   ++num_derivatives_;
   double* out = xdot->data();

@@ -46,6 +46,8 @@ class Simulator {
   explicit Simulator(const System& system,
                      std::unique_ptr<Context> context = nullptr,
                      SimulatorOptions options = {});
+  // Out of line: the scratch vectors are freed by the library that made them.
+  ~Simulator();
 
   const System& system() const { return system_; }
   Context& context() { return *context_; }

@@ -46,6 +46,7 @@ add_test(NAME install_consumer
     -DROTERR_BUILD_DIR=${PROJECT_BINARY_DIR}
     -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
+    -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
 

@@ -14,7 +14,7 @@ endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -S "${CONSUMER_SOURCE_DIR}"
                         -B "${WORK_DIR}/build" -G Ninja
                         -DCMAKE_PREFIX_PATH=${prefix}
-                        -DCMAKE_BUILD_TYPE=Release
+                        -DCMAKE_BUILD_TYPE=${BUILD_TYPE}
                 RESULT_VARIABLE r)
 if(NOT r EQUAL 0)
   message(FATAL_ERROR "configuring the consumer failed: ${r}")
