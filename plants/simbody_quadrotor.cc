@@ -33,9 +33,9 @@ constexpr int kFrameNu = 6;
 constexpr double kRotorMassFraction = 0.02;
 
 // Throws unless J is a physically possible inertia, naming what it is.
-void CheckInertia(const std::string& what, const Eigen::Matrix3d& J) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(J);
-  const Eigen::Vector3d m = eig.eigenvalues();
+void CheckInertia(const std::string& what, const ::Eigen::Matrix3d& J) {
+  const ::Eigen::SelfAdjointEigenSolver<::Eigen::Matrix3d> eig(J);
+  const ::Eigen::Vector3d m = eig.eigenvalues();
   if (!(m(0) > 0.0) || m(2) > m(0) + m(1) + 1e-12 * m(2)) {
     std::ostringstream out;
     out << "SimbodyQuadrotorModel: " << what << " has principal moments ("
@@ -52,7 +52,7 @@ double RotorRateForThrust(const QuadrotorParams& p, int i, double T) {
          std::sqrt(std::abs(T) / p.rotor_thrust_coefficient);
 }
 
-SimTK::Inertia ToInertia(const Eigen::Matrix3d& J) {
+SimTK::Inertia ToInertia(const ::Eigen::Matrix3d& J) {
   return SimTK::Inertia(J(0, 0), J(1, 1), J(2, 2), J(0, 1), J(0, 2), J(1, 2));
 }
 
@@ -151,7 +151,7 @@ SimbodyQuadrotorModel::Impl::Impl(const QuadrotorParams& p, RotorModel model,
 
   const double J_r = p.rotor_spin_inertia_kgm2;
   // A thin disc: transverse moments half the axial one.
-  const Eigen::Vector3d rotor_moments_B(0.5 * J_r, 0.5 * J_r, J_r);
+  const ::Eigen::Vector3d rotor_moments_B(0.5 * J_r, 0.5 * J_r, J_r);
   // Simbody rejects a massless body with inertia. Since each rotor's centre
   // of mass is fixed in B, how the mass is split between frame and rotors
   // does not change the dynamics; a fixed share keeps it simple.
@@ -160,24 +160,24 @@ SimbodyQuadrotorModel::Impl::Impl(const QuadrotorParams& p, RotorModel model,
   // Inertias about the body origin (Simbody's convention), which is the
   // centre of mass of the whole vehicle: the frame gets what the rotors
   // (own inertia plus parallel-axis term) do not carry.
-  Eigen::Matrix3d J_frame_B = p.inertia_kgm2;
-  Eigen::Vector3d first_moment_B = Eigen::Vector3d::Zero();
+  ::Eigen::Matrix3d J_frame_B = p.inertia_kgm2;
+  ::Eigen::Vector3d first_moment_B = ::Eigen::Vector3d::Zero();
   if (rotor_bodies) {
     for (int i = 0; i < 4; ++i) {
-      const Eigen::Vector3d r = p.rotor_positions_m_B.col(i);
+      const ::Eigen::Vector3d r = p.rotor_positions_m_B.col(i);
       J_frame_B -= rotor_moments_B.asDiagonal().toDenseMatrix() +
-                   m_r * (r.squaredNorm() * Eigen::Matrix3d::Identity() -
+                   m_r * (r.squaredNorm() * ::Eigen::Matrix3d::Identity() -
                           r * r.transpose());
       first_moment_B += m_r * r;
     }
   }
   // Keeps the vehicle's centre of mass at the body origin even when the
   // rotors sit above or below it.
-  const Eigen::Vector3d frame_com_B = -first_moment_B / m_frame;
+  const ::Eigen::Vector3d frame_com_B = -first_moment_B / m_frame;
   if (rotor_bodies) {
-    const Eigen::Matrix3d J_frame_com =
+    const ::Eigen::Matrix3d J_frame_com =
         J_frame_B - m_frame * (frame_com_B.squaredNorm() *
-                                   Eigen::Matrix3d::Identity() -
+                                   ::Eigen::Matrix3d::Identity() -
                                frame_com_B * frame_com_B.transpose());
     CheckInertia("the frame inertia without the rotors (inertia_kgm2 minus "
                  "the rotor bodies)",
@@ -255,9 +255,9 @@ SimbodyQuadrotorModel::SimbodyQuadrotorModel(SimbodyQuadrotorModel&&) noexcept =
 SimbodyQuadrotorModel& SimbodyQuadrotorModel::operator=(
     SimbodyQuadrotorModel&&) noexcept = default;
 
-Eigen::Vector4d SimbodyQuadrotorModel::RotorRatesForThrust(
-    const Eigen::Vector4d& rotor_thrust_N) const {
-  Eigen::Vector4d omega;
+::Eigen::Vector4d SimbodyQuadrotorModel::RotorRatesForThrust(
+    const ::Eigen::Vector4d& rotor_thrust_N) const {
+  ::Eigen::Vector4d omega;
   for (int i = 0; i < 4; ++i) {
     omega(i) = RotorRateForThrust(params_, i, rotor_thrust_N(i));
   }
@@ -265,23 +265,23 @@ Eigen::Vector4d SimbodyQuadrotorModel::RotorRatesForThrust(
 }
 
 void SimbodyQuadrotorModel::SetInitialState(
-    const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W,
-    const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& w_B,
-    const Eigen::Vector4d& rotor_thrust_N, double* x) const {
+    const ::Eigen::Vector3d& p_W, const ::Eigen::Vector3d& v_W,
+    const ::Eigen::Matrix3d& R_WB, const ::Eigen::Vector3d& w_B,
+    const ::Eigen::Vector4d& rotor_thrust_N, double* x) const {
   CheckRotationMatrix("SimbodyQuadrotorModel::SetInitialState", R_WB);
-  Eigen::Quaterniond q(R_WB);
+  ::Eigen::Quaterniond q(R_WB);
   q.normalize();
   if (q.w() < 0) q.coeffs() = -q.coeffs();
   x[kFrameQuaternion + 0] = q.w();
   x[kFrameQuaternion + 1] = q.x();
   x[kFrameQuaternion + 2] = q.y();
   x[kFrameQuaternion + 3] = q.z();
-  Eigen::Map<Eigen::Vector3d>(x + kFramePosition) = p_W;
+  ::Eigen::Map<::Eigen::Vector3d>(x + kFramePosition) = p_W;
   double* u = x + num_q_;
-  Eigen::Map<Eigen::Vector3d>(u + kFrameAngularVelocity) = R_WB * w_B;
-  Eigen::Map<Eigen::Vector3d>(u + kFrameVelocity) = v_W;
+  ::Eigen::Map<::Eigen::Vector3d>(u + kFrameAngularVelocity) = R_WB * w_B;
+  ::Eigen::Map<::Eigen::Vector3d>(u + kFrameVelocity) = v_W;
   if (rotor_model_ == RotorModel::kBodies) {
-    const Eigen::Vector4d omega = RotorRatesForThrust(rotor_thrust_N);
+    const ::Eigen::Vector4d omega = RotorRatesForThrust(rotor_thrust_N);
     for (int i = 0; i < 4; ++i) {
       x[kFrameNq + i] = 0.0;
       u[kFrameNu + i] = omega(i);
@@ -290,8 +290,8 @@ void SimbodyQuadrotorModel::SetInitialState(
 }
 
 void SimbodyQuadrotorModel::CalcDerivatives(
-    const double* x, const Eigen::Vector4d& rotor_thrust_N,
-    const Eigen::Vector3d& external_force_N_W, double* xdot) {
+    const double* x, const ::Eigen::Vector4d& rotor_thrust_N,
+    const ::Eigen::Vector3d& external_force_N_W, double* xdot) {
   SimTK::State& s = impl_->state;
   const int n = num_states();
   std::memcpy(s.updY().updContiguousScalarData(), x, n * sizeof(double));
@@ -306,28 +306,28 @@ void SimbodyQuadrotorModel::CalcDerivatives(
   std::memcpy(xdot, ydot.getContiguousScalarData(), n * sizeof(double));
 }
 
-void SimbodyQuadrotorModel::ReadOutputs(const double* x, Eigen::Vector3d* p_W,
-                                        Eigen::Vector3d* v_W,
-                                        Eigen::Matrix3d* R_WB,
-                                        Eigen::Vector3d* w_B) const {
-  const Eigen::Matrix3d R =
-      Eigen::Quaterniond(x[kFrameQuaternion + 0], x[kFrameQuaternion + 1],
+void SimbodyQuadrotorModel::ReadOutputs(const double* x, ::Eigen::Vector3d* p_W,
+                                        ::Eigen::Vector3d* v_W,
+                                        ::Eigen::Matrix3d* R_WB,
+                                        ::Eigen::Vector3d* w_B) const {
+  const ::Eigen::Matrix3d R =
+      ::Eigen::Quaterniond(x[kFrameQuaternion + 0], x[kFrameQuaternion + 1],
                          x[kFrameQuaternion + 2], x[kFrameQuaternion + 3])
           .normalized()
           .toRotationMatrix();
   const double* u = x + num_q_;
-  if (p_W != nullptr) *p_W = Eigen::Map<const Eigen::Vector3d>(x + kFramePosition);
-  if (v_W != nullptr) *v_W = Eigen::Map<const Eigen::Vector3d>(u + kFrameVelocity);
+  if (p_W != nullptr) *p_W = ::Eigen::Map<const ::Eigen::Vector3d>(x + kFramePosition);
+  if (v_W != nullptr) *v_W = ::Eigen::Map<const ::Eigen::Vector3d>(u + kFrameVelocity);
   if (R_WB != nullptr) *R_WB = R;
   if (w_B != nullptr) {
     *w_B = R.transpose() *
-           Eigen::Map<const Eigen::Vector3d>(u + kFrameAngularVelocity);
+           ::Eigen::Map<const ::Eigen::Vector3d>(u + kFrameAngularVelocity);
   }
 }
 
-Eigen::Vector4d SimbodyQuadrotorModel::ReadRotorRates(const double* x) const {
-  if (rotor_model_ != RotorModel::kBodies) return Eigen::Vector4d::Zero();
-  return Eigen::Map<const Eigen::Vector4d>(x + num_q_ + kFrameNu);
+::Eigen::Vector4d SimbodyQuadrotorModel::ReadRotorRates(const double* x) const {
+  if (rotor_model_ != RotorModel::kBodies) return ::Eigen::Vector4d::Zero();
+  return ::Eigen::Map<const ::Eigen::Vector4d>(x + num_q_ + kFrameNu);
 }
 
 }  // namespace roterr
