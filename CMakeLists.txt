@@ -15,6 +15,7 @@ endif()
 option(ROTERR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ROTERR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(ROTERR_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(ROTERR_BUILD_FUZZ "Build the diagram loader's libFuzzer target (clang)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -27,6 +28,15 @@ find_package(CLI11 REQUIRED CONFIG)
 
 if(ROTERR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(ROTERR_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ROTERR_BUILD_FUZZ needs clang's libFuzzer; use the fuzz preset")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
@@ -57,6 +67,9 @@ add_subdirectory(tools)
 if(ROTERR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(ROTERR_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # ------------------------------------------------------------------ install

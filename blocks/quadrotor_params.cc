@@ -171,3 +171,58 @@ Eigen::Matrix4d AllocationMatrix(const QuadrotorParams& params) {
 }
 
 }  // namespace roterr
+
+namespace roterr {
+
+const ParamSchema& QuadrotorParams::Schema() {
+  using Q = QuadrotorParams;
+  // (0, pi/2) open, as Validate() requires; InRange() is closed.
+  const ParamCheck arm_angle = [](const ParamValue& v) {
+    const double a = std::get<double>(v);
+    return std::isfinite(a) && a > 0.0 && a < kPi / 2
+               ? std::string()
+               : std::string("must be finite and in (0, pi/2)");
+  };
+  static const ParamSchema schema =
+      ParamSchemaBuilder<Q>("QuadrotorParams")
+          .Real("mass_kg", &Q::mass_kg, "kg",
+                "total vehicle mass, rotors included", Positive())
+          .Matrix("inertia_kgm2", &Q::inertia_kgm2, "kg m^2",
+                  "inertia about the centre of mass in B, rotors included; "
+                  "symmetric positive definite")
+          .Real("arm_length_m", &Q::arm_length_m, "m",
+                "distance from the centre of mass to each rotor axis",
+                Positive())
+          .Real("arm_angle_rad", &Q::arm_angle_rad, "rad",
+                "angle of arm 0 from the body x axis, in (0, pi/2)", arm_angle)
+          .Matrix("rotor_positions_m_B", &Q::rotor_positions_m_B, "m",
+                  "rotor hub positions in B (columns = rotors 0..3); x, y "
+                  "must match arm_length_m and arm_angle_rad")
+          .Vector("spin_directions", &Q::spin_directions, "",
+                  "+1: rotor spins about +z_B, -1: about -z_B; diagonal "
+                  "rotors alike, adjacent ones opposite")
+          .Real("rotor_drag_torque_ratio_m", &Q::rotor_drag_torque_ratio_m, "m",
+                "rotor drag torque per unit thrust", Positive())
+          .Real("motor_time_constant_s", &Q::motor_time_constant_s, "s",
+                "first-order motor time constant; 0 means ideal motors",
+                NonNegative())
+          .Real("rotor_thrust_min_N", &Q::rotor_thrust_min_N, "N",
+                "lower rotor thrust limit")
+          .Real("rotor_thrust_max_N", &Q::rotor_thrust_max_N, "N",
+                "upper rotor thrust limit")
+          .Real("rotor_spin_inertia_kgm2", &Q::rotor_spin_inertia_kgm2,
+                "kg m^2", "inertia of one rotor about its spin axis",
+                Positive())
+          .Real("rotor_thrust_coefficient", &Q::rotor_thrust_coefficient,
+                "N/(rad/s)^2", "k in thrust = k omega^2", Positive())
+          .Real("linear_drag_coefficient_Ns_per_m",
+                &Q::linear_drag_coefficient_Ns_per_m, "N s/m",
+                "translational drag force -c v_W", NonNegative())
+          .Real("gravity_mps2", &Q::gravity_mps2, "m/s^2",
+                "magnitude of gravity, along -z_W", NonNegative())
+          .Rule([](const Q& p) { p.Validate(); })
+          .Build();
+  return schema;
+}
+
+}  // namespace roterr

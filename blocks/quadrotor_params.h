@@ -2,6 +2,8 @@
 
 #include <Eigen/Core>
 
+#include "framework/parameters.h"
+
 namespace roterr {
 
 /// Physical parameters of an X-configuration quadrotor, in SI units.
@@ -54,6 +56,11 @@ struct QuadrotorParams {
   /// rotor_spin_inertia_kgm2 <= 0; rotor_thrust_coefficient <= 0;
   /// linear_drag_coefficient_Ns_per_m < 0; gravity_mps2 < 0.
   void Validate() const;
+
+  /// The fields (named exactly as the members), their units, documentation
+  /// and defaults, for loaders and listings. Single-field rules are field
+  /// checks; the rest (inertia, geometry, spins, limits) runs Validate().
+  static const ParamSchema& Schema();
 
   /// Total vehicle mass, rotors included.
   double mass_kg = 0.665;

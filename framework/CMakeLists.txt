@@ -5,6 +5,7 @@ roterr_add_library(framework
     primitives/adder.cc primitives/constant.cc primitives/gain.cc
     primitives/integrator.cc primitives/logger.cc
     primitives/zero_order_hold.cc
+    block_registry.cc
   HEADERS
     abstract_value.h context.h csv_writer.h diagram.h diagram_builder.h
     dot_export.h errors.h flat_system.h leaf_system.h output_calc.h parameters.h
@@ -12,4 +13,5 @@ roterr_add_library(framework
     simulator.h system.h
     primitives/adder.h primitives/constant.h primitives/gain.h
     primitives/integrator.h primitives/logger.h primitives/zero_order_hold.h
+    block_registry.h
   PUBLIC_DEPS Eigen3::Eigen)

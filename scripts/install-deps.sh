@@ -8,7 +8,7 @@ packages=(
   cmake ninja-build g++ pkg-config
   libeigen3-dev libsimbody-dev libspdlog-dev libgtest-dev
   nlohmann-json3-dev libcli11-dev libbenchmark-dev
-  python3 python3-matplotlib
+  python3 python3-matplotlib python3-jsonschema
 )
 # Optional extras: clang + its runtime for the fuzz target, graphviz for
 # `roterr graph --svg`. Installed with the rest; the build works without them.

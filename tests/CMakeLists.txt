@@ -40,6 +40,17 @@ roterr_add_test(diagrams_test diagrams/mass_spring_damper_test.cc
   diagrams/paper_findings_test.cc
   LIBS roterr::diagrams)
 
+target_sources(blocks_test PRIVATE blocks/quadrotor_params_schema_test.cc)
+
+# Diagrams from JSON: registry, loader and saver, the paper's files.
+roterr_add_test(diagram_files_test framework/block_registry_test.cc
+  diagrams/block_types_test.cc diagrams/diagram_loader_test.cc
+  diagrams/paper_diagrams_test.cc
+  LIBS roterr::diagrams)
+target_compile_definitions(diagram_files_test PRIVATE
+  ROTERR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/diagram_files")
+
 # The installed package works from an outside project.
 add_test(NAME install_consumer
   COMMAND ${CMAKE_COMMAND}
@@ -60,6 +71,25 @@ target_compile_definitions(metrics_cli_test PRIVATE
   ROTERR_EXE="$<TARGET_FILE:roterr>"
   TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/metrics_cli")
 add_dependencies(metrics_cli_test roterr)
+
+# `roterr run`, `validate`, `graph` and `blocks`, run as programs.
+roterr_add_test(run_cli_test tools/cmd_run_test.cc)
+target_compile_definitions(run_cli_test PRIVATE
+  ROTERR_EXE="$<TARGET_FILE:roterr>"
+  ROTERR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/run_cli")
+add_dependencies(run_cli_test roterr)
+
+# Every shipped diagram file against docs/diagram.schema.json (Debian's
+# python3-jsonschema), and every command shown in docs/diagrams.md.
+add_test(NAME diagram_schema
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/diagrams/diagram_schema_test.py
+          ${PROJECT_SOURCE_DIR} $<TARGET_FILE:roterr>)
+add_test(NAME diagrams_doc_commands
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/doc_commands_test.py
+          ${PROJECT_SOURCE_DIR} $<TARGET_FILE_DIR:roterr>
+          ${CMAKE_CURRENT_BINARY_DIR}/diagrams_doc)
+set_tests_properties(diagram_schema diagrams_doc_commands PROPERTIES TIMEOUT 600)
 
 if(ROTERR_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -1,6 +1,7 @@
 add_executable(roterr main.cc cli_common.cc plot_runner.cc cmd_example.cc
   cmd_reproduce.cc)
 target_sources(roterr PRIVATE cmd_metrics.cc)
+target_sources(roterr PRIVATE cmd_run.cc cmd_blocks.cc diagram_dirs.cc)
 target_link_libraries(roterr PRIVATE roterr::diagrams CLI11::CLI11
                       spdlog::spdlog nlohmann_json::nlohmann_json roterr_warnings)
 install(TARGETS roterr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -14,3 +15,8 @@ install(PROGRAMS plot_metrics.py DESTINATION ${CMAKE_INSTALL_DATADIR}/roterr)
 set_source_files_properties(plot_runner.cc PROPERTIES COMPILE_DEFINITIONS
   "ROTERR_SOURCE_TOOLS_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}\";ROTERR_BIN_TO_DATA_DIR=\"${ROTERR_BIN_TO_DATA_DIR}\"")
 install(PROGRAMS plot_paper.py DESTINATION ${CMAKE_INSTALL_DATADIR}/roterr)
+# `roterr reproduce` loads the paper's experiment files: installed to
+# <prefix>/share/roterr/paper (diagrams/CMakeLists.txt), or from the source
+# tree when run from the build tree.
+set_source_files_properties(diagram_dirs.cc PROPERTIES COMPILE_DEFINITIONS
+  "ROTERR_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";ROTERR_BIN_TO_DATA_DIR=\"${ROTERR_BIN_TO_DATA_DIR}\"")

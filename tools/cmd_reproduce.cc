@@ -10,11 +10,13 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "diagrams/paper_diagrams.h"
 #include "diagrams/paper_experiments.h"
 #include "framework/csv_writer.h"
 #include "roterr/version.h"
 #include "tools/cli_common.h"
 #include "tools/commands.h"
+#include "tools/diagram_dirs.h"
 #include "tools/plot_runner.h"
 
 namespace roterr::cli {
@@ -23,6 +25,7 @@ namespace {
 struct ReproduceOptions {
   std::string out = "out/paper";
   std::string plant = "simbody";
+  std::string diagrams;  // folder of the experiment files; "" finds it
   int jobs = 0;
   bool plot = true;
 };
@@ -117,38 +120,46 @@ void Reproduce(const ReproduceOptions& o) {
   EnsureDirectory(o.out);
   EnsureDirectory(o.out + "/runs");
 
+  // Every run is built from the experiment's diagram file with the metric
+  // and plant set, so the files are what is run (tests check that they
+  // match PaperConfig + BuildCascade bit for bit).
+  const std::string dir = o.diagrams.empty() ? FindPaperDiagramDir() : o.diagrams;
   const auto experiments = PaperExperiments();
   const auto metrics = PaperMetrics();
-  std::vector<CascadeConfig> configs;
+  MetricParams paper_params;  // F: a_yaw 0.5; D: with the sin yaw term
+  paper_params.a_yaw = 0.5;
+  paper_params.d_yaw = DYawTerm::kSin;
+  std::vector<DiagramSpec> specs;
   std::vector<const ExperimentSpec*> which;
   std::vector<std::string> labels;  // file and table label of each run
   for (const auto& e : experiments)
     for (MetricId m : metrics) {
-      configs.push_back(PaperConfig(e, m, plant));
+      specs.push_back(LoadPaperDiagram(dir, e, m, paper_params, plant));
       which.push_back(&e);
       labels.push_back(std::string(MetricLetter(m)));
     }
   // Tilt-only variants (no yaw control at all), for exp. 2 and 3: what
   // staying on the line costs in yaw.
-  const size_t n_main = configs.size();
+  const size_t n_main = specs.size();
   for (const auto& e : experiments) {
     if (e.number == 1) continue;
-    CascadeConfig d = PaperConfig(e, MetricId::kD, plant);
-    d.metric_params.d_yaw = DYawTerm::kNone;
-    configs.push_back(d);
+    MetricParams d = paper_params;
+    d.d_yaw = DYawTerm::kNone;
+    specs.push_back(LoadPaperDiagram(dir, e, MetricId::kD, d, plant));
     which.push_back(&e);
     labels.push_back("D_none");
-    CascadeConfig f = PaperConfig(e, MetricId::kF, plant);
-    f.metric_params.a_yaw = 0.0;
-    configs.push_back(f);
+    MetricParams f = paper_params;
+    f.a_yaw = 0.0;
+    specs.push_back(LoadPaperDiagram(dir, e, MetricId::kF, f, plant));
     which.push_back(&e);
     labels.push_back("F_ayaw0");
   }
   spdlog::info("running {} simulations ({} experiments x {} metrics, {} plant) on {} thread{}",
-               configs.size(), experiments.size(), metrics.size(), o.plant, jobs,
+               specs.size(), experiments.size(), metrics.size(), o.plant, jobs,
                jobs > 1 ? "s" : "");
+  spdlog::debug("experiment files from {}", dir);
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<CascadeRun> runs = RunAll(configs, jobs);
+  const std::vector<CascadeRun> runs = RunAllCascadeDiagrams(specs, jobs);
   const double sim_wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -235,6 +246,7 @@ void Reproduce(const ReproduceOptions& o) {
   for (size_t i = 0; i < runs.size(); ++i) {
     nlohmann::json r;
     r["experiment"] = which[i]->key;
+    r["diagram"] = PaperDiagramPath(dir, *which[i]);
     r["csv"] = "runs/" + which[i]->key + "_" + labels[i] + ".csv";
     r["wall_time_s"] = runs[i].wall_time_s;
     r["steps"] = runs[i].steps;
@@ -272,6 +284,9 @@ void AddReproduceCommand(CLI::App& app) {
   static ReproduceOptions o;
   cmd->add_option("--out", o.out, "output folder")->capture_default_str();
   cmd->add_option("--plant", o.plant, "simbody or rigid_body")->capture_default_str();
+  cmd->add_option("--diagrams", o.diagrams,
+                  "folder of the experiment files (default: the installed "
+                  "share/roterr/paper, else diagrams/paper of the source tree)");
   cmd->add_option("--jobs", o.jobs, "parallel runs (0: one per core)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);

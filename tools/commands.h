@@ -11,5 +11,9 @@ void AddExampleCommand(CLI::App& app);
 void AddReproduceCommand(CLI::App& app);
 /// `roterr metrics eval` and `roterr metrics curve` (tools/cmd_metrics.cc).
 void AddMetricsCommand(CLI::App& app);
+/// `roterr run`, `roterr validate` and `roterr graph` (tools/cmd_run.cc).
+void AddDiagramCommands(CLI::App& app);
+/// `roterr blocks` (tools/cmd_blocks.cc).
+void AddBlocksCommand(CLI::App& app);
 
 }  // namespace roterr::cli

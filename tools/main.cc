@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
   roterr::cli::AddExampleCommand(app);
   roterr::cli::AddReproduceCommand(app);
   roterr::cli::AddMetricsCommand(app);
+  roterr::cli::AddDiagramCommands(app);
+  roterr::cli::AddBlocksCommand(app);
 
   try {
     app.parse(argc, argv);

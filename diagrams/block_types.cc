@@ -1,0 +1,466 @@
+#include "diagrams/block_types.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <Eigen/LU>
+
+#include "blocks/attitude_command.h"
+#include "blocks/attitude_controller.h"
+#include "blocks/metric_block.h"
+#include "blocks/mixer.h"
+#include "blocks/position_controller.h"
+#include "blocks/reference_sources.h"
+#include "blocks/rotation_metrics.h"
+#include "framework/errors.h"
+#include "framework/primitives/adder.h"
+#include "framework/primitives/constant.h"
+#include "framework/primitives/gain.h"
+#include "framework/primitives/integrator.h"
+#include "framework/primitives/logger.h"
+#include "framework/primitives/zero_order_hold.h"
+
+namespace roterr {
+namespace {
+
+// Port sizes and input counts are capped so that no file can ask for
+// gigabytes of state; the caps are far above any real diagram.
+constexpr int kMaxPortSize = 10000;
+constexpr int kMaxInputs = 1000;
+constexpr int kMaxWaypoints = 10000;
+
+ParamCheck PortSize() { return InRange(1, kMaxPortSize); }
+
+// Each of v's entries is +1 or -1.
+ParamCheck Signs() {
+  return [](const ParamValue& v) {
+    const auto& s = std::get<Eigen::VectorXd>(v);
+    for (int i = 0; i < s.size(); ++i)
+      if (s[i] != 1.0 && s[i] != -1.0) return std::string("must each be +1 or -1");
+    return std::string();
+  };
+}
+
+// A vector that is "one value per component, or one for all".
+void CheckBroadcast(const char* who, const char* field, const Eigen::VectorXd& v,
+                    int size) {
+  if (v.size() != 1 && v.size() != size)
+    throw InputError(ParamErrorMessage(who, field, v,
+                                       "must have size 1 or size (" +
+                                           std::to_string(size) + ")"));
+}
+
+Eigen::VectorXd Broadcast(const Eigen::VectorXd& v, int size) {
+  return v.size() == 1 ? Eigen::VectorXd::Constant(size, v[0]) : v;
+}
+
+// The fields of `inner` as fields of Outer, reached through `member`: the
+// nested struct's names are used as they are.
+template <typename Outer, typename Inner>
+std::vector<ParamField> LiftFields(const ParamSchema& inner, Inner Outer::*member) {
+  std::vector<ParamField> out;
+  for (const ParamField& f : inner.fields()) {
+    ParamField g = f;
+    auto get = f.get;
+    auto set = f.set;
+    g.get = [get, member](const void* p) {
+      return get(&(static_cast<const Outer*>(p)->*member));
+    };
+    g.set = [set, member](void* p, const ParamValue& v) {
+      set(&(static_cast<Outer*>(p)->*member), v);
+    };
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
+// A schema made of the vehicle's fields followed by `own`'s, validating
+// both.
+template <typename Outer>
+ParamSchema WithVehicle(const ParamSchema& own) {
+  std::vector<ParamField> fields =
+      LiftFields<Outer, QuadrotorParams>(QuadrotorParams::Schema(), &Outer::vehicle);
+  for (const ParamField& f : own.fields()) fields.push_back(f);
+  const ParamSchema* own_ptr = &own;
+  return ParamSchema(own.struct_name(), fields, [own_ptr](const void* p) {
+    static_cast<const Outer*>(p)->vehicle.Validate();
+    own_ptr->Validate(p);
+  });
+}
+
+// Setting the arms without the rotor positions moves the rotors with them
+// (the positions' default is the default arms'; QuadrotorParams::Validate
+// would otherwise reject every new arm length).
+template <typename Outer>
+void ResolveArms(BlockParams* params, const std::vector<std::string>& given) {
+  auto has = [&](const char* n) {
+    return std::find(given.begin(), given.end(), n) != given.end();
+  };
+  if ((has("arm_length_m") || has("arm_angle_rad")) && !has("rotor_positions_m_B")) {
+    QuadrotorParams& q = static_cast<Outer*>(params->mutable_data())->vehicle;
+    const Eigen::RowVector4d z = q.rotor_positions_m_B.row(2);
+    q.SetArmGeometry(q.arm_length_m, q.arm_angle_rad);
+    q.rotor_positions_m_B.row(2) = z;
+  }
+}
+
+}  // namespace
+
+const ParamSchema& GainBlockParams::Schema() {
+  using P = GainBlockParams;
+  static const ParamSchema s =
+      ParamSchemaBuilder<P>("GainBlockParams")
+          .Int("size", &P::size, "-", "number of components of u and y", PortSize())
+          .Vector("k", &P::k, "-", "gain per component, or one gain for all (size 1)")
+          .Rule([](const P& p) { CheckBroadcast("GainBlockParams", "k", p.k, p.size); })
+          .Build();
+  return s;
+}
+
+const ParamSchema& AdderBlockParams::Schema() {
+  using P = AdderBlockParams;
+  static const ParamSchema s =
+      ParamSchemaBuilder<P>("AdderBlockParams")
+          .Int("size", &P::size, "-", "number of components of each input and y",
+               PortSize())
+          .Vector("signs", &P::signs, "-",
+                  "one input u0, u1, ... per sign; +1 adds, -1 subtracts", Signs())
+          .Rule([](const P& p) {
+            if (p.signs.size() < 1 || p.signs.size() > kMaxInputs)
+              throw InputError(ParamErrorMessage(
+                  "AdderBlockParams", "signs", p.signs,
+                  "must have 1 to " + std::to_string(kMaxInputs) + " entries"));
+          })
+          .Build();
+  return s;
+}
+
+const ParamSchema& IntegratorBlockParams::Schema() {
+  using P = IntegratorBlockParams;
+  static const ParamSchema s =
+      ParamSchemaBuilder<P>("IntegratorBlockParams")
+          .Int("size", &P::size, "-", "number of components of u, x and y", PortSize())
+          .Vector("initial_value", &P::initial_value, "-",
+                  "x(0): one value per component, or one for all (size 1)")
+          .Rule([](const P& p) {
+            CheckBroadcast("IntegratorBlockParams", "initial_value", p.initial_value,
+                           p.size);
+          })
+          .Build();
+  return s;
+}
+
+const ParamSchema& ZeroOrderHoldBlockParams::Schema() {
+  using P = ZeroOrderHoldBlockParams;
+  static const ParamSchema s =
+      ParamSchemaBuilder<P>("ZeroOrderHoldBlockParams")
+          .Int("size", &P::size, "-", "number of components of u and y", PortSize())
+          .Real("period_s", &P::period_s, "s",
+                "sampling period (a controller at 1 kHz: 0.001)", Positive())
+          .Real("offset_s", &P::offset_s, "s", "time of the first sample",
+                NonNegative())
+          .Vector("initial_value", &P::initial_value, "-",
+                  "held value before the first sample: per component, or one "
+                  "for all (size 1)")
+          .Rule([](const P& p) {
+            CheckBroadcast("ZeroOrderHoldBlockParams", "initial_value",
+                           p.initial_value, p.size);
+          })
+          .Build();
+  return s;
+}
+
+const ParamSchema& LoggerBlockParams::Schema() {
+  using P = LoggerBlockParams;
+  static const ParamSchema s =
+      ParamSchemaBuilder<P>("LoggerBlockParams")
+          .Int("num_inputs", &P::num_inputs, "-", "number of inputs u0, u1, ...",
+               InRange(1, kMaxInputs))
+          .Int("size", &P::size, "-", "number of components of each input",
+               PortSize())
+          .Real("period_s", &P::period_s, "s", "recording period", Positive())
+          .Build();
+  return s;
+}
+
+const ParamSchema& SetpointReferenceParams::Schema() {
+  using P = SetpointReferenceParams;
+  static const ParamSchema s = ParamSchemaBuilder<P>("SetpointReferenceParams")
+                                   .Vector("p_W", &P::p_W, "m", "goal position")
+                                   .Real("yaw_rad", &P::yaw_rad, "rad", "goal yaw")
+                                   .Build();
+  return s;
+}
+
+const ParamSchema& StepReferenceParams::Schema() {
+  using P = StepReferenceParams;
+  static const ParamSchema s =
+      ParamSchemaBuilder<P>("StepReferenceParams")
+          .Vector("p_before_W", &P::p_before_W, "m", "position before t_step_s")
+          .Real("yaw_before_rad", &P::yaw_before_rad, "rad", "yaw before t_step_s")
+          .Vector("p_after_W", &P::p_after_W, "m", "position from t_step_s on")
+          .Real("yaw_after_rad", &P::yaw_after_rad, "rad", "yaw from t_step_s on")
+          .Real("t_step_s", &P::t_step_s, "s", "time of the step")
+          .Build();
+  return s;
+}
+
+std::vector<Eigen::Vector3d> MinimumJerkTrajectoryParams::positions() const {
+  std::vector<Eigen::Vector3d> out;
+  for (Eigen::Index i = 0; i + 2 < positions_W.size(); i += 3)
+    out.emplace_back(positions_W[i], positions_W[i + 1], positions_W[i + 2]);
+  return out;
+}
+
+const ParamSchema& MinimumJerkTrajectoryParams::Schema() {
+  using P = MinimumJerkTrajectoryParams;
+  static const ParamSchema s =
+      ParamSchemaBuilder<P>("MinimumJerkTrajectoryParams")
+          .Vector("times_s", &P::times_s, "s",
+                  "waypoint times, strictly increasing (at least two)")
+          .Vector("positions_W", &P::positions_W, "m",
+                  "waypoint positions, flat: x0, y0, z0, x1, y1, z1, ...")
+          .Vector("yaws_rad", &P::yaws_rad, "rad", "waypoint yaws")
+          .Rule([](const P& p) {
+            const auto n = p.times_s.size();
+            if (n < 2 || n > kMaxWaypoints)
+              throw InputError(ParamErrorMessage(
+                  "MinimumJerkTrajectoryParams", "times_s", p.times_s,
+                  "must have 2 to " + std::to_string(kMaxWaypoints) + " entries"));
+            if (p.positions_W.size() != 3 * n)
+              throw InputError(ParamErrorMessage(
+                  "MinimumJerkTrajectoryParams", "positions_W", p.positions_W,
+                  "must have 3 entries per waypoint (" + std::to_string(3 * n) + ")"));
+            if (p.yaws_rad.size() != n)
+              throw InputError(ParamErrorMessage(
+                  "MinimumJerkTrajectoryParams", "yaws_rad", p.yaws_rad,
+                  "must have one entry per waypoint (" + std::to_string(n) + ")"));
+          })
+          .Build();
+  return s;
+}
+
+const ParamSchema& MixerBlockParams::Schema() {
+  using P = MixerBlockParams;
+  static const ParamSchema own =
+      ParamSchemaBuilder<P>("MixerBlockParams")
+          .Choice("mode", &P::mode,
+                  {{"ideal", MixerParams::Mode::kIdeal},
+                   {"saturated", MixerParams::Mode::kSaturated}},
+                  "ideal: exact inverse, thrusts may leave the limits; saturated: "
+                  "every rotor within [rotor_thrust_min_N, rotor_thrust_max_N], "
+                  "yaw given up first")
+          .Build();
+  static const ParamSchema s = WithVehicle<P>(own);
+  return s;
+}
+
+PlantInitialState QuadrotorPlantBlockParams::initial() const {
+  PlantInitialState s;
+  s.p_W = initial_p_W;
+  s.v_W = initial_v_W;
+  s.R_WB = initial_R_WB;
+  s.w_B = initial_w_B;
+  s.rotor_thrust_N = initial_rotor_thrust_N;
+  return s;
+}
+
+const ParamSchema& QuadrotorPlantBlockParams::Schema() {
+  using P = QuadrotorPlantBlockParams;
+  static const ParamSchema own =
+      ParamSchemaBuilder<P>("QuadrotorPlantBlockParams")
+          .Choice("rotor_model", &P::rotor_model,
+                  {{"forces", RotorModel::kForces}, {"bodies", RotorModel::kBodies}},
+                  "Simbody plant only: rotors as forces, or as four bodies on pin "
+                  "joints (gyroscopic effects); the rigid-body plant ignores it")
+          .Vector("initial_p_W", &P::initial_p_W, "m", "initial position")
+          .Vector("initial_v_W", &P::initial_v_W, "m/s", "initial velocity")
+          .Matrix("initial_R_WB", &P::initial_R_WB, "-",
+                  "initial attitude, body to world (a rotation)")
+          .Vector("initial_w_B", &P::initial_w_B, "rad/s", "initial body rate")
+          .Vector("initial_rotor_thrust_N", &P::initial_rotor_thrust_N, "N",
+                  "initial actual rotor thrusts (motor state); negative: hover")
+          .Rule([](const P& p) {
+            const Eigen::Matrix3d& R = p.initial_R_WB;
+            const double err = (R.transpose() * R - Eigen::Matrix3d::Identity()).norm();
+            if (!(err <= 1e-6) || !(R.determinant() > 0))
+              throw InputError(ParamErrorMessage(
+                  "QuadrotorPlantBlockParams", "initial_R_WB", Eigen::MatrixXd(R),
+                  "must be a rotation (orthonormal, det +1)"));
+          })
+          .Build();
+  static const ParamSchema s = WithVehicle<P>(own);
+  return s;
+}
+
+namespace {
+
+void AddPrimitives(BlockRegistry& r) {
+  r.Add<ConstantParams>(
+      "constant", "A constant vector y = value; its size sets the output's.",
+      [](const ConstantParams& p) { return std::make_unique<Constant>(p); });
+  r.AddAlias("constant", "Constant");
+  r.Add<GainBlockParams>(
+      "gain", "y = k .* u, component by component (one k for all, or one per component).",
+      [](const GainBlockParams& p) {
+        return std::make_unique<Gain>(p.size, GainParams{p.k});
+      });
+  r.AddAlias("gain", "Gain");
+  r.Add<AdderBlockParams>(
+      "adder", "y = sum_i signs[i] * u<i>: one input per sign.",
+      [](const AdderBlockParams& p) {
+        return std::make_unique<Adder>(
+            std::vector<double>(p.signs.data(), p.signs.data() + p.signs.size()),
+            p.size);
+      });
+  r.AddAlias("adder", "Adder");
+  r.Add<IntegratorBlockParams>(
+      "integrator",
+      "xdot = u, y = x. y depends on the state only, so feedback loops through an "
+      "integrator are not algebraic.",
+      [](const IntegratorBlockParams& p) {
+        return std::make_unique<Integrator>(p.size, Broadcast(p.initial_value, p.size));
+      });
+  r.AddAlias("integrator", "Integrator");
+  r.Add<ZeroOrderHoldBlockParams>(
+      "zero_order_hold",
+      "Samples u at t = offset_s + k period_s and holds it: a controller at a fixed "
+      "rate. y depends on the held value only.",
+      [](const ZeroOrderHoldBlockParams& p) {
+        return std::make_unique<ZeroOrderHold>(p.size, p.period_s, p.offset_s,
+                                               Broadcast(p.initial_value, p.size));
+      });
+  r.AddAlias("zero_order_hold", "ZeroOrderHold");
+  r.Add<LoggerBlockParams>(
+      "logger",
+      "Records its vector inputs u0, u1, ... every period_s; `roterr run` writes "
+      "the record as <block>.csv. The file's \"log\" section is the usual way to "
+      "log: it shapes each channel like the port it records.",
+      [](const LoggerBlockParams& p) {
+        std::vector<LogChannel> channels;
+        for (int i = 0; i < p.num_inputs; ++i)
+          channels.push_back({"u" + std::to_string(i), PortType::kVector, p.size, {}});
+        return std::make_unique<Logger>(channels, p.period_s);
+      });
+  r.AddAlias("logger", "Logger");
+}
+
+void AddMetrics(BlockRegistry& r) {
+  for (MetricId id : kAllMetricIds) {
+    const std::string type = MetricBlockTypeName(id);
+    r.Add<MetricParams>(
+        type,
+        "Metric " + std::string(MetricLetter(id)) + " (" + std::string(MetricName(id)) +
+            ") of Table I: the attitude error e_R_B of R_WB against R_WD, in the "
+            "body frame. All metric blocks share MetricParams; switch metric by "
+            "changing the block's type (--set metric.type=" +
+            std::string(MetricLetter(id)) + ").",
+        [id](const MetricParams& p) {
+          return std::make_unique<RotationErrorMetric>(id, p);
+        });
+    r.AddAlias(type, "metric_" + std::string(MetricLetter(id)));
+    r.AddAlias(type, std::string(MetricLetter(id)));
+  }
+}
+
+void AddControllers(BlockRegistry& r) {
+  r.Add<PositionControllerParams>(
+      "position_controller",
+      "PD position control with feedforward: a_des = -K_p (p - p_des) - K_v (v - "
+      "v_des) + a_ff. v_des_W and a_ff_W are optional (zero).",
+      [](const PositionControllerParams& p) {
+        return std::make_unique<PositionController>(p);
+      });
+  r.AddAlias("position_controller", "PositionController");
+  r.Add<AttitudeCommandParams>(
+      "attitude_command",
+      "Thrust vector f = a_des + g e3 to thrust, desired attitude R_WD (from z_D = "
+      "f/|f| and the desired yaw), desired body rate and acceleration. Set mass_kg "
+      "and gravity_mps2 to the vehicle's.",
+      [](const AttitudeCommandParams& p) { return std::make_unique<AttitudeCommand>(p); });
+  r.AddAlias("attitude_command", "AttitudeCommand");
+  r.Add<AttitudeControllerParams>(
+      "attitude_controller",
+      "alpha = -K_R e_R - K_w (w - w_des) + alpha_des, tau = J alpha + w x J w, with "
+      "e_R from the metric block wired in front. Set inertia_kgm2 to the vehicle's.",
+      [](const AttitudeControllerParams& p) {
+        return std::make_unique<AttitudeController>(p);
+      });
+  r.AddAlias("attitude_controller", "AttitudeController");
+  BlockType& mixer = r.Add<MixerBlockParams>(
+      "mixer",
+      "Thrust and body torque to the four rotor thrusts through the vehicle's "
+      "allocation matrix; achieved_wrench is what the rotor thrusts produce.",
+      [](const MixerBlockParams& p) { return std::make_unique<Mixer>(p.vehicle, p.mode); });
+  mixer.resolve = &ResolveArms<MixerBlockParams>;
+  r.AddAlias("mixer", "Mixer");
+}
+
+void AddReferences(BlockRegistry& r) {
+  r.Add<SetpointReferenceParams>(
+      "setpoint_reference", "A constant position and yaw (derivatives zero).",
+      [](const SetpointReferenceParams& p) {
+        return std::make_unique<SetpointReference>(p.p_W, p.yaw_rad);
+      });
+  r.AddAlias("setpoint_reference", "SetpointReference");
+  r.Add<StepReferenceParams>(
+      "step_reference", "One position and yaw before t_step_s, another from then on.",
+      [](const StepReferenceParams& p) {
+        return std::make_unique<StepReference>(p.p_before_W, p.yaw_before_rad,
+                                               p.p_after_W, p.yaw_after_rad, p.t_step_s);
+      });
+  r.AddAlias("step_reference", "StepReference");
+  r.Add<MinimumJerkTrajectoryParams>(
+      "minimum_jerk_trajectory",
+      "Minimum-jerk (quintic) segments through waypoints, at rest at each; holds "
+      "the first waypoint before its time and the last after.",
+      [](const MinimumJerkTrajectoryParams& p) {
+        return std::make_unique<MinimumJerkTrajectory>(
+            std::vector<double>(p.times_s.data(), p.times_s.data() + p.times_s.size()),
+            p.positions(),
+            std::vector<double>(p.yaws_rad.data(), p.yaws_rad.data() + p.yaws_rad.size()));
+      });
+  r.AddAlias("minimum_jerk_trajectory", "MinimumJerkTrajectory");
+}
+
+void AddPlants(BlockRegistry& r) {
+  BlockType& rigid = r.Add<QuadrotorPlantBlockParams>(
+      "rigid_body_quadrotor_plant",
+      "Newton-Euler quadrotor (unit quaternion) with first-order motors; fast, and "
+      "the cross-check of the Simbody plant. state = (p_W, v_W, q_WB wxyz, w_B).",
+      [](const QuadrotorPlantBlockParams& p) {
+        return std::make_unique<RigidBodyQuadrotorPlant>(p.vehicle, p.initial());
+      });
+  rigid.rotation_params = {"initial_R_WB"};
+  rigid.resolve = &ResolveArms<QuadrotorPlantBlockParams>;
+  r.AddAlias("rigid_body_quadrotor_plant", "RigidBodyQuadrotorPlant");
+  BlockType& simbody = r.Add<QuadrotorPlantBlockParams>(
+      "simbody_quadrotor_plant",
+      "The Simbody multibody quadrotor (rotors as forces or as bodies) with "
+      "first-order motors. state = (p_W, v_W, q_WB wxyz, w_B).",
+      [](const QuadrotorPlantBlockParams& p) {
+        return std::make_unique<SimbodyQuadrotorPlant>(p.vehicle, p.rotor_model,
+                                                       p.initial());
+      });
+  simbody.rotation_params = {"initial_R_WB"};
+  simbody.resolve = &ResolveArms<QuadrotorPlantBlockParams>;
+  r.AddAlias("simbody_quadrotor_plant", "SimbodyQuadrotorPlant");
+}
+
+}  // namespace
+
+const BlockRegistry& ProjectBlocks() {
+  static const BlockRegistry* registry = [] {
+    auto* r = new BlockRegistry();
+    AddPrimitives(*r);
+    AddMetrics(*r);
+    AddControllers(*r);
+    AddReferences(*r);
+    AddPlants(*r);
+    return r;
+  }();
+  return *registry;
+}
+
+}  // namespace roterr

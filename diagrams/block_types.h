@@ -1,0 +1,132 @@
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "blocks/mixer_math.h"
+#include "blocks/quadrotor_params.h"
+#include "framework/block_registry.h"
+#include "framework/parameters.h"
+#include "plants/quadrotor_plant.h"
+
+namespace roterr {
+
+/// Every block type of the project (framework primitives, quadrotor blocks,
+/// plants), registered once. The type names are what diagram files use:
+///
+///   adder, constant, gain, integrator, zero_order_hold, logger,
+///   metric_<name> (one per metric of Table I, aliases metric_<letter> and
+///   <letter>), position_controller, attitude_command, attitude_controller,
+///   mixer, setpoint_reference, step_reference, minimum_jerk_trajectory,
+///   rigid_body_quadrotor_plant, simbody_quadrotor_plant.
+///
+/// Each type's parameters are the struct below (or the block's own
+/// `...Params`), with the same names, units and defaults.
+const BlockRegistry& ProjectBlocks();
+
+// Construction parameters of blocks whose C++ constructors take plain
+// arguments. They live here rather than in the blocks' headers because they
+// only describe how the registry calls those constructors.
+
+/// Gain(size, GainParams{k}).
+struct GainBlockParams {
+  int size = 1;  ///< number of components of u and y
+  /// One gain per component, or one gain for all (size 1).
+  Eigen::VectorXd k = Eigen::VectorXd::Ones(1);
+  static const ParamSchema& Schema();
+};
+
+/// Adder(signs, size): one input per sign.
+struct AdderBlockParams {
+  int size = 1;
+  Eigen::VectorXd signs = Eigen::VectorXd::Ones(2);  ///< each +1 or -1
+  static const ParamSchema& Schema();
+};
+
+/// Integrator(size, initial_value).
+struct IntegratorBlockParams {
+  int size = 1;
+  /// x(0): one value per component, or one value for all (size 1).
+  Eigen::VectorXd initial_value = Eigen::VectorXd::Zero(1);
+  static const ParamSchema& Schema();
+};
+
+/// ZeroOrderHold(size, period_s, offset_s, initial_value): a controller
+/// running at 1 / period_s.
+struct ZeroOrderHoldBlockParams {
+  int size = 1;
+  double period_s = 0.001;
+  double offset_s = 0.0;
+  /// Held value before the first sample: per component or one for all.
+  Eigen::VectorXd initial_value = Eigen::VectorXd::Zero(1);
+  static const ParamSchema& Schema();
+};
+
+/// A Logger with `num_inputs` vector inputs u0, u1, ... of one size. The
+/// diagram file's "log" section makes a logger shaped like the logged
+/// ports instead, which is what most diagrams want.
+struct LoggerBlockParams {
+  int num_inputs = 1;
+  int size = 1;
+  double period_s = 0.001;
+  static const ParamSchema& Schema();
+};
+
+/// SetpointReference(p_W, yaw_rad).
+struct SetpointReferenceParams {
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  double yaw_rad = 0.0;
+  static const ParamSchema& Schema();
+};
+
+/// StepReference(p_before_W, yaw_before_rad, p_after_W, yaw_after_rad,
+/// t_step_s).
+struct StepReferenceParams {
+  Eigen::Vector3d p_before_W = Eigen::Vector3d::Zero();
+  double yaw_before_rad = 0.0;
+  Eigen::Vector3d p_after_W = Eigen::Vector3d::Zero();
+  double yaw_after_rad = 0.0;
+  double t_step_s = 1.0;
+  static const ParamSchema& Schema();
+};
+
+/// MinimumJerkTrajectory(times_s, positions_W, yaws_rad). The positions
+/// are one flat list x0, y0, z0, x1, y1, z1, ... (three per waypoint),
+/// since a parameter matrix has a fixed number of rows.
+struct MinimumJerkTrajectoryParams {
+  Eigen::VectorXd times_s = Eigen::Vector2d(0.0, 1.0);
+  Eigen::VectorXd positions_W = Eigen::VectorXd::Zero(6);
+  Eigen::VectorXd yaws_rad = Eigen::VectorXd::Zero(2);
+  std::vector<Eigen::Vector3d> positions() const;
+  static const ParamSchema& Schema();
+};
+
+/// Mixer(vehicle, mode). The vehicle's fields are QuadrotorParams' own
+/// names (the mixer reads the geometry, spins and rotor thrust limits).
+struct MixerBlockParams {
+  QuadrotorParams vehicle;
+  MixerParams::Mode mode = MixerParams::Mode::kSaturated;
+  static const ParamSchema& Schema();
+};
+
+/// Both quadrotor plants: the vehicle (QuadrotorParams' own field names),
+/// the Simbody rotor model (ignored by the rigid-body plant, so a diagram
+/// can switch plant type without editing its parameters) and the initial
+/// state. Initial conditions are parameters of the plant: one place per
+/// block, settable with `--set plant.initial_v_W=[0,-5,0]`.
+struct QuadrotorPlantBlockParams {
+  QuadrotorParams vehicle;
+  RotorModel rotor_model = RotorModel::kForces;
+  Eigen::Vector3d initial_p_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d initial_v_W = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d initial_R_WB = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d initial_w_B = Eigen::Vector3d::Zero();
+  /// Negative: hover thrust m g / 4 on every rotor.
+  Eigen::Vector4d initial_rotor_thrust_N = Eigen::Vector4d::Constant(-1.0);
+
+  PlantInitialState initial() const;
+  static const ParamSchema& Schema();
+};
+
+}  // namespace roterr

@@ -1,0 +1,870 @@
+#include "diagrams/diagram_loader.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "diagrams/block_types.h"
+#include "framework/csv_writer.h"
+#include "plants/quadrotor_plant.h"
+
+namespace roterr {
+namespace {
+
+using json = nlohmann::json;
+using ordered_json = nlohmann::ordered_json;
+
+constexpr size_t kMaxJsonValues = 2000000;
+constexpr size_t kMaxLogSignals = 10000;
+
+// ---------------------------------------------------------------- parsing
+
+std::string PointerToken(const std::string& key) {
+  std::string out;
+  for (char c : key) {
+    if (c == '~') {
+      out += "~0";
+    } else if (c == '/') {
+      out += "~1";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::string Join(const std::string& path, const std::string& key) {
+  return path + "/" + PointerToken(key);
+}
+std::string Join(const std::string& path, size_t index) {
+  return path + "/" + std::to_string(index);
+}
+
+// Builds the DOM like nlohmann's own parser, but refuses duplicate keys
+// (nlohmann keeps the last one silently), nesting deeper than
+// kMaxJsonDepth and more than kMaxJsonValues values, so that no input can
+// exhaust the stack or the memory of the code that walks the result.
+class StrictSax {
+ public:
+  explicit StrictSax(json* root) : root_(root) {}
+
+  bool null() { return Put(json(nullptr)); }
+  bool boolean(bool v) { return Put(json(v)); }
+  bool number_integer(json::number_integer_t v) { return Put(json(v)); }
+  bool number_unsigned(json::number_unsigned_t v) { return Put(json(v)); }
+  bool number_float(json::number_float_t v, const json::string_t&) {
+    return Put(json(v));
+  }
+  bool string(json::string_t& v) { return Put(json(std::move(v))); }
+  bool binary(json::binary_t&) {
+    error_ = "binary values are not JSON";
+    return false;
+  }
+  bool start_object(std::size_t) {
+    if (!Open(json::object())) return false;
+    keys_.emplace_back();
+    return true;
+  }
+  bool key(json::string_t& k) {
+    if (!keys_.back().insert(k).second) {
+      error_ = "duplicate key '" + k + "'";
+      error_path_ = Path() + "/" + PointerToken(k);
+      return false;
+    }
+    key_ = k;
+    return true;
+  }
+  bool end_object() {
+    keys_.pop_back();
+    stack_.pop_back();
+    return true;
+  }
+  bool start_array(std::size_t) { return Open(json::array()); }
+  bool end_array() {
+    stack_.pop_back();
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string&, const json::exception& e) {
+    syntax_error_ = e.what();
+    return false;
+  }
+
+  const std::string& syntax_error() const { return syntax_error_; }
+  const std::string& error() const { return error_; }
+  const std::string& error_path() const { return error_path_; }
+
+ private:
+  bool Count() {
+    if (++values_ > kMaxJsonValues) {
+      error_ = "more than " + std::to_string(kMaxJsonValues) + " values";
+      error_path_ = Path();
+      return false;
+    }
+    return true;
+  }
+  // Stores v where the parser is: the root, the next array element or the
+  // value of the current key. Returns where it went.
+  json* Place(json&& v) {
+    if (stack_.empty()) {
+      *root_ = std::move(v);
+      return root_;
+    }
+    json* top = stack_.back();
+    if (top->is_array()) {
+      top->push_back(std::move(v));
+      return &top->back();
+    }
+    json& slot = (*top)[key_];
+    slot = std::move(v);
+    return &slot;
+  }
+  bool Put(json&& v) {
+    if (!Count()) return false;
+    Place(std::move(v));
+    return true;
+  }
+  bool Open(json&& container) {
+    if (!Count()) return false;
+    if (stack_.size() >= static_cast<size_t>(kMaxJsonDepth)) {
+      error_ = "nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels";
+      error_path_ = Path();
+      return false;
+    }
+    stack_.push_back(Place(std::move(container)));
+    return true;
+  }
+  // The JSON path of the innermost open container's current element.
+  std::string Path() const {
+    std::string p;
+    // Walk from the root: each open container contributes the key or
+    // index under which the next one sits.
+    for (size_t i = 0; i + 1 < stack_.size(); ++i) {
+      const json* c = stack_[i];
+      if (c->is_array()) {
+        p += "/" + std::to_string(c->size() - 1);
+      } else {
+        for (auto it = c->begin(); it != c->end(); ++it)
+          if (&it.value() == stack_[i + 1]) p += "/" + PointerToken(it.key());
+      }
+    }
+    return p;
+  }
+
+  json* root_;
+  std::vector<json*> stack_;
+  std::vector<std::set<std::string>> keys_;
+  std::string key_;
+  size_t values_ = 0;
+  std::string syntax_error_, error_, error_path_;
+};
+
+json ParseStrict(const std::string& text, const std::string& file,
+                 const std::string& where) {
+  json root;
+  StrictSax sax(&root);
+  const bool ok = json::sax_parse(text, &sax, json::input_format_t::json, true, false);
+  if (ok) return root;
+  if (!sax.syntax_error().empty()) {
+    // nlohmann's message: "[json.exception.parse_error.101] parse error at
+    // line 3, column 14: syntax error while parsing ...".
+    const std::string& m = sax.syntax_error();
+    int line = 0, column = 0;
+    const size_t at = m.find("at line ");
+    if (at != std::string::npos)
+      std::sscanf(m.c_str() + at, "at line %d, column %d", &line, &column);
+    std::string detail = m;
+    const size_t colon = m.find(": ", at == std::string::npos ? 0 : at);
+    if (colon != std::string::npos) detail = m.substr(colon + 2);
+    if (!where.empty()) throw DiagramError(file, where, "invalid JSON: " + detail);
+    throw DiagramError(file, "", detail, line > 0 ? line : 1, column > 0 ? column : 1);
+  }
+  std::string w = where.empty() ? (sax.error_path().empty() ? "/" : sax.error_path())
+                                : where;
+  throw DiagramError(file, w, sax.error());
+}
+
+std::string JsonKind(const json& j) {
+  switch (j.type()) {
+    case json::value_t::null: return "null";
+    case json::value_t::boolean: return "a boolean";
+    case json::value_t::string: return "a string";
+    case json::value_t::number_integer:
+    case json::value_t::number_unsigned: return "an integer";
+    case json::value_t::number_float: return "a number";
+    case json::value_t::object: return "an object";
+    case json::value_t::array: return "an array";
+    default: return "a value";
+  }
+}
+
+// A short rendering of a value for messages (long arrays are cut).
+std::string Show(const json& j) {
+  std::string s = j.dump(-1, ' ', false, json::error_handler_t::replace);
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+// ------------------------------------------------------------ the loader
+
+// One parameter as given: its JSON value and where (path or --set).
+struct Entry {
+  std::string key;
+  json value;
+  std::string where;
+};
+
+class Loader {
+ public:
+  Loader(std::string file, const LoadOptions& options)
+      : file_(std::move(file)),
+        registry_(options.registry ? options.registry : &ProjectBlocks()) {
+    for (const DiagramOverride& o : options.overrides) {
+      Entry e;
+      e.key = o.key;
+      e.where = o.origin();
+      e.value = OverrideValue(o);
+      overrides_[o.block].push_back(std::move(e));
+      override_order_.push_back(o);
+    }
+  }
+
+  DiagramSpec Load(const json& root) {
+    spec_.file = file_;
+    if (!root.is_object()) Fail("/", "a diagram file holds one JSON object, not " + JsonKind(root));
+    const json& format = Required(root, "format", "", "\"" + std::string(kDiagramFormat) + "\"");
+    if (!format.is_string() || format.get<std::string>() != kDiagramFormat)
+      Fail("/format", "must be \"" + std::string(kDiagramFormat) + "\", got " + Show(format));
+    const json& version = Required(root, "version", "", "the format version, 1");
+    if (!version.is_number_integer() && !version.is_number_unsigned())
+      Fail("/version", "must be an integer, got " + JsonKind(version) + " (" +
+                           Show(version) + ")");
+    if (version.get<long long>() != kDiagramFormatVersion)
+      Fail("/version", "unsupported format version " + Show(version) +
+                           "; this roterr reads version " +
+                           std::to_string(kDiagramFormatVersion));
+    CheckKeys(root, "", "the top level",
+              {"$schema", "format", "version", "description", "blocks", "connections",
+               "exports", "simulation", "log"});
+    if (const json* s = Optional(root, "$schema")) spec_.schema_ref = String(*s, "/$schema");
+    if (const json* d = Optional(root, "description"))
+      spec_.description = String(*d, "/description");
+
+    const json& blocks = Required(root, "blocks", "", "the list of blocks");
+    if (!blocks.is_array()) Fail("/blocks", "must be an array of blocks, got " + JsonKind(blocks));
+    if (blocks.size() > kMaxBlocks)
+      Fail("/blocks", std::to_string(blocks.size()) + " blocks; at most " +
+                          std::to_string(kMaxBlocks));
+    ReadBlockNames(blocks);
+    CheckOverrideTargets();
+    for (size_t i = 0; i < blocks.size(); ++i) ReadBlock(blocks[i], Join("/blocks", i));
+
+    if (const json* c = Optional(root, "connections")) ReadConnections(*c);
+    if (const json* e = Optional(root, "exports")) ReadExports(*e);
+    ReadSimulation(Optional(root, "simulation"));
+    ReadLog(Optional(root, "log"));
+    return std::move(spec_);
+  }
+
+ private:
+  [[noreturn]] void Fail(const std::string& where, const std::string& detail) const {
+    throw DiagramError(file_, where, detail);
+  }
+
+  json OverrideValue(const DiagramOverride& o) const {
+    // JSON if it parses, else the text itself as a string (`metric.type=G`).
+    json root;
+    StrictSax sax(&root);
+    if (json::sax_parse(o.value, &sax, json::input_format_t::json, true, false))
+      return root;
+    if (sax.syntax_error().empty()) Fail(o.origin(), sax.error());
+    return json(o.value);
+  }
+
+  const json* Optional(const json& obj, const char* key) const {
+    auto it = obj.find(key);
+    return it == obj.end() ? nullptr : &*it;
+  }
+  const json& Required(const json& obj, const char* key, const std::string& path,
+                       const std::string& what) const {
+    if (const json* j = Optional(obj, key)) return *j;
+    Fail(path.empty() ? "/" : path,
+         "missing required key '" + std::string(key) + "' (" + what + ")");
+  }
+  void CheckKeys(const json& obj, const std::string& path, const std::string& what,
+                 std::initializer_list<const char*> allowed) const {
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || it.key() == a;
+      if (!ok) {
+        std::vector<std::string> names(allowed.begin(), allowed.end());
+        Fail(Join(path, it.key()), "unknown key '" + it.key() + "' in " + what +
+                                       "; valid keys are: " + JoinNames(names));
+      }
+    }
+  }
+  std::string String(const json& j, const std::string& path) const {
+    if (!j.is_string()) Fail(path, "must be a string, got " + JsonKind(j) + " (" + Show(j) + ")");
+    return j.get<std::string>();
+  }
+  const json& Object(const json& j, const std::string& path, const std::string& what) const {
+    if (!j.is_object()) Fail(path, what + " must be an object, got " + JsonKind(j));
+    return j;
+  }
+
+  // --- blocks
+
+  void ReadBlockNames(const json& blocks) {
+    std::map<std::string, std::string> first;
+    for (size_t i = 0; i < blocks.size(); ++i) {
+      const std::string path = Join("/blocks", i);
+      const json& b = Object(blocks[i], path, "a block");
+      const std::string name = String(Required(b, "name", path, "the block's name"),
+                                      path + "/name");
+      if (name.empty() || name.find_first_of("./ ") != std::string::npos)
+        Fail(path + "/name", "block name '" + name +
+                                 "' must be non-empty without '.', '/' or spaces");
+      if (name == kLogBlockName || name == kSimulationName)
+        Fail(path + "/name", "block name '" + name +
+                                 "' is reserved (the \"log\" section's logger and "
+                                 "--set simulation.<key>)");
+      auto [it, fresh] = first.emplace(name, path);
+      if (!fresh) Fail(path + "/name", "duplicate block name '" + name + "' (also " +
+                                           it->second + ")");
+      names_.push_back(name);
+    }
+  }
+
+  void CheckOverrideTargets() const {
+    for (const DiagramOverride& o : override_order_) {
+      if (o.block == kSimulationName || o.block == kLogBlockName) continue;
+      bool found = false;
+      for (const auto& n : names_) found = found || n == o.block;
+      if (!found)
+        Fail(o.origin(), "no block named '" + o.block + "'; blocks are: " +
+                             JoinNames(names_) + " (and simulation, log)");
+    }
+  }
+
+  // Converts a JSON value to the generic form of `field`; Set checks the
+  // kind and size.
+  ParamValue ToParamValue(const json& j, const ParamField& field, bool rotation,
+                          const std::string& struct_name, const std::string& where) const {
+    auto expected = [&](const std::string& got) {
+      std::string kinds = KindName(field.kind, field.rows, field.cols);
+      if (rotation)
+        kinds += " (a list of rows), {\"rpy_deg\": [roll, pitch, yaw]} or "
+                 "{\"quat_wxyz\": [w, x, y, z]}";
+      Fail(where, struct_name + ": " + field.name + " expects " + kinds + ", got " + got);
+    };
+    auto numbers = [&](const json& a, size_t n, const std::string& what) {
+      if (!a.is_array() || a.size() != n)
+        Fail(where, struct_name + ": " + field.name + ": " + what + " must be an array of " +
+                        std::to_string(n) + " numbers, got " + Show(a));
+      std::vector<double> v;
+      for (const json& x : a) {
+        if (!x.is_number())
+          Fail(where, struct_name + ": " + field.name + ": " + what +
+                          " must hold numbers, got " + Show(a));
+        v.push_back(x.get<double>());
+      }
+      return v;
+    };
+    switch (j.type()) {
+      case json::value_t::boolean: return j.get<bool>();
+      case json::value_t::string: return j.get<std::string>();
+      case json::value_t::number_integer:
+      case json::value_t::number_unsigned: {
+        const double d = j.get<double>();
+        if (d >= std::numeric_limits<int>::min() && d <= std::numeric_limits<int>::max())
+          return static_cast<int>(j.get<long long>());
+        return d;
+      }
+      case json::value_t::number_float: return j.get<double>();
+      case json::value_t::object: {
+        if (!rotation) expected("an object " + Show(j));
+        if (j.size() != 1) expected(Show(j));
+        Eigen::MatrixXd R;
+        if (const json* rpy = Optional(j, "rpy_deg")) {
+          const std::vector<double> a = numbers(*rpy, 3, "rpy_deg");
+          for (double x : a)
+            if (!std::isfinite(x))
+              Fail(where, struct_name + ": " + field.name + ": rpy_deg must be finite");
+          constexpr double kDeg = M_PI / 180.0;
+          R = PlantInitialState::FromRollPitchYaw(a[0] * kDeg, a[1] * kDeg, a[2] * kDeg);
+        } else if (const json* q = Optional(j, "quat_wxyz")) {
+          const std::vector<double> a = numbers(*q, 4, "quat_wxyz");
+          try {
+            R = PlantInitialState::FromQuaternion(a[0], a[1], a[2], a[3]);
+          } catch (const InputError& e) {
+            Fail(where, struct_name + ": " + field.name + ": " + e.what());
+          }
+        } else {
+          expected(Show(j));
+        }
+        return R;
+      }
+      case json::value_t::array: {
+        if (j.size() > kMaxArrayElements)
+          Fail(where, struct_name + ": " + field.name + " has " + std::to_string(j.size()) +
+                          " elements; at most " + std::to_string(kMaxArrayElements));
+        if (j.empty()) return Eigen::VectorXd(0);
+        if (j.front().is_array()) {
+          const size_t cols = j.front().size();
+          if (cols == 0 || j.size() * cols > kMaxArrayElements) expected(Show(j));
+          Eigen::MatrixXd m(j.size(), cols);
+          for (size_t r = 0; r < j.size(); ++r) {
+            if (!j[r].is_array() || j[r].size() != cols)
+              Fail(where, struct_name + ": " + field.name +
+                              ": a matrix is a list of rows of equal length; row " +
+                              std::to_string(r) + " is " + Show(j[r]));
+            for (size_t c = 0; c < cols; ++c) {
+              if (!j[r][c].is_number()) expected(Show(j));
+              m(r, c) = j[r][c].get<double>();
+            }
+          }
+          return m;
+        }
+        Eigen::VectorXd v(j.size());
+        for (size_t i = 0; i < j.size(); ++i) {
+          if (!j[i].is_number()) expected(Show(j));
+          v[i] = j[i].get<double>();
+        }
+        return v;
+      }
+      default: break;
+    }
+    expected(JsonKind(j));
+    return 0.0;  // not reached: expected() throws
+  }
+
+  // Sets each entry on `params` (schema checks); records what was given.
+  void ApplyEntries(const std::vector<Entry>& entries, BlockParams* params,
+                    const BlockType* type, const std::string& what,
+                    std::vector<std::pair<std::string, std::string>>* given) const {
+    const ParamSchema& schema = params->schema();
+    for (const Entry& e : entries) {
+      if (!schema.has_field(e.key))
+        Fail(e.where, "unknown " + std::string(type ? "parameter" : "key") + " '" + e.key +
+                          "' of " + what + "; valid " + (type ? "parameters" : "keys") +
+                          " are: " + JoinNames(schema.field_names()));
+      const ParamField& f = schema.field(e.key);
+      const ParamValue v = ToParamValue(e.value, f, type && type->IsRotationParam(e.key),
+                                        schema.struct_name(), e.where);
+      try {
+        params->Set(e.key, v);
+      } catch (const InputError& err) {
+        Fail(e.where, err.what());
+      }
+      given->emplace_back(e.key, e.where);
+    }
+  }
+
+  template <typename Settings>
+  void ReadSettings(const json* section, const std::string& path, const std::string& name,
+                    Settings* out, std::initializer_list<const char*> other_keys) {
+    std::vector<Entry> entries;
+    if (section != nullptr) {
+      Object(*section, path, "\"" + name + "\"");
+      for (auto it = section->begin(); it != section->end(); ++it) {
+        bool other = false;
+        for (const char* k : other_keys) other = other || it.key() == k;
+        if (!other) entries.push_back({it.key(), it.value(), Join(path, it.key())});
+      }
+    }
+    auto o = overrides_.find(name);
+    if (o != overrides_.end())
+      for (const Entry& e : o->second) entries.push_back(e);
+    BlockParams params = BlockParams::Of(*out);
+    std::vector<std::pair<std::string, std::string>> given;
+    ApplyEntries(entries, &params, nullptr, "\"" + name + "\"", &given);
+    try {
+      params.Validate();
+    } catch (const InputError& e) {
+      Fail(path, e.what());
+    }
+    *out = params.get<Settings>();
+  }
+
+  void ReadBlock(const json& b, const std::string& path) {
+    CheckKeys(b, path, "a block", {"name", "type", "params", "description"});
+    BlockSpec block;
+    block.path = path;
+    block.name = b["name"].get<std::string>();  // checked by ReadBlockNames
+    std::string type_where = path + "/type";
+    std::string type_name = String(Required(b, "type", path, "the block's type"), type_where);
+    std::vector<Entry> entries;
+    if (const json* p = Optional(b, "params")) {
+      Object(*p, path + "/params", "\"params\"");
+      for (auto it = p->begin(); it != p->end(); ++it)
+        entries.push_back({it.key(), it.value(), Join(path + "/params", it.key())});
+    }
+    auto o = overrides_.find(block.name);
+    if (o != overrides_.end()) {
+      for (const Entry& e : o->second) {
+        if (e.key == "type") {
+          if (!e.value.is_string())
+            Fail(e.where, "a block type must be a string, got " + Show(e.value));
+          type_name = e.value.get<std::string>();
+          type_where = e.where;
+        } else {
+          entries.push_back(e);
+        }
+      }
+    }
+    if (const json* d = Optional(b, "description"))
+      block.description = String(*d, path + "/description");
+    block.type = registry_->Find(type_name);
+    if (block.type == nullptr)
+      Fail(type_where, "unknown block type '" + type_name + "'; valid types are: " +
+                           JoinNames(registry_->type_names()));
+    block.params = block.type->defaults;
+    ApplyEntries(entries, &block.params, block.type,
+                 "block '" + block.name + "' (" + block.type->name + ")", &block.given);
+    if (block.type->resolve) block.type->resolve(&block.params, block.given_names());
+    try {
+      block.params.Validate();
+    } catch (const InputError& e) {
+      const std::string field = FieldNamedIn(e.what(), block.params.schema());
+      Fail(field.empty() ? path + "/params" : block.WhereIs(field), e.what());
+    }
+    spec_.blocks.push_back(std::move(block));
+  }
+
+  // --- connections, exports, log
+
+  std::string PortName(const json& j, const std::string& path) const {
+    const std::string s = String(j, path);
+    const size_t dot = s.find('.');
+    if (dot == std::string::npos || dot == 0 || dot + 1 == s.size())
+      Fail(path, "'" + s + "' is not of the form block.port");
+    return s;
+  }
+
+  void ReadConnections(const json& c) {
+    if (!c.is_array()) Fail("/connections", "must be an array, got " + JsonKind(c));
+    if (c.size() > kMaxConnections)
+      Fail("/connections", std::to_string(c.size()) + " connections; at most " +
+                               std::to_string(kMaxConnections));
+    for (size_t i = 0; i < c.size(); ++i) {
+      const std::string path = Join("/connections", i);
+      ConnectionSpec s;
+      s.path = path;
+      const json& e = c[i];
+      if (e.is_array()) {
+        if (e.size() != 2)
+          Fail(path, "a connection is [\"block.output\", \"block.input\"] or "
+                     "{\"from\": ..., \"to\": ...}, got " + Show(e));
+        s.from_path = path + "/0";
+        s.to_path = path + "/1";
+        s.from = PortName(e[0], s.from_path);
+        s.to = PortName(e[1], s.to_path);
+      } else if (e.is_object()) {
+        CheckKeys(e, path, "a connection", {"from", "to"});
+        s.from_path = path + "/from";
+        s.to_path = path + "/to";
+        s.from = PortName(Required(e, "from", path, "\"block.output\""), s.from_path);
+        s.to = PortName(Required(e, "to", path, "\"block.input\""), s.to_path);
+      } else {
+        Fail(path, "a connection is [\"block.output\", \"block.input\"] or "
+                   "{\"from\": ..., \"to\": ...}, got " + JsonKind(e));
+      }
+      spec_.connections.push_back(std::move(s));
+    }
+  }
+
+  void ReadExports(const json& e) {
+    Object(e, "/exports", "\"exports\"");
+    CheckKeys(e, "/exports", "\"exports\"", {"inputs", "outputs"});
+    size_t ports = 0;
+    for (const char* k : {"inputs", "outputs"})
+      if (const json* x = Optional(e, k))
+        for (const json& v : *x) ports += v.is_array() ? v.size() : 1;
+    if (ports > kMaxConnections)
+      Fail("/exports", std::to_string(ports) + " exported ports; at most " +
+                           std::to_string(kMaxConnections));
+    if (const json* in = Optional(e, "inputs")) {
+      Object(*in, "/exports/inputs", "\"inputs\"");
+      for (auto it = in->begin(); it != in->end(); ++it) {
+        ExportSpec x;
+        x.name = it.key();
+        x.path = Join("/exports/inputs", it.key());
+        if (it.value().is_array()) {
+          if (it.value().empty()) Fail(x.path, "must list at least one input");
+          for (size_t i = 0; i < it.value().size(); ++i)
+            x.ports.push_back(PortName(it.value()[i], Join(x.path, i)));
+        } else {
+          x.ports.push_back(PortName(it.value(), x.path));
+        }
+        spec_.exported_inputs.push_back(std::move(x));
+      }
+    }
+    if (const json* out = Optional(e, "outputs")) {
+      Object(*out, "/exports/outputs", "\"outputs\"");
+      for (auto it = out->begin(); it != out->end(); ++it) {
+        ExportSpec x;
+        x.name = it.key();
+        x.path = Join("/exports/outputs", it.key());
+        x.ports.push_back(PortName(it.value(), x.path));
+        spec_.exported_outputs.push_back(std::move(x));
+      }
+    }
+  }
+
+  void ReadSimulation(const json* s) {
+    ReadSettings(s, "/simulation", kSimulationName, &spec_.simulation, {});
+  }
+
+  void ReadLog(const json* l) {
+    if (l != nullptr) {
+      Object(*l, "/log", "\"log\"");
+      CheckKeys(*l, "/log", "\"log\"", {"period_s", "signals"});
+    }
+    ReadSettings(l, "/log", kLogBlockName, &spec_.log, {"signals"});
+    if (l == nullptr) return;
+    const json* signals = Optional(*l, "signals");
+    if (signals == nullptr) return;
+    if (!signals->is_array())
+      Fail("/log/signals", "must be an array, got " + JsonKind(*signals));
+    if (signals->size() > kMaxLogSignals)
+      Fail("/log/signals", std::to_string(signals->size()) + " signals; at most " +
+                               std::to_string(kMaxLogSignals));
+    for (size_t i = 0; i < signals->size(); ++i) {
+      const std::string path = Join("/log/signals", i);
+      const json& s = (*signals)[i];
+      LogSignalSpec sig;
+      sig.path = path;
+      if (s.is_string()) {
+        sig.from = PortName(s, path);
+      } else if (s.is_object()) {
+        CheckKeys(s, path, "a log signal", {"from", "name", "components"});
+        sig.from = PortName(Required(s, "from", path, "\"block.output\""), path + "/from");
+        if (const json* n = Optional(s, "name")) sig.name = String(*n, path + "/name");
+        if (const json* c = Optional(s, "components")) {
+          if (!c->is_array() || c->empty() || c->size() > kMaxArrayElements)
+            Fail(path + "/components", "must be a non-empty array of names");
+          for (size_t k = 0; k < c->size(); ++k)
+            sig.components.push_back(String((*c)[k], Join(path + "/components", k)));
+        }
+      } else {
+        Fail(path, "a log signal is \"block.output\" or {\"from\": ..., \"name\": ...}, "
+                   "got " + JsonKind(s));
+      }
+      if (sig.name.empty()) sig.name = sig.from.substr(sig.from.find('.') + 1);
+      if (sig.name.find_first_of("./ ") != std::string::npos)
+        Fail(s.is_object() ? path + "/name" : path,
+             "log channel name '" + sig.name + "' must be non-empty without '.', '/' or "
+             "spaces");
+      spec_.log_signals.push_back(std::move(sig));
+    }
+  }
+
+  std::string file_;
+  const BlockRegistry* registry_;
+  std::map<std::string, std::vector<Entry>> overrides_;
+  std::vector<DiagramOverride> override_order_;
+  std::vector<std::string> names_;
+  DiagramSpec spec_;
+};
+
+// ---------------------------------------------------------------- saving
+
+ordered_json ToJson(const ParamValue& v) {
+  switch (v.index()) {
+    case 0: return std::get<double>(v);
+    case 1: return std::get<int>(v);
+    case 2: return std::get<bool>(v);
+    case 3: return std::get<std::string>(v);
+    case 4: {
+      ordered_json a = ordered_json::array();
+      const auto& x = std::get<Eigen::VectorXd>(v);
+      for (int i = 0; i < x.size(); ++i) a.push_back(x[i]);
+      return a;
+    }
+    case 5: {
+      ordered_json a = ordered_json::array();
+      const auto& m = std::get<Eigen::MatrixXd>(v);
+      for (int r = 0; r < m.rows(); ++r) {
+        ordered_json row = ordered_json::array();
+        for (int c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
+        a.push_back(row);
+      }
+      return a;
+    }
+  }
+  return nullptr;
+}
+
+// Like the shipped files: a container on one line when it fits in 100
+// columns, else one element per line.
+std::string Inline(const ordered_json& j) {
+  if (j.is_array()) {
+    std::string out = "[";
+    for (size_t i = 0; i < j.size(); ++i) out += (i ? ", " : "") + Inline(j[i]);
+    return out + "]";
+  }
+  if (j.is_object()) {
+    std::string out = "{";
+    bool first = true;
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      out += (first ? "" : ", ") + ordered_json(it.key()).dump() + ": " + Inline(it.value());
+      first = false;
+    }
+    return out + "}";
+  }
+  return j.dump(-1, ' ', false, ordered_json::error_handler_t::replace);
+}
+
+void Pretty(const ordered_json& j, size_t indent, std::string* out) {
+  const std::string in(indent, ' ');
+  const std::string flat = Inline(j);
+  if (!j.is_structured() || j.empty() || indent + flat.size() <= 100) {
+    *out += flat;
+    return;
+  }
+  const bool array = j.is_array();
+  *out += array ? "[\n" : "{\n";
+  size_t i = 0;
+  for (auto it = j.begin(); it != j.end(); ++it, ++i) {
+    *out += in + "  ";
+    if (!array) *out += ordered_json(it.key()).dump() + ": ";
+    Pretty(it.value(), indent + 2, out);
+    *out += i + 1 < j.size() ? ",\n" : "\n";
+  }
+  *out += in + (array ? "]" : "}");
+}
+
+ordered_json ParamsJson(const BlockParams& p) {
+  ordered_json o = ordered_json::object();
+  for (const ParamField& f : p.schema().fields()) o[f.name] = ToJson(p.Get(f.name));
+  return o;
+}
+
+}  // namespace
+
+DiagramOverride DiagramOverride::Parse(const std::string& assignment) {
+  const size_t eq = assignment.find('=');
+  const size_t dot = assignment.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot == 0 || dot + 1 >= eq)
+    throw InputError("--set '" + assignment +
+                     "' must be of the form block.param=value (e.g. "
+                     "metric.type=G, plant.mass_kg=0.7, simulation.duration_s=2)");
+  DiagramOverride o;
+  o.block = assignment.substr(0, dot);
+  o.key = assignment.substr(dot + 1, eq - dot - 1);
+  o.value = assignment.substr(eq + 1);
+  return o;
+}
+
+std::string DiagramOverride::origin() const {
+  return "--set " + block + "." + key + "=" + value;
+}
+
+DiagramSpec LoadDiagramString(const std::string& text, const std::string& file_name,
+                              const LoadOptions& options) {
+  if (text.size() > kMaxDiagramFileBytes)
+    throw DiagramError(file_name, "",
+                       "the file has " + std::to_string(text.size()) +
+                           " bytes; a diagram file may have at most " +
+                           std::to_string(kMaxDiagramFileBytes));
+  const json root = ParseStrict(text, file_name, "");
+  Loader loader(file_name, options);
+  return loader.Load(root);
+}
+
+DiagramSpec LoadDiagramFile(const std::string& path, const LoadOptions& options) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw DiagramError(path, "", "is a folder, not a diagram file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw DiagramError(path, "", std::string("cannot open: ") + std::strerror(errno));
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw DiagramError(path, "", "cannot read the file (is it a folder?)");
+  if (static_cast<size_t>(size) > kMaxDiagramFileBytes)
+    throw DiagramError(path, "",
+                       "the file has " + std::to_string(size) +
+                           " bytes; a diagram file may have at most " +
+                           std::to_string(kMaxDiagramFileBytes));
+  in.seekg(0, std::ios::beg);
+  std::string text(static_cast<size_t>(size), '\0');
+  in.read(text.data(), size);
+  if (!in) throw DiagramError(path, "", "cannot read the file");
+  return LoadDiagramString(text, path, options);
+}
+
+std::string SaveDiagramJson(const DiagramSpec& spec) {
+  ordered_json j;
+  if (!spec.schema_ref.empty()) j["$schema"] = spec.schema_ref;
+  j["format"] = kDiagramFormat;
+  j["version"] = kDiagramFormatVersion;
+  if (!spec.description.empty()) j["description"] = spec.description;
+  ordered_json blocks = ordered_json::array();
+  for (const BlockSpec& b : spec.blocks) {
+    ordered_json o;
+    o["name"] = b.name;
+    o["type"] = b.type->name;
+    if (!b.description.empty()) o["description"] = b.description;
+    o["params"] = ParamsJson(b.params);
+    blocks.push_back(std::move(o));
+  }
+  j["blocks"] = std::move(blocks);
+  ordered_json connections = ordered_json::array();
+  for (const ConnectionSpec& c : spec.connections)
+    connections.push_back(ordered_json::array({c.from, c.to}));
+  j["connections"] = std::move(connections);
+  if (!spec.exported_inputs.empty() || !spec.exported_outputs.empty()) {
+    ordered_json e = ordered_json::object();
+    if (!spec.exported_inputs.empty()) {
+      ordered_json in = ordered_json::object();
+      for (const ExportSpec& x : spec.exported_inputs) {
+        if (x.ports.size() == 1) {
+          in[x.name] = x.ports[0];
+        } else {
+          in[x.name] = x.ports;
+        }
+      }
+      e["inputs"] = std::move(in);
+    }
+    if (!spec.exported_outputs.empty()) {
+      ordered_json out = ordered_json::object();
+      for (const ExportSpec& x : spec.exported_outputs) out[x.name] = x.ports.at(0);
+      e["outputs"] = std::move(out);
+    }
+    j["exports"] = std::move(e);
+  }
+  j["simulation"] = ParamsJson(BlockParams::Of(spec.simulation));
+  ordered_json log = ParamsJson(BlockParams::Of(spec.log));
+  ordered_json signals = ordered_json::array();
+  for (const LogSignalSpec& s : spec.log_signals) {
+    const std::string port = s.from.substr(s.from.find('.') + 1);
+    if (s.name == port && s.components.empty()) {
+      signals.push_back(s.from);
+    } else {
+      ordered_json o;
+      o["from"] = s.from;
+      o["name"] = s.name;
+      if (!s.components.empty()) o["components"] = s.components;
+      signals.push_back(std::move(o));
+    }
+  }
+  log["signals"] = std::move(signals);
+  j["log"] = std::move(log);
+  std::string out;
+  Pretty(j, 0, &out);
+  return out + "\n";
+}
+
+void SaveDiagramFile(const DiagramSpec& spec, const std::string& path) {
+  WriteFileAtomically(path, SaveDiagramJson(spec));
+}
+
+}  // namespace roterr

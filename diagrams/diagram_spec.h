@@ -1,0 +1,163 @@
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "framework/block_registry.h"
+#include "framework/diagram.h"
+#include "framework/diagram_builder.h"
+#include "framework/errors.h"
+#include "framework/parameters.h"
+#include "framework/primitives/logger.h"
+#include "framework/simulator.h"
+
+namespace roterr {
+
+/// An error in a diagram description, located: the file and the JSON path
+/// (`/blocks/3/params/mass_kg`) or the `--set` it came from, and for syntax
+/// errors the line and column. what() is
+/// `file: /path: detail` or `file:line:column: detail`.
+class DiagramError : public InputError {
+ public:
+  DiagramError(std::string file, std::string where, std::string detail,
+               int line = 0, int column = 0);
+  const std::string& file() const { return file_; }
+  /// The JSON path or `--set block.param=value`; "" for the whole file.
+  const std::string& where() const { return where_; }
+  const std::string& detail() const { return detail_; }
+  int line() const { return line_; }
+  int column() const { return column_; }
+
+ private:
+  std::string file_, where_, detail_;
+  int line_, column_;
+};
+
+/// The simulation settings of a diagram file ("simulation").
+struct SimulationSettings {
+  double duration_s = 10.0;
+  IntegratorType integrator = IntegratorType::kRk4;
+  /// RK4: the step. Dormand-Prince: the largest step.
+  double step_s = 1e-3;
+  double rtol = 1e-6;  ///< Dormand-Prince only
+  double atol = 1e-9;  ///< Dormand-Prince only
+  double initial_step_s = 0.0;  ///< Dormand-Prince only; 0: automatic
+  bool check_finite = true;
+
+  SimulatorOptions options() const;
+  static const ParamSchema& Schema();
+};
+
+/// The "log" section's settings (its signals are listed separately).
+struct LogSettings {
+  double period_s = 0.001;
+  static const ParamSchema& Schema();
+};
+
+/// One block of a diagram: its name, registered type and parameters.
+struct BlockSpec {
+  std::string name;
+  const BlockType* type = nullptr;
+  /// The type's parameter struct, every default filled in, validated.
+  BlockParams params;
+  /// The parameters the file (or a --set) gave, in that order, each with
+  /// where it was given (its JSON path or the --set).
+  std::vector<std::pair<std::string, std::string>> given;
+  /// Where parameter `param` was given; the block's "/params" path when
+  /// it has its default.
+  std::string WhereIs(const std::string& param) const;
+  std::vector<std::string> given_names() const;
+  std::string description;
+  std::string path;  ///< where it was read, e.g. "/blocks/3"
+};
+
+/// "block.port" to "block.port".
+struct ConnectionSpec {
+  std::string from, to;
+  std::string path, from_path, to_path;
+};
+
+/// A port made a port of the diagram (for nesting it in C++).
+struct ExportSpec {
+  std::string name;
+  /// "block.port": one source for an output; one or more inputs fed by
+  /// the same diagram input.
+  std::vector<std::string> ports;
+  std::string path;
+};
+
+/// One logged signal: an output port, the channel name (CSV column prefix)
+/// and optional component names.
+struct LogSignalSpec {
+  std::string from;
+  std::string name;
+  std::vector<std::string> components;
+  std::string path;
+};
+
+/// A diagram as data: what a file says, resolved. Built with BuildDiagram;
+/// read from JSON and written back by diagram_loader.h.
+struct DiagramSpec {
+  std::string file;  ///< for messages
+  std::string description;
+  std::string schema_ref;  ///< the file's "$schema", kept when saving
+  std::vector<BlockSpec> blocks;
+  std::vector<ConnectionSpec> connections;
+  std::vector<ExportSpec> exported_inputs, exported_outputs;
+  SimulationSettings simulation;
+  LogSettings log;
+  std::vector<LogSignalSpec> log_signals;
+
+  /// The block called `name`; nullptr if none.
+  const BlockSpec* FindBlock(const std::string& name) const;
+  BlockSpec* FindBlock(const std::string& name);
+  /// The same; throws DiagramError listing the block names.
+  const BlockSpec& GetBlock(const std::string& name) const;
+  std::vector<std::string> block_names() const;
+  /// Throws DiagramError at `where` with `detail`.
+  [[noreturn]] void Fail(const std::string& where, const std::string& detail) const;
+};
+
+/// The name under which the "log" section's logger is added; no block may
+/// use it, nor "simulation".
+inline constexpr const char* kLogBlockName = "log";
+inline constexpr const char* kSimulationName = "simulation";
+
+struct BuildOptions {
+  /// Called after the file's blocks, connections and logger are added and
+  /// before Build(), to add blocks of the caller's own (a progress meter).
+  std::function<void(DiagramBuilder&)> add_extras;
+};
+
+/// A built diagram and its loggers.
+struct BuiltDiagram {
+  std::unique_ptr<Diagram> diagram;
+  /// The "log" section's logger; nullptr when nothing is logged.
+  const Logger* log = nullptr;
+  /// Logger blocks of the file, by block name, in file order.
+  std::vector<std::pair<std::string, const Logger*>> logger_blocks;
+};
+
+/// Makes every block and wires the diagram through DiagramBuilder, so its
+/// checks and messages apply; each error is rethrown as a DiagramError at
+/// the JSON path of the block, connection, export or log signal behind it
+/// (an unconnected input: its block; an algebraic loop: /connections).
+BuiltDiagram BuildDiagram(const DiagramSpec& spec, const BuildOptions& options = {});
+
+/// The first field of `schema` named in `message` as a whole word (after
+/// the "Struct: " prefix), or "": how an error of a struct-level rule or of
+/// a block's constructor is traced back to the parameter at fault.
+std::string FieldNamedIn(const std::string& message, const ParamSchema& schema);
+
+/// Limits for `roterr run`, so that no file can make a run that does not
+/// end: at most kMaxRunSteps integration steps (duration / step_s) and
+/// events of any periodic block, and at most kMaxLogValues logged numbers.
+inline constexpr double kMaxRunSteps = 1e8;
+inline constexpr double kMaxLogValues = 1e8;
+/// Throws DiagramError naming the setting and the count when a run of
+/// `diagram` for `duration_s` would exceed the limits.
+void CheckRunSize(const DiagramSpec& spec, const Diagram& diagram, double duration_s);
+
+}  // namespace roterr

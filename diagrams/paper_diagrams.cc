@@ -1,0 +1,150 @@
+#include "diagrams/paper_diagrams.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "blocks/attitude_command.h"
+#include "blocks/attitude_controller.h"
+#include "blocks/position_controller.h"
+#include "diagrams/block_types.h"
+#include "diagrams/diagram_loader.h"
+
+namespace roterr {
+namespace {
+
+const BlockSpec& Block(const DiagramSpec& spec, const std::string& name,
+                       const std::vector<std::string>& types) {
+  const BlockSpec& b = spec.GetBlock(name);
+  if (std::find(types.begin(), types.end(), b.type->name) == types.end())
+    spec.Fail(b.path + "/type", "a cascade's block '" + name + "' must be of type " +
+                                    JoinNames(types) + ", not " + b.type->name);
+  return b;
+}
+
+std::vector<double> ToStd(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+}  // namespace
+
+std::string PaperDiagramPath(const std::string& dir, const ExperimentSpec& e) {
+  return dir + "/" + e.key + ".json";
+}
+
+DiagramSpec LoadPaperDiagram(const std::string& dir, const ExperimentSpec& e,
+                             MetricId metric, const MetricParams& metric_params,
+                             PlantType plant) {
+  char a_yaw[40];
+  std::snprintf(a_yaw, sizeof(a_yaw), "%.17g", metric_params.a_yaw);
+  LoadOptions options;
+  options.overrides = {
+      {"metric", "type", MetricBlockTypeName(metric)},
+      {"metric", "a_yaw", a_yaw},
+      {"metric", "d_yaw", metric_params.d_yaw == DYawTerm::kSin ? "sin" : "none"},
+      {"plant", "type",
+       plant == PlantType::kSimbody ? "simbody_quadrotor_plant" : "rigid_body_quadrotor_plant"}};
+  return LoadDiagramFile(PaperDiagramPath(dir, e), options);
+}
+
+CascadeConfig CascadeConfigOf(const DiagramSpec& spec) {
+  CascadeConfig c;
+  std::vector<std::string> metric_types = MetricBlockTypeNames();
+  const BlockSpec& metric = Block(spec, "metric", metric_types);
+  for (MetricId id : kAllMetricIds)
+    if (MetricBlockTypeName(id) == metric.type->name) c.metric = std::string(MetricLetter(id));
+  c.metric_params = metric.params.get<MetricParams>();
+  c.position = Block(spec, "position_controller", {"position_controller"})
+                   .params.get<PositionControllerParams>();
+  c.command = Block(spec, "attitude_command", {"attitude_command"})
+                  .params.get<AttitudeCommandParams>();
+  c.attitude = Block(spec, "attitude_controller", {"attitude_controller"})
+                   .params.get<AttitudeControllerParams>();
+  const BlockSpec& plant =
+      Block(spec, "plant", {"simbody_quadrotor_plant", "rigid_body_quadrotor_plant"});
+  const auto& pp = plant.params.get<QuadrotorPlantBlockParams>();
+  c.vehicle = pp.vehicle;
+  c.plant = plant.type->name == "simbody_quadrotor_plant" ? PlantType::kSimbody
+                                                           : PlantType::kRigidBody;
+  c.rotor_model = pp.rotor_model;
+  c.initial = pp.initial();
+  c.mixer_mode = Block(spec, "mixer", {"mixer"}).params.get<MixerBlockParams>().mode;
+  c.control_rate_hz =
+      1.0 / Block(spec, "thrust_hold", {"zero_order_hold"})
+                .params.get<ZeroOrderHoldBlockParams>()
+                .period_s;
+  c.simulator = spec.simulation.options();
+  c.duration_s = spec.simulation.duration_s;
+  c.log_period_s = spec.log.period_s;
+  const BlockSpec& ref = Block(spec, "reference",
+                               {"setpoint_reference", "step_reference", "minimum_jerk_trajectory"});
+  if (ref.type->name == "setpoint_reference") {
+    const auto& r = ref.params.get<SetpointReferenceParams>();
+    c.reference.kind = ReferenceConfig::Kind::kSetpoint;
+    c.reference.p_W = r.p_W;
+    c.reference.yaw_rad = r.yaw_rad;
+  } else if (ref.type->name == "step_reference") {
+    const auto& r = ref.params.get<StepReferenceParams>();
+    c.reference.kind = ReferenceConfig::Kind::kStep;
+    c.reference.p_before_W = r.p_before_W;
+    c.reference.yaw_before_rad = r.yaw_before_rad;
+    c.reference.p_W = r.p_after_W;
+    c.reference.yaw_rad = r.yaw_after_rad;
+    c.reference.t_step_s = r.t_step_s;
+  } else {
+    const auto& r = ref.params.get<MinimumJerkTrajectoryParams>();
+    c.reference.kind = ReferenceConfig::Kind::kMinimumJerk;
+    c.reference.times_s = ToStd(r.times_s);
+    c.reference.positions_W = r.positions();
+    c.reference.yaws_rad = ToStd(r.yaws_rad);
+  }
+  return c;
+}
+
+CascadeRun RunCascadeDiagram(const DiagramSpec& spec) {
+  CascadeRun run;
+  run.config = CascadeConfigOf(spec);
+  BuiltDiagram built = BuildDiagram(spec);
+  if (built.log == nullptr) spec.Fail("/log", "a cascade run needs a \"log\" section");
+  CheckRunSize(spec, *built.diagram, spec.simulation.duration_s);
+  run.columns = built.log->column_names();
+  const auto t0 = std::chrono::steady_clock::now();
+  Simulator sim(*built.diagram, nullptr, spec.simulation.options());
+  sim.AdvanceTo(spec.simulation.duration_s);
+  run.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  run.steps = sim.num_steps();
+  run.log = built.log->log(sim.context());
+  return run;
+}
+
+std::vector<CascadeRun> RunAllCascadeDiagrams(const std::vector<DiagramSpec>& specs,
+                                              int jobs) {
+  std::vector<CascadeRun> runs(specs.size());
+  std::atomic<size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto worker = [&]() {
+    for (size_t i = next++; i < specs.size(); i = next++) {
+      try {
+        runs[i] = RunCascadeDiagram(specs[i]);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next = specs.size();
+      }
+    }
+  };
+  const int n = std::max(1, std::min<int>(jobs, static_cast<int>(specs.size())));
+  std::vector<std::thread> threads;
+  for (int t = 0; t < n; ++t) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+  return runs;
+}
+
+}  // namespace roterr

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "blocks/metric_block.h"
+#include "diagrams/cascade.h"
+#include "diagrams/diagram_spec.h"
+#include "diagrams/paper_experiments.h"
+
+namespace roterr {
+
+/// The file of experiment `e` in `dir`: `<dir>/<e.key>.json`
+/// (diagrams/paper/ in the source tree, share/roterr/paper installed).
+std::string PaperDiagramPath(const std::string& dir, const ExperimentSpec& e);
+
+/// Loads experiment `e`'s file as `roterr reproduce` runs it: the block
+/// "metric" gets the type of `metric` and `metric_params`, the block
+/// "plant" the type of `plant` (both through load overrides, exactly like
+/// `--set metric.type=... --set plant.type=...`).
+DiagramSpec LoadPaperDiagram(const std::string& dir, const ExperimentSpec& e,
+                             MetricId metric, const MetricParams& metric_params,
+                             PlantType plant);
+
+/// What a diagram wired like BuildCascade's says, in CascadeConfig's terms:
+/// it reads the blocks reference, position_controller, attitude_command,
+/// metric, attitude_controller, thrust_hold, mixer and plant, and the
+/// simulation and log settings. Used for summaries and run.json, so they
+/// report the values the run used. Throws DiagramError naming a missing
+/// block or a block of a type that does not fit.
+CascadeConfig CascadeConfigOf(const DiagramSpec& spec);
+
+/// Builds `spec` and simulates it for simulation.duration_s; the record is
+/// the "log" section's, the config CascadeConfigOf(spec).
+CascadeRun RunCascadeDiagram(const DiagramSpec& spec);
+
+/// RunCascadeDiagram for every spec, `jobs` at a time (each run builds its
+/// own diagram and plant); results in the order of `specs`. The first error
+/// of any run is rethrown after all threads have stopped.
+std::vector<CascadeRun> RunAllCascadeDiagrams(const std::vector<DiagramSpec>& specs,
+                                              int jobs);
+
+}  // namespace roterr

@@ -1,0 +1,89 @@
+#!/usr/bin/python3
+"""Validates every diagram file shipped in diagrams/ against
+docs/diagram.schema.json, checks that deliberately bad files fail, and that
+the schema's block types are the tool's (`roterr blocks --json`).
+
+Usage: diagram_schema_test.py SOURCE_DIR ROTERR_EXE
+Needs the Debian package python3-jsonschema (scripts/install-deps.sh).
+"""
+import copy
+import json
+import pathlib
+import subprocess
+import sys
+
+try:
+    import jsonschema
+except ImportError:
+    print("diagram_schema_test: the Python package jsonschema is missing for "
+          f"{sys.executable}; install the Debian package python3-jsonschema "
+          "(scripts/install-deps.sh does)")
+    sys.exit(1)
+
+source = pathlib.Path(sys.argv[1])
+roterr = sys.argv[2]
+schema = json.loads((source / "docs/diagram.schema.json").read_text())
+jsonschema.Draft7Validator.check_schema(schema)
+validator = jsonschema.Draft7Validator(schema)
+
+passed = failed = 0
+
+
+def check(ok, what):
+    global passed, failed
+    if ok:
+        passed += 1
+    else:
+        failed += 1
+        print("FAILED:", what)
+
+
+files = sorted((source / "diagrams").rglob("*.json"))
+check(len(files) >= 5, f"at least 5 shipped diagram files, found {len(files)}")
+for f in files:
+    errors = [f"{'/'.join(map(str, e.path))}: {e.message}"
+              for e in validator.iter_errors(json.loads(f.read_text()))]
+    check(not errors, f"{f.relative_to(source)} is valid: {errors}")
+
+# Deliberately bad files: each edit of a good file must make it invalid.
+good = json.loads((source / "diagrams/examples/hover_step.json").read_text())
+
+
+def bad(name, edit):
+    doc = copy.deepcopy(good)
+    edit(doc)
+    check(not validator.is_valid(doc), f"bad file '{name}' is rejected")
+
+
+bad("unknown top-level key", lambda d: d.update(conections=[]))
+bad("missing blocks", lambda d: d.pop("blocks"))
+bad("version 2", lambda d: d.update(version=2))
+bad("other format", lambda d: d.update(format="simulink"))
+bad("unknown block key", lambda d: d["blocks"][0].update(parms={}))
+bad("block without type", lambda d: d["blocks"][0].pop("type"))
+bad("unknown block type", lambda d: d["blocks"][0].update(type="gian"))
+bad("block name with a dot", lambda d: d["blocks"][0].update(name="a.b"))
+bad("reserved block name", lambda d: d["blocks"][0].update(name="log"))
+bad("connection of three", lambda d: d["connections"].append(["a.y", "b.u", "c.u"]))
+bad("port without a dot", lambda d: d["connections"].append(["a", "b.u"]))
+bad("unknown simulation key", lambda d: d["simulation"].update(step=1))
+bad("negative duration", lambda d: d["simulation"].update(duration_s=-1))
+bad("unknown integrator", lambda d: d["simulation"].update(integrator="euler"))
+bad("null parameter", lambda d: d["blocks"][0]["params"].update(t_step_s=None))
+bad("rotation with two angles",
+    lambda d: d["blocks"][8]["params"].update(initial_R_WB={"rpy_deg": [0, 0]}))
+bad("log signal with an unknown key",
+    lambda d: d["log"]["signals"].append({"from": "plant.w_B", "unit": "rad/s"}))
+
+# The schema's types are the registered ones with their aliases.
+catalog = json.loads(subprocess.run([roterr, "blocks", "--json"], check=True,
+                                    capture_output=True, text=True).stdout)
+registered = sorted(n for t in catalog for n in [t["name"]] + t["aliases"])
+in_schema = sorted(schema["definitions"]["block"]["properties"]["type"].get("enum", []))
+check(registered == in_schema,
+      "docs/diagram.schema.json lists the registered block types and aliases: "
+      f"missing {sorted(set(registered) - set(in_schema))}, "
+      f"extra {sorted(set(in_schema) - set(registered))}")
+
+print(f"{passed} passed, {failed} failed")
+sys.exit(1 if failed else 0)

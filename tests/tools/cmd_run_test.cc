@@ -1,0 +1,226 @@
+// `roterr run`, `validate`, `graph` and `blocks`, run as programs: exit
+// codes (0 success, 2 bad input, 1 internal failure), files written,
+// messages.
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::Not;
+using ::testing::StartsWith;
+
+const std::string kSource = ROTERR_SOURCE_DIR;
+const std::string kExp1 = kSource + "/diagrams/paper/exp1_direction_change.json";
+const std::string kHover = kSource + "/diagrams/examples/hover_step.json";
+
+std::string ReadFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void WriteFile(const fs::path& p, const std::string& content) {
+  std::ofstream out(p, std::ios::binary);
+  out << content;
+}
+
+fs::path WorkDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::path(TEST_WORK_DIR) /
+                       (std::string(info->test_suite_name()) + "." + info->name());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+struct Result {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+Result Roterr(const fs::path& dir, const std::string& args) {
+  const std::string cmd = "cd '" + dir.string() + "' && '" + std::string(ROTERR_EXE) + "' " +
+                          args + " < /dev/null > stdout.txt 2> stderr.txt";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = ReadFile(dir / "stdout.txt");
+  r.err = ReadFile(dir / "stderr.txt");
+  return r;
+}
+
+TEST(CmdRunTest, RunWritesTheLogAndTheResolvedConfiguration) {
+  const fs::path dir = WorkDir();
+  const Result r = Roterr(dir, "run '" + kHover + "' --out out --set metric.type=A");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("simulated 4 s in 4000 steps"));
+  const std::string csv = ReadFile(dir / "out/log.csv");
+  EXPECT_THAT(csv, StartsWith("time,position_W.x,position_W.y,position_W.z,velocity_W.x"));
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 401);
+  const auto j = nlohmann::json::parse(ReadFile(dir / "out/run.json"));
+  EXPECT_EQ(j["roterr_version"], "0.1.0");
+  EXPECT_TRUE(j.contains("git_revision"));
+  EXPECT_GT(j["wall_time_s"].get<double>(), 0);
+  EXPECT_EQ(j["steps"], 4000);
+  EXPECT_EQ(j["overrides"][0], "metric.type=A");
+  EXPECT_EQ(j["outputs"]["log"], "log.csv");
+  // Resolved: the override applied, every default written.
+  EXPECT_EQ(j["diagram"]["blocks"][3]["type"], "metric_so3_sin");
+  EXPECT_EQ(j["diagram"]["simulation"]["rtol"], 1e-6);
+  EXPECT_EQ(j["diagram"]["blocks"][1]["params"]["kp_per_s2"][2], 6.0);
+  // No temporary file is left behind.
+  for (const auto& e : fs::directory_iterator(dir / "out"))
+    EXPECT_THAT(e.path().filename().string(), Not(HasSubstr("tmp")));
+}
+
+TEST(CmdRunTest, TheResolvedDiagramRunsAgainToTheSameLog) {
+  const fs::path dir = WorkDir();
+  ASSERT_EQ(Roterr(dir, "run '" + kHover + "' --out a --t-end 1.5").exit_code, 0);
+  const auto j = nlohmann::json::parse(ReadFile(dir / "a/run.json"));
+  WriteFile(dir / "resolved.json", j["diagram"].dump(2));
+  const Result r = Roterr(dir, "run resolved.json --out b");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(ReadFile(dir / "a/log.csv"), ReadFile(dir / "b/log.csv"));
+  EXPECT_THAT(ReadFile(dir / "a/log.csv"), HasSubstr("\n1.5,"));
+}
+
+// A run long enough to draw the bar (over 1 s of wall time) gives the same
+// numbers with and without it.
+TEST(CmdRunTest, ProgressBarDoesNotChangeTheRun) {
+  const fs::path dir = WorkDir();
+  const std::string run = "run '" + kExp1 + "' --t-end 100 --set log.period_s=0.01 ";
+  const Result with = Roterr(dir, run + "--out with --progress always");
+  const Result without = Roterr(dir, run + "--out without --progress never");
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  ASSERT_EQ(without.exit_code, 0) << without.err;
+  EXPECT_THAT(with.err, HasSubstr("] 100%  t = 100 / 100 s"));
+  EXPECT_THAT(without.err, Not(HasSubstr("100%")));
+  EXPECT_EQ(ReadFile(dir / "with/log.csv"), ReadFile(dir / "without/log.csv"));
+  // auto: standard error is a file here, so no bar.
+  const Result automatic = Roterr(dir, run + "--out auto");
+  EXPECT_THAT(automatic.err, Not(HasSubstr("100%")));
+}
+
+TEST(CmdRunTest, BadInputExitsWithTwo) {
+  const fs::path dir = WorkDir();
+  WriteFile(dir / "broken.json", "{\n  \"format\": \"roterr-diagram\",\n  \"version\": 1,,\n}");
+  Result r = Roterr(dir, "run broken.json --out out");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("error: broken.json:3:16: syntax error"));
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  r = Roterr(dir, "run '" + kHover + "' --out out --set plant.mass_kg=-1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr(": --set plant.mass_kg=-1: QuadrotorPlantBlockParams: mass_kg (-1) "
+                               "must be finite and > 0"));
+  r = Roterr(dir, "run '" + kHover + "' --out out --set nothing");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("must be of the form block.param=value"));
+  r = Roterr(dir, "run '" + kHover + "'");  // --out is required
+  EXPECT_EQ(r.exit_code, 2);
+  r = Roterr(dir, "run missing.json --out out");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("missing.json: cannot open"));
+  r = Roterr(dir, "run '" + kHover + "' --out out --set simulation.step_s=1e-9");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("steps; a run may take at most 1e+08"));
+}
+
+TEST(CmdRunTest, ASimulationThatBlowsUpExitsWithOne) {
+  const fs::path dir = WorkDir();
+  WriteFile(dir / "blowup.json", R"({
+    "format": "roterr-diagram", "version": 1,
+    "blocks": [{"name": "x", "type": "integrator", "params": {"initial_value": [1]}},
+               {"name": "k", "type": "gain", "params": {"k": [1e300]}}],
+    "connections": [["x.y", "k.u"], ["k.y", "x.u"]],
+    "simulation": {"duration_s": 1},
+    "log": {"signals": ["x.y"]}})");
+  const Result r = Roterr(dir, "run blowup.json --out out");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("error: "));
+  EXPECT_FALSE(fs::exists(dir / "out/run.json"));
+}
+
+TEST(CmdRunTest, ValidateExitsWithZeroOrTwo) {
+  const fs::path dir = WorkDir();
+  Result r = Roterr(dir, "validate '" + kExp1 + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("valid (9 blocks, 22 connections, 6 logged signals)"));
+  EXPECT_EQ(Roterr(dir, "--quiet validate '" + kExp1 + "'").err, "");
+  r = Roterr(dir, "validate '" + kExp1 + "' --set metric.type=metric_Q");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("unknown block type 'metric_Q'; valid types are:"));
+  std::string text = ReadFile(kExp1);
+  text.replace(text.find("\"plant.w_B\""), 11, "\"plant.w\"");
+  WriteFile(dir / "bad_port.json", text);
+  r = Roterr(dir, "validate bad_port.json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("bad_port.json: /connections/14/0: block 'plant' "
+                               "(SimbodyQuadrotorPlant) has no output port 'w'"));
+}
+
+TEST(CmdRunTest, GraphWritesDotAndSvg) {
+  const fs::path dir = WorkDir();
+  Result r = Roterr(dir, "graph '" + kHover + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, StartsWith("digraph"));
+  EXPECT_THAT(r.out, HasSubstr("attitude_controller"));
+  size_t edges = 0;
+  for (size_t at = r.out.find(" -> "); at != std::string::npos; at = r.out.find(" -> ", at + 1))
+    ++edges;
+  EXPECT_EQ(edges, 17u + 6u) << "one edge per connection and logged signal";
+  r = Roterr(dir, "graph '" + kHover + "' --out g.dot");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(ReadFile(dir / "g.dot"), StartsWith("digraph"));
+  if (std::system("command -v dot > /dev/null") != 0) GTEST_SKIP() << "Graphviz not installed";
+  r = Roterr(dir, "graph '" + kHover + "' --out g.dot --svg");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(ReadFile(dir / "g.svg"), HasSubstr("<svg"));
+  r = Roterr(dir, "graph '" + kHover + "' --svg");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("<svg"));
+  // Without dot on PATH, --svg is refused and says what to install.
+  const std::string no_dot = "env PATH=/nonexistent '" + std::string(ROTERR_EXE) + "' graph '" +
+                             kHover + "' --svg > /dev/null 2> '" + (dir / "e.txt").string() + "'";
+  const int status = std::system(no_dot.c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_THAT(ReadFile(dir / "e.txt"), HasSubstr("install the Debian package graphviz"));
+}
+
+TEST(CmdRunTest, BlocksListsTypesPortsAndParameters) {
+  const fs::path dir = WorkDir();
+  Result r = Roterr(dir, "blocks");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("simbody_quadrotor_plant"));
+  EXPECT_THAT(r.out, HasSubstr("in: R_WB, R_WD"));
+  r = Roterr(dir, "blocks zero_order_hold");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("period_s (real, s)  default 0.001"));
+  EXPECT_THAT(r.out, HasSubstr("y                      vector(1)   depends on state/time only"));
+  r = Roterr(dir, "blocks E");
+  EXPECT_THAT(r.out, StartsWith("metric_decomposed_half_angle (aliases: metric_E, E)"));
+  r = Roterr(dir, "blocks plant");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("unknown block type 'plant'; valid types are: constant"));
+  r = Roterr(dir, "blocks --json");
+  ASSERT_EQ(r.exit_code, 0);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.size(), 23u);
+  EXPECT_EQ(j[0]["name"], "constant");
+  const auto plant = nlohmann::json::parse(Roterr(dir, "blocks --json simbody_quadrotor_plant").out);
+  EXPECT_EQ(plant[0]["params"][0]["name"], "mass_kg");
+  EXPECT_EQ(plant[0]["inputs"][1]["optional"], true);
+}
+
+}  // namespace

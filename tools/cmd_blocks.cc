@@ -1,0 +1,200 @@
+// `roterr blocks [TYPE] [--json]`: the registered block types, their ports
+// and parameters.
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "diagrams/block_types.h"
+#include "framework/block_registry.h"
+#include "tools/commands.h"
+
+namespace roterr::cli {
+namespace {
+
+using ordered_json = nlohmann::ordered_json;
+
+std::string Pad(std::string s, size_t width) {
+  if (s.size() < width) s += std::string(width - s.size(), ' ');
+  return s;
+}
+
+std::string Ports(const System& s, bool inputs) {
+  std::string out;
+  const int n = inputs ? s.num_input_ports() : s.num_output_ports();
+  for (int i = 0; i < n; ++i) {
+    const PortBase& p = inputs ? static_cast<const PortBase&>(s.get_input_port(i))
+                               : static_cast<const PortBase&>(s.get_output_port(i));
+    out += (i ? ", " : "") + p.name();
+  }
+  return out.empty() ? "(none)" : out;
+}
+
+std::string Deps(const OutputPort& p, const System& s) {
+  const PortDeps& d = p.deps();
+  if (d.all) return s.num_input_ports() ? "depends on all inputs" : "";
+  if (d.inputs.empty()) return "depends on state/time only";
+  std::string names;
+  for (int i : d.inputs) names += (names.empty() ? "" : ", ") + s.get_input_port(i).name();
+  return "depends on " + names;
+}
+
+// One line of the parameter table's kind column.
+std::string Kind(const ParamField& f, const BlockType& t) {
+  std::string k = KindName(f.kind, f.rows, f.cols);
+  if (f.kind == ParamKind::kChoice) k += ": " + JoinNames(f.choices);
+  if (t.IsRotationParam(f.name)) k += " or {rpy_deg|quat_wxyz}";
+  return k;
+}
+
+// Up to the first ". " that ends a sentence (not an ellipsis).
+std::string FirstSentence(const std::string& doc) {
+  for (size_t at = doc.find(". "); at != std::string::npos; at = doc.find(". ", at + 1))
+    if (at == 0 || doc[at - 1] != '.') return doc.substr(0, at + 1);
+  return doc;
+}
+
+void PrintList(const BlockRegistry& r) {
+  size_t width = 0;
+  for (int i = 0; i < r.size(); ++i) width = std::max(width, r.at(i).name.size());
+  std::printf("Block types (roterr blocks TYPE for ports and parameters):\n\n");
+  for (int i = 0; i < r.size(); ++i) {
+    const BlockType& t = r.at(i);
+    const auto block = t.MakeDefault();
+    const std::string doc = FirstSentence(t.doc);
+    std::printf("  %s  %s\n", Pad(t.name, width).c_str(), doc.c_str());
+    std::printf("  %s  in: %s\n", Pad("", width).c_str(), Ports(*block, true).c_str());
+    std::printf("  %s  out: %s\n", Pad("", width).c_str(), Ports(*block, false).c_str());
+  }
+}
+
+void PrintType(const BlockType& t) {
+  const auto block = t.MakeDefault();
+  std::printf("%s", t.name.c_str());
+  if (!t.aliases.empty()) std::printf(" (aliases: %s)", JoinNames(t.aliases).c_str());
+  std::printf("\n  %s\n\nInputs (for the default parameters):\n", t.doc.c_str());
+  for (int i = 0; i < block->num_input_ports(); ++i) {
+    const InputPort& p = block->get_input_port(i);
+    std::string extra;
+    if (p.has_default()) {
+      extra = "optional, default [";
+      for (int k = 0; k < p.default_value().size(); ++k)
+        extra += (k ? ", " : "") + FormatParamValue(p.default_value()[k]);
+      extra += "]";
+    }
+    std::printf("  %s %s %s\n", Pad(p.name(), 22).c_str(),
+                Pad(p.TypeDescription(), 11).c_str(), extra.c_str());
+  }
+  if (block->num_input_ports() == 0) std::printf("  (none)\n");
+  std::printf("\nOutputs:\n");
+  for (int i = 0; i < block->num_output_ports(); ++i) {
+    const OutputPort& p = block->get_output_port(i);
+    std::printf("  %s %s %s\n", Pad(p.name(), 22).c_str(),
+                Pad(p.TypeDescription(), 11).c_str(), Deps(p, *block).c_str());
+  }
+  std::printf("\nParameters (%s):\n", t.schema().struct_name().c_str());
+  for (const ParamField& f : t.schema().fields()) {
+    const std::string units = f.units.empty() || f.units == "-" ? "" : ", " + f.units;
+    std::printf("  %s (%s%s)  default %s\n      %s\n", f.name.c_str(), Kind(f, t).c_str(),
+                units.c_str(), FormatParamValue(f.default_value).c_str(), f.doc.c_str());
+  }
+}
+
+ordered_json ValueJson(const ParamValue& v) {
+  switch (v.index()) {
+    case 0: return std::get<double>(v);
+    case 1: return std::get<int>(v);
+    case 2: return std::get<bool>(v);
+    case 3: return std::get<std::string>(v);
+    case 4: {
+      ordered_json a = ordered_json::array();
+      const auto& x = std::get<Eigen::VectorXd>(v);
+      for (int i = 0; i < x.size(); ++i) a.push_back(x[i]);
+      return a;
+    }
+    default: {
+      ordered_json a = ordered_json::array();
+      const auto& m = std::get<Eigen::MatrixXd>(v);
+      for (int r = 0; r < m.rows(); ++r) {
+        ordered_json row = ordered_json::array();
+        for (int c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
+        a.push_back(row);
+      }
+      return a;
+    }
+  }
+}
+
+ordered_json TypeJson(const BlockType& t) {
+  const auto block = t.MakeDefault();
+  ordered_json j;
+  j["name"] = t.name;
+  j["aliases"] = t.aliases;
+  j["doc"] = t.doc;
+  ordered_json params = ordered_json::array();
+  for (const ParamField& f : t.schema().fields()) {
+    ordered_json p;
+    p["name"] = f.name;
+    p["kind"] = KindName(f.kind, f.rows, f.cols);
+    p["units"] = f.units;
+    p["default"] = ValueJson(f.default_value);
+    if (!f.choices.empty()) p["choices"] = f.choices;
+    if (t.IsRotationParam(f.name)) p["rotation"] = true;
+    p["doc"] = f.doc;
+    params.push_back(p);
+  }
+  j["params"] = params;
+  ordered_json in = ordered_json::array(), out = ordered_json::array();
+  for (int i = 0; i < block->num_input_ports(); ++i) {
+    const InputPort& p = block->get_input_port(i);
+    in.push_back({{"name", p.name()}, {"type", p.TypeDescription()}, {"size", p.size()},
+                  {"optional", p.has_default()}});
+  }
+  for (int i = 0; i < block->num_output_ports(); ++i) {
+    const OutputPort& p = block->get_output_port(i);
+    out.push_back({{"name", p.name()}, {"type", p.TypeDescription()}, {"size", p.size()}});
+  }
+  j["inputs"] = in;
+  j["outputs"] = out;
+  return j;
+}
+
+struct BlocksOptions {
+  std::string type;
+  bool json = false;
+};
+
+void Blocks(const BlocksOptions& o) {
+  const BlockRegistry& r = ProjectBlocks();
+  if (o.json) {
+    ordered_json j = ordered_json::array();
+    if (!o.type.empty()) {
+      j.push_back(TypeJson(r.Get(o.type)));
+    } else {
+      for (int i = 0; i < r.size(); ++i) j.push_back(TypeJson(r.at(i)));
+    }
+    std::puts(j.dump(2).c_str());
+    return;
+  }
+  if (o.type.empty()) {
+    PrintList(r);
+  } else {
+    PrintType(r.Get(o.type));
+  }
+}
+
+}  // namespace
+
+void AddBlocksCommand(CLI::App& app) {
+  static BlocksOptions o;
+  auto* cmd = app.add_subcommand(
+      "blocks", "List the block types a diagram file can use, or show one in detail");
+  cmd->add_option("type", o.type, "a block type (or alias) to show in detail");
+  cmd->add_flag("--json", o.json, "machine-readable: types, ports and parameters as JSON");
+  cmd->callback([]() { Blocks(o); });
+}
+
+}  // namespace roterr::cli

@@ -1,0 +1,306 @@
+// `roterr run`, `roterr validate` and `roterr graph`: diagram files.
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "diagrams/diagram_loader.h"
+#include "diagrams/diagram_spec.h"
+#include "framework/csv_writer.h"
+#include "framework/dot_export.h"
+#include "framework/simulator.h"
+#include "roterr/version.h"
+#include "tools/cli_common.h"
+#include "tools/commands.h"
+#include "tools/plot_runner.h"
+
+namespace roterr::cli {
+namespace {
+
+struct DiagramOptions {
+  std::string file;
+  std::vector<std::string> sets;
+};
+
+void AddDiagramOptions(CLI::App* cmd, DiagramOptions* o) {
+  cmd->add_option("file", o->file, "diagram file (JSON, see docs/diagrams.md)")->required();
+  cmd->add_option("--set", o->sets,
+                  "override before checking: block.param=value (value in JSON; "
+                  "bare text is a string), block.type=TYPE, simulation.KEY=value, "
+                  "log.period_s=value; repeatable")
+      ->type_name("BLOCK.PARAM=VALUE");
+}
+
+DiagramSpec Load(const DiagramOptions& o) {
+  LoadOptions options;
+  for (const auto& s : o.sets) options.overrides.push_back(DiagramOverride::Parse(s));
+  return LoadDiagramFile(o.file, options);
+}
+
+// Reports the simulated time to a progress bar. It publishes at exactly
+// the times of an event the diagram already has (same period and offset),
+// so it adds no step boundary and the run is the same bit for bit.
+class ProgressMeter final : public LeafSystem {
+ public:
+  ProgressMeter(double period_s, double offset_s, std::function<void(double)> report)
+      : report_(std::move(report)) {
+    DeclarePeriodicPublish(period_s, offset_s, &ProgressMeter::Report);
+  }
+  std::string type_name() const override { return "ProgressMeter"; }
+
+ private:
+  void Report(LeafContext& context) const { report_(context.time()); }
+  std::function<void(double)> report_;
+};
+
+// A bar on standard error, drawn only once the run has taken a second and
+// then at most ten times a second.
+class ProgressBar {
+ public:
+  explicit ProgressBar(double t_end) : t_end_(t_end), start_(Clock::now()) {}
+  void Update(double t) {
+    const auto now = Clock::now();
+    if (now - start_ < std::chrono::seconds(1)) return;
+    if (drawn_ && now - last_ < std::chrono::milliseconds(100)) return;
+    Draw(t, now);
+  }
+  void Finish() {
+    if (!drawn_) return;
+    Draw(t_end_, Clock::now());
+    std::fputc('\n', stderr);
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  void Draw(double t, Clock::time_point now) {
+    constexpr int kWidth = 40;
+    const double f = std::clamp(t / t_end_, 0.0, 1.0);
+    const int full = static_cast<int>(f * kWidth);
+    std::string bar(full, '=');
+    if (full < kWidth) bar += '>' + std::string(kWidth - full - 1, ' ');
+    std::fprintf(stderr, "\r[%s] %3d%%  t = %.3g / %.3g s  %.1f s wall", bar.c_str(),
+                 static_cast<int>(f * 100), t, t_end_,
+                 std::chrono::duration<double>(now - start_).count());
+    std::fflush(stderr);
+    drawn_ = true;
+    last_ = now;
+  }
+  double t_end_;
+  Clock::time_point start_, last_;
+  bool drawn_ = false;
+};
+
+// The event with the longest period among the builder's blocks, or none.
+const PeriodicEvent* SlowestEvent(const DiagramBuilder& b) {
+  const PeriodicEvent* best = nullptr;
+  for (const auto& name : b.system_names()) {
+    const auto* leaf = dynamic_cast<const LeafSystem*>(&b.GetSystem(name));
+    if (leaf == nullptr) continue;
+    for (const PeriodicEvent& e : leaf->periodic_events())
+      if (best == nullptr || e.period_s > best->period_s) best = &e;
+  }
+  return best;
+}
+
+struct RunOptions {
+  DiagramOptions diagram;
+  std::string out;
+  double t_end = 0;
+  std::string progress = "auto";
+};
+
+void Run(const RunOptions& o) {
+  DiagramSpec spec = Load(o.diagram);
+  if (o.t_end > 0) spec.simulation.duration_s = o.t_end;
+  const double t_end = spec.simulation.duration_s;
+  if (o.progress != "auto" && o.progress != "always" && o.progress != "never")
+    throw InputError("--progress: '" + o.progress + "' is not one of: auto, always, never");
+  const bool show = o.progress == "always" ||
+                    (o.progress == "auto" && isatty(STDERR_FILENO) &&
+                     spdlog::get_level() <= spdlog::level::info);
+  ProgressBar bar(t_end);
+  BuildOptions build;
+  if (show) {
+    build.add_extras = [&bar](DiagramBuilder& b) {
+      if (const PeriodicEvent* e = SlowestEvent(b))
+        b.AddSystem("progress_meter",
+                    std::make_unique<ProgressMeter>(e->period_s, e->offset_s,
+                                                    [&bar](double t) { bar.Update(t); }));
+    };
+  }
+  BuiltDiagram built = BuildDiagram(spec, build);
+  if (built.diagram->num_input_ports() > 0)
+    spec.Fail("/exports/inputs",
+              "a diagram with exported inputs cannot run on its own: feed them "
+              "from a block (exports are for nesting the diagram in C++)");
+  CheckRunSize(spec, *built.diagram, t_end);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  Simulator sim(*built.diagram, nullptr, spec.simulation.options());
+  sim.AdvanceTo(t_end);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  bar.Finish();
+
+  // Everything is written once the run has succeeded, each file through a
+  // temporary and a rename; run.json last, so its presence means complete.
+  EnsureDirectory(o.out);
+  nlohmann::ordered_json outputs = nlohmann::ordered_json::object();
+  std::vector<std::string> written;
+  if (built.log != nullptr) {
+    const LogData& log = built.log->log(sim.context());
+    WriteLogCsv(o.out + "/log.csv", *built.log, log);
+    outputs["log"] = "log.csv";
+    written.push_back("log.csv (" + std::to_string(log.num_samples()) + " samples)");
+  }
+  for (const auto& [name, logger] : built.logger_blocks) {
+    WriteLogCsv(o.out + "/" + name + ".csv", *logger, logger->log(sim.context()));
+    outputs[name] = name + ".csv";
+    written.push_back(name + ".csv");
+  }
+  nlohmann::ordered_json j;
+  j["roterr_version"] = ROTERR_VERSION;
+  j["git_revision"] = ROTERR_GIT_REVISION;
+  j["file"] = o.diagram.file;
+  j["overrides"] = o.diagram.sets;
+  j["simulated_time_s"] = t_end;
+  j["steps"] = sim.num_steps();
+  j["rejected_steps"] = sim.num_rejected_steps();
+  j["derivative_evaluations"] = sim.num_derivative_evaluations();
+  j["wall_time_s"] = wall;
+  j["outputs"] = outputs;
+  // The resolved diagram last, as SaveDiagramJson lays it out.
+  std::string text = j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+  std::string diagram = SaveDiagramJson(spec);
+  diagram.pop_back();  // its final newline
+  std::string indented;
+  for (char c : diagram) indented += c == '\n' ? std::string("\n  ") : std::string(1, c);
+  text.insert(text.size() - 2, ",\n  \"diagram\": " + indented);
+  WriteFileAtomically(o.out + "/run.json", text + "\n");
+  written.push_back("run.json");
+  spdlog::info("simulated {} s in {} steps ({:.3f} s wall)", t_end, sim.num_steps(), wall);
+  spdlog::info("wrote {} in {}", JoinNames(written), o.out);
+}
+
+void Validate(const DiagramOptions& o) {
+  const DiagramSpec spec = Load(o);
+  BuiltDiagram built = BuildDiagram(spec);
+  CheckRunSize(spec, *built.diagram, spec.simulation.duration_s);
+  spdlog::info("{}: valid ({} blocks, {} connections, {} logged signals)", o.file,
+               spec.blocks.size(), spec.connections.size(), spec.log_signals.size());
+}
+
+// The `dot` program on PATH, or "".
+std::string FindDot() {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "/usr/bin:/bin";
+  size_t start = 0;
+  while (start <= dirs.size()) {
+    const size_t end = std::min(dirs.find(':', start), dirs.size());
+    const std::string dir = dirs.substr(start, end - start);
+    const std::string candidate = (dir.empty() ? "." : dir) + "/dot";
+    if (access(candidate.c_str(), X_OK) == 0) return candidate;
+    start = end + 1;
+  }
+  return "";
+}
+
+struct GraphOptions {
+  DiagramOptions diagram;
+  std::string out;
+  bool svg = false;
+};
+
+void Graph(const GraphOptions& o) {
+  const DiagramSpec spec = Load(o.diagram);
+  const BuiltDiagram built = BuildDiagram(spec);
+  const std::string dot_text = ToDot(*built.diagram);
+  std::string dot_exe;
+  if (o.svg) {
+    dot_exe = FindDot();
+    if (dot_exe.empty())
+      throw std::runtime_error(
+          "--svg needs Graphviz's `dot`, which is not on PATH; install the Debian "
+          "package graphviz (scripts/install-deps.sh does), or drop --svg for DOT");
+  }
+  if (o.out.empty() && !o.svg) {
+    std::fputs(dot_text.c_str(), stdout);
+    return;
+  }
+  std::string dot_file = o.out;
+  bool temporary = false;
+  if (dot_file.empty()) {
+    char tmpl[] = "/tmp/roterr-graph-XXXXXX";
+    const int fd = mkstemp(tmpl);
+    if (fd < 0) throw std::runtime_error("cannot create a temporary file in /tmp");
+    close(fd);
+    dot_file = tmpl;
+    temporary = true;
+  }
+  WriteFileAtomically(dot_file, dot_text);
+  if (!o.svg) {
+    spdlog::info("wrote {}", dot_file);
+    return;
+  }
+  std::vector<std::string> args = {dot_exe, "-Tsvg", dot_file};
+  std::string svg_file;
+  if (!temporary) {
+    svg_file = std::filesystem::path(dot_file).replace_extension(".svg").string();
+    args.push_back("-o");
+    args.push_back(svg_file);
+  }
+  const int code = RunProgram(args);
+  if (temporary) std::filesystem::remove(dot_file);
+  if (code != 0)
+    throw std::runtime_error(dot_exe + " failed (exit code " + std::to_string(code) + ")");
+  if (!temporary) spdlog::info("wrote {} and {}", dot_file, svg_file);
+}
+
+}  // namespace
+
+void AddDiagramCommands(CLI::App& app) {
+  static RunOptions run;
+  auto* r = app.add_subcommand(
+      "run",
+      "Simulate a diagram file headless; write its logs as CSV and run.json (the "
+      "resolved diagram, versions, wall time) into --out");
+  AddDiagramOptions(r, &run.diagram);
+  r->add_option("--out", run.out, "output folder")->required();
+  r->add_option("--t-end", run.t_end, "simulated time [s] (default: simulation.duration_s)")
+      ->check(CLI::PositiveNumber);
+  r->add_option("--progress", run.progress,
+                "progress bar on standard error: auto (on a terminal, runs over 1 s), "
+                "always, never")
+      ->capture_default_str();
+  r->callback([]() { Run(run); });
+
+  static DiagramOptions validate;
+  auto* v = app.add_subcommand(
+      "validate", "Check a diagram file completely without running it (exit 0 or 2)");
+  AddDiagramOptions(v, &validate);
+  v->callback([]() { Validate(validate); });
+
+  static GraphOptions graph;
+  auto* g = app.add_subcommand(
+      "graph", "Write a diagram file as Graphviz DOT (standard output or --out)");
+  AddDiagramOptions(g, &graph.diagram);
+  g->add_option("--out", graph.out, "DOT file to write (default: standard output)");
+  g->add_flag("--svg", graph.svg,
+              "also render SVG with Graphviz's dot: beside --out (name.svg), or to "
+              "standard output");
+  g->callback([]() { Graph(graph); });
+}
+
+}  // namespace roterr::cli
