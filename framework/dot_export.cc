@@ -1,5 +1,6 @@
 #include "framework/dot_export.h"
 
+#include <cctype>
 #include <sstream>
 
 #include "framework/diagram.h"
@@ -9,10 +10,20 @@
 namespace roterr {
 namespace {
 
+// A node id from the block's path ("outer/inner/k" -> "n_inner__k"), so the
+// same diagram always gives the same DOT text.
 std::string Id(const System& s) {
-  std::ostringstream os;
-  os << "s" << reinterpret_cast<uintptr_t>(&s);
-  return os.str();
+  std::string id = "n_";
+  for (char c : s.PathName()) {
+    if (std::isalnum(static_cast<unsigned char>(c))) {
+      id += c;
+    } else if (c == '/') {
+      id += "__";
+    } else {
+      id += '_';
+    }
+  }
+  return id;
 }
 
 std::string Escape(const std::string& in) {

@@ -8,12 +8,14 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 scripts/install-deps.sh
 cmake --preset release
 cmake --build --preset release
-ctest --preset release -j "$(nproc)"
 
 # The diagram loader's fuzz target, 60 s under ASan + UBSan, when clang is
 # there (install-deps.sh installs it with its runtime as optional extras).
+# It runs before ctest so the test summary is the last thing printed.
 if command -v clang++ > /dev/null 2>&1; then
   scripts/fuzz.sh
 else
   echo "test.sh: clang++ not found, skipping scripts/fuzz.sh"
 fi
+
+ctest --preset release -j "$(nproc)"

@@ -30,10 +30,14 @@ TEST(DotExportTest, NestedDiagramsBecomeClusters) {
   EXPECT_THAT(dot, HasSubstr("k\\n(Gain)"));
   EXPECT_THAT(dot, HasSubstr("x\\n(Integrator)"));
   // Edges go leaf port to leaf port, through the nested diagram's exports.
-  const std::string x_id = "s" + std::to_string(reinterpret_cast<uintptr_t>(x));
-  const std::string k_id = "s" + std::to_string(reinterpret_cast<uintptr_t>(k));
+  (void)x;
+  (void)k;
+  const std::string x_id = "n_x";
+  const std::string k_id = "n_inner__k";
   EXPECT_THAT(dot, HasSubstr(x_id + ":o0 -> " + k_id + ":i0;"));
   EXPECT_THAT(dot, HasSubstr(k_id + ":o0 -> " + x_id + ":i0;"));
+  // The same diagram always gives the same text.
+  EXPECT_EQ(dot, ToDot(*d));
 }
 
 }  // namespace
