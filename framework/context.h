@@ -127,6 +127,13 @@ class Context {
     for (Eigen::Index i = 0, n = xc_.size(); i < n; ++i) dst[i] = src[i];
     ++epoch_;
   }
+  /// For integrators: sets the time, invalidates the cache and returns the
+  /// continuous state for writing in place (no copy).
+  double* SetTimeAndWriteContinuousState(double t) {
+    time_ = t;
+    ++epoch_;
+    return xc_.data();
+  }
   const Eigen::VectorXd& discrete_state() const { return xd_; }
   void SetDiscreteState(const Eigen::VectorXd& x);
 

@@ -219,24 +219,27 @@ void Simulator::IntegrateTo(double t_target) {
 }
 
 void Simulator::StepRk4(double h) {
-  // Plain loops over raw arrays: for the state sizes of block diagrams
-  // they are measurably cheaper than Eigen's dynamic-size expressions.
+  // Plain loops over raw arrays, stages written straight into the
+  // context's state: for the state sizes of block diagrams this is
+  // measurably cheaper than Eigen's dynamic-size expressions and copies.
   const double t = context_->time();
   const int n = static_cast<int>(x0_.size());
   double* x0 = x0_.data();
-  double* xt = xt_.data();
   const double *k1 = k1_.data(), *k2 = k2_.data(), *k3 = k3_.data(), *k4 = k4_.data();
   std::copy_n(context_->continuous_state().data(), n, x0);
   EvalDerivativesAtContext(&k1_);
-  for (int i = 0; i < n; ++i) xt[i] = x0[i] + 0.5 * h * k1[i];
-  EvalDerivatives(t + 0.5 * h, xt_, &k2_);
-  for (int i = 0; i < n; ++i) xt[i] = x0[i] + 0.5 * h * k2[i];
-  EvalDerivatives(t + 0.5 * h, xt_, &k3_);
-  for (int i = 0; i < n; ++i) xt[i] = x0[i] + h * k3[i];
-  EvalDerivatives(t + h, xt_, &k4_);
+  double* x = context_->SetTimeAndWriteContinuousState(t + 0.5 * h);
+  for (int i = 0; i < n; ++i) x[i] = x0[i] + 0.5 * h * k1[i];
+  EvalDerivativesAtContext(&k2_);
+  x = context_->SetTimeAndWriteContinuousState(t + 0.5 * h);
+  for (int i = 0; i < n; ++i) x[i] = x0[i] + 0.5 * h * k2[i];
+  EvalDerivativesAtContext(&k3_);
+  x = context_->SetTimeAndWriteContinuousState(t + h);
+  for (int i = 0; i < n; ++i) x[i] = x0[i] + h * k3[i];
+  EvalDerivativesAtContext(&k4_);
   const double h6 = h / 6.0;
-  for (int i = 0; i < n; ++i) xt[i] = x0[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-  context_->SetTimeAndContinuousState(t + h, xt_);
+  x = context_->SetTimeAndWriteContinuousState(t + h);
+  for (int i = 0; i < n; ++i) x[i] = x0[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   ++num_steps_;
   if (options_.check_finite) CheckFinite();
 }
