@@ -8,11 +8,11 @@ packages=(
   cmake ninja-build g++ pkg-config
   libeigen3-dev libsimbody-dev libspdlog-dev libgtest-dev
   nlohmann-json3-dev libcli11-dev libbenchmark-dev
-  python3 python3-matplotlib python3-jsonschema
+  python3 python3-matplotlib python3-jsonschema graphviz
 )
-# Optional extras: clang + its runtime for the fuzz target, graphviz for
-# `roterr graph --svg`. Installed with the rest; the build works without them.
-optional=(clang libclang-rt-14-dev graphviz)
+# clang and its sanitizer runtime build the fuzz target; scripts/test.sh
+# skips fuzzing without them, everything else builds with g++.
+optional=(clang libclang-rt-14-dev)
 
 missing=()
 for p in "${packages[@]}" "${optional[@]}"; do

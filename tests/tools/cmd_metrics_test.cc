@@ -344,7 +344,8 @@ bool HaveMatplotlib() {
 }
 
 TEST(MetricsCurveTest, DrawsTheFigure) {
-  if (!HaveMatplotlib()) GTEST_SKIP() << "/usr/bin/python3 has no matplotlib";
+  // matplotlib is a dependency (scripts/install-deps.sh installs it).
+  ASSERT_TRUE(HaveMatplotlib()) << "/usr/bin/python3 has no matplotlib: run scripts/install-deps.sh";
   const fs::path dir = WorkDir();
   const fs::path out = dir / "curves";
   const Result r = RunRoterr(dir, "metrics curve --out '" + out.string() + "'");
@@ -359,8 +360,8 @@ TEST(MetricsCurveTest, DrawsTheFigure) {
 // A matplotlib that cannot be imported (put first on PYTHONPATH) gives a
 // message naming the Debian package, exit code 1, and the CSVs are written.
 TEST(MetricsCurveTest, MissingMatplotlibIsReported) {
-  if (std::system("test -x /usr/bin/python3") != 0)
-    GTEST_SKIP() << "no /usr/bin/python3";
+  ASSERT_EQ(std::system("test -x /usr/bin/python3"), 0)
+      << "no /usr/bin/python3: run scripts/install-deps.sh";
   const fs::path dir = WorkDir();
   fs::create_directories(dir / "fake" / "matplotlib");
   WriteFile(dir / "fake" / "matplotlib" / "__init__.py",

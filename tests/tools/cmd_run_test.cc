@@ -183,7 +183,9 @@ TEST(CmdRunTest, GraphWritesDotAndSvg) {
   r = Roterr(dir, "graph '" + kHover + "' --out g.dot");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(ReadFile(dir / "g.dot"), StartsWith("digraph"));
-  if (std::system("command -v dot > /dev/null") != 0) GTEST_SKIP() << "Graphviz not installed";
+  // Graphviz is installed by scripts/install-deps.sh.
+  ASSERT_EQ(std::system("command -v dot > /dev/null"), 0)
+      << "Graphviz's dot is missing: run scripts/install-deps.sh";
   r = Roterr(dir, "graph '" + kHover + "' --out g.dot --svg");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(ReadFile(dir / "g.svg"), HasSubstr("<svg"));

@@ -34,9 +34,14 @@ blocks = re.findall(r"^```(\w+)\n(.*?)^```", doc, re.S | re.M)
 commands = []
 for lang, body in blocks:
     if lang == "sh":
+        # `export PATH=...` lines put the built tool on PATH for a reader;
+        # this test sets PATH itself.
         commands += [l for l in body.replace("\\\n", " ").splitlines()
-                     if l.strip() and not l.startswith("#")]
+                     if l.strip() and not l.startswith("#")
+                     and not l.startswith("export PATH=")]
 
+check('export PATH="$PWD/build/release/tools:$PATH"' in doc,
+      "the doc tells the reader how to put the built roterr on PATH")
 check(len(commands) >= 8, f"the doc shows at least 8 commands, found {len(commands)}")
 for sub in ("run", "validate", "graph", "blocks"):
     check(any(c.startswith(f"roterr {sub}") for c in commands), f"the doc shows `roterr {sub}`")
