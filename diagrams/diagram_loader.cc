@@ -867,4 +867,6 @@ void SaveDiagramFile(const DiagramSpec& spec, const std::string& path) {
   WriteFileAtomically(path, SaveDiagramJson(spec));
 }
 
+std::string ParamValueJson(const ParamValue& value) { return ToJson(value).dump(); }
+
 }  // namespace roterr

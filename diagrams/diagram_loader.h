@@ -5,6 +5,7 @@
 
 #include "diagrams/diagram_spec.h"
 #include "framework/block_registry.h"
+#include "framework/parameters.h"
 
 namespace roterr {
 
@@ -61,5 +62,9 @@ DiagramSpec LoadDiagramString(const std::string& text, const std::string& file_n
 std::string SaveDiagramJson(const DiagramSpec& spec);
 /// Writes SaveDiagramJson(spec) to `path` atomically.
 void SaveDiagramFile(const DiagramSpec& spec, const std::string& path);
+
+/// A parameter value as the JSON text the loader reads and the saver
+/// writes (number, bool, string, array, array of rows).
+std::string ParamValueJson(const ParamValue& value);
 
 }  // namespace roterr

@@ -1,12 +1,8 @@
 #include "diagrams/paper_diagrams.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
-#include <exception>
-#include <mutex>
-#include <thread>
 
 #include "blocks/attitude_command.h"
 #include "blocks/attitude_controller.h"
@@ -125,25 +121,7 @@ CascadeRun RunCascadeDiagram(const DiagramSpec& spec) {
 std::vector<CascadeRun> RunAllCascadeDiagrams(const std::vector<DiagramSpec>& specs,
                                               int jobs) {
   std::vector<CascadeRun> runs(specs.size());
-  std::atomic<size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto worker = [&]() {
-    for (size_t i = next++; i < specs.size(); i = next++) {
-      try {
-        runs[i] = RunCascadeDiagram(specs[i]);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        next = specs.size();
-      }
-    }
-  };
-  const int n = std::max(1, std::min<int>(jobs, static_cast<int>(specs.size())));
-  std::vector<std::thread> threads;
-  for (int t = 0; t < n; ++t) threads.emplace_back(worker);
-  for (auto& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
+  ParallelFor(specs.size(), jobs, [&](size_t i) { runs[i] = RunCascadeDiagram(specs[i]); });
   return runs;
 }
 

@@ -113,27 +113,31 @@ RunSummary Summarize(const ExperimentSpec& e, const CascadeRun& run) {
   return s;
 }
 
-std::vector<CascadeRun> RunAll(const std::vector<CascadeConfig>& configs, int jobs) {
-  std::vector<CascadeRun> runs(configs.size());
+void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& task) {
   std::atomic<size_t> next{0};
   std::exception_ptr error;
   std::mutex error_mutex;
   auto worker = [&]() {
-    for (size_t i = next++; i < configs.size(); i = next++) {
+    for (size_t i = next++; i < n; i = next++) {
       try {
-        runs[i] = RunCascade(configs[i]);
+        task(i);
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();
-        next = configs.size();  // stop handing out work
+        next = n;  // stop handing out work
       }
     }
   };
-  const int n = std::max(1, std::min<int>(jobs, static_cast<int>(configs.size())));
+  const int threads_wanted = std::max(1, std::min<int>(jobs, static_cast<int>(n)));
   std::vector<std::thread> threads;
-  for (int t = 0; t < n; ++t) threads.emplace_back(worker);
+  for (int t = 0; t < threads_wanted; ++t) threads.emplace_back(worker);
   for (auto& t : threads) t.join();
   if (error) std::rethrow_exception(error);
+}
+
+std::vector<CascadeRun> RunAll(const std::vector<CascadeConfig>& configs, int jobs) {
+  std::vector<CascadeRun> runs(configs.size());
+  ParallelFor(configs.size(), jobs, [&](size_t i) { runs[i] = RunCascade(configs[i]); });
   return runs;
 }
 

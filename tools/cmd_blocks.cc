@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "diagrams/block_types.h"
+#include "diagrams/diagram_loader.h"
 #include "framework/block_registry.h"
 #include "tools/commands.h"
 
@@ -103,30 +104,8 @@ void PrintType(const BlockType& t) {
   }
 }
 
-ordered_json ValueJson(const ParamValue& v) {
-  switch (v.index()) {
-    case 0: return std::get<double>(v);
-    case 1: return std::get<int>(v);
-    case 2: return std::get<bool>(v);
-    case 3: return std::get<std::string>(v);
-    case 4: {
-      ordered_json a = ordered_json::array();
-      const auto& x = std::get<Eigen::VectorXd>(v);
-      for (int i = 0; i < x.size(); ++i) a.push_back(x[i]);
-      return a;
-    }
-    default: {
-      ordered_json a = ordered_json::array();
-      const auto& m = std::get<Eigen::MatrixXd>(v);
-      for (int r = 0; r < m.rows(); ++r) {
-        ordered_json row = ordered_json::array();
-        for (int c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
-        a.push_back(row);
-      }
-      return a;
-    }
-  }
-}
+// The same JSON form the loader reads and the saver writes.
+ordered_json ValueJson(const ParamValue& v) { return ordered_json::parse(ParamValueJson(v)); }
 
 ordered_json TypeJson(const BlockType& t) {
   const auto block = t.MakeDefault();
