@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -12,10 +13,20 @@
 
 namespace roterr {
 
-std::string FormatFull(double x) {
+void AppendFull(std::string& out, double x) {
+  // std::to_chars with general format and precision 17 is defined to give
+  // what printf's %.17g gives; it is several times faster, which matters
+  // for logs of millions of numbers.
   char buf[40];
-  std::snprintf(buf, sizeof(buf), "%.17g", x);
-  return buf;
+  const auto r = std::to_chars(buf, buf + sizeof(buf), x,
+                               std::chars_format::general, 17);
+  out.append(buf, r.ptr);
+}
+
+std::string FormatFull(double x) {
+  std::string s;
+  AppendFull(s, x);
+  return s;
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& content) {
@@ -42,12 +53,17 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
 void WriteLogCsv(const std::string& path, const Logger& logger,
                  const LogData& log) {
   std::string s = "time";
+  // ~24 characters per number at 17 digits.
+  s.reserve(static_cast<size_t>(log.num_samples()) * (log.row_size + 1) * 24);
   for (const auto& c : logger.column_names()) s += "," + c;
   s += "\n";
   for (int i = 0; i < log.num_samples(); ++i) {
-    s += FormatFull(log.times[i]);
-    for (int k = 0; k < log.row_size; ++k) s += "," + FormatFull(log.at(i, k));
-    s += "\n";
+    AppendFull(s, log.times[i]);
+    for (int k = 0; k < log.row_size; ++k) {
+      s += ',';
+      AppendFull(s, log.at(i, k));
+    }
+    s += '\n';
   }
   WriteFileAtomically(path, s);
 }
@@ -55,11 +71,15 @@ void WriteLogCsv(const std::string& path, const Logger& logger,
 void WriteCsv(const std::string& path, const std::vector<std::string>& header,
               const std::vector<std::vector<double>>& rows) {
   std::string s;
+  s.reserve(rows.size() * header.size() * 24);
   for (size_t i = 0; i < header.size(); ++i) s += (i ? "," : "") + header[i];
   s += "\n";
   for (const auto& r : rows) {
-    for (size_t i = 0; i < r.size(); ++i) s += (i ? "," : "") + FormatFull(r[i]);
-    s += "\n";
+    for (size_t i = 0; i < r.size(); ++i) {
+      if (i > 0) s += ',';
+      AppendFull(s, r[i]);
+    }
+    s += '\n';
   }
   WriteFileAtomically(path, s);
 }

@@ -12,8 +12,12 @@ namespace roterr {
 /// naming the path and the system's reason when it cannot.
 void WriteFileAtomically(const std::string& path, const std::string& content);
 
-/// A number with 17 significant digits (round-trips exactly).
+/// A number with 17 significant digits, as printf's "%.17g" writes it
+/// (round-trips exactly).
 std::string FormatFull(double x);
+
+/// Appends FormatFull(x) to `out` without a temporary string.
+void AppendFull(std::string& out, double x);
 
 /// Writes a log as CSV: a header `time,<logger.column_names()>`, then one
 /// row per sample at full precision. Atomic (see WriteFileAtomically).

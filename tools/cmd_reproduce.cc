@@ -166,11 +166,13 @@ void Reproduce(const ReproduceOptions& o) {
   std::vector<RunSummary> summaries;
   const std::vector<std::string> header = RunCsvHeader();
   std::vector<RunSummary> extras;
-  for (size_t i = 0; i < runs.size(); ++i) {
+  for (size_t i = 0; i < runs.size(); ++i)
     (i < n_main ? summaries : extras).push_back(Summarize(*which[i], runs[i]));
+  // The run CSVs are some 80 MB of text: format them on every thread.
+  ParallelFor(runs.size(), jobs, [&](size_t i) {
     WriteCsv(o.out + "/runs/" + which[i]->key + "_" + labels[i] + ".csv", header,
              RunCsvRows(runs[i]));
-  }
+  });
 
   // summary.csv: every number for every run.
   std::string csv =

@@ -7,6 +7,7 @@ DIR/figures/*.png and *.svg. Exit code 3 when matplotlib is missing.
 import argparse
 import csv
 import math
+import multiprocessing
 import os
 import sys
 
@@ -58,30 +59,22 @@ def save(fig, out_dir, name):
     plt.close(fig)
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--dir", required=True)
-    ap.add_argument("--names", required=True,
-                    help="comma-separated LETTER:name pairs, in plot order")
-    args = ap.parse_args()
-    metrics = [tuple(p.split(":", 1)) for p in args.names.split(",")]
-    out_dir = os.path.join(args.dir, "figures")
-    os.makedirs(out_dir, exist_ok=True)
+def label(letter, name):
+    return f"{letter} ({name})"
 
-    runs = {}
-    for key, _ in EXPERIMENTS:
-        for letter, _ in metrics:
-            path = os.path.join(args.dir, "runs", f"{key}_{letter}.csv")
-            runs[(key, letter)] = read_run(path)
 
-    def label(letter, name):
-        return f"{letter} ({name})"
+def read_experiment(run_dir, key, metrics):
+    return {letter: read_run(os.path.join(run_dir, "runs", f"{key}_{letter}.csv"))
+            for letter, _ in metrics}
 
-    # Fig. 2: side view (y-z) and roll over time.
+
+def fig2(run_dir, out_dir, metrics):
+    """Side view (y-z) and roll over time."""
     key = "exp1_direction_change"
+    runs = read_experiment(run_dir, key, metrics)
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7.5, 8), constrained_layout=True)
     for letter, name in metrics:
-        r = runs[(key, letter)]
+        r = runs[letter]
         ax1.plot(r["y_m"], r["z_m"], label=label(letter, name), **style(letter, key))
         ax2.plot(r["time_s"], r["roll_deg"], **style(letter, key))
     ax1.plot([0], [0], "ko", ms=4)
@@ -99,11 +92,14 @@ def main():
     ax2.grid(alpha=0.3)
     save(fig, out_dir, "fig2_direction_change")
 
-    # Fig. 3: side view (y-z), top view (x-y) and x over time.
+
+def fig3(run_dir, out_dir, metrics):
+    """Side view (y-z), top view (x-y) and x over time."""
     key = "exp2_yaw_step"
+    runs = read_experiment(run_dir, key, metrics)
     fig, axes = plt.subplots(3, 1, figsize=(7.5, 10), constrained_layout=True)
     for letter, name in metrics:
-        r = runs[(key, letter)]
+        r = runs[letter]
         axes[0].plot(r["y_m"], r["z_m"], label=label(letter, name), **style(letter, key))
         axes[1].plot(r["y_m"], r["x_m"], **style(letter, key))
         axes[2].plot(r["time_s"], r["x_m"], **style(letter, key))
@@ -121,12 +117,15 @@ def main():
         ax.grid(alpha=0.3)
     save(fig, out_dir, "fig3_yaw_step")
 
-    # Fig. 4: top view of the diagonal step.
+
+def fig4(run_dir, out_dir, metrics):
+    """Top view of the diagonal step."""
     key = "exp3_diagonal"
+    runs = read_experiment(run_dir, key, metrics)
     fig, ax = plt.subplots(figsize=(7, 7), constrained_layout=True)
     ax.plot([0, 3], [0, 3], color="k", lw=0.8, ls="--", label="straight line")
     for letter, name in metrics:
-        r = runs[(key, letter)]
+        r = runs[letter]
         ax.plot(r["x_m"], r["y_m"], label=label(letter, name), **style(letter, key))
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
@@ -136,21 +135,54 @@ def main():
     ax.legend(fontsize=8)
     save(fig, out_dir, "fig4_diagonal")
 
-    # |e_R| over time, one figure per experiment.
-    for key, title in EXPERIMENTS:
-        fig, ax = plt.subplots(figsize=(7.5, 4), constrained_layout=True)
-        for letter, name in metrics:
-            r = runs[(key, letter)]
-            norm = [math.sqrt(x * x + y * y + z * z)
-                    for x, y, z in zip(r["eR_x"], r["eR_y"], r["eR_z"])]
-            ax.plot(r["time_s"], norm, label=label(letter, name), **style(letter, key))
-        ax.set_xlabel("time (s)")
-        ax.set_ylabel("|e_R| (metric's own units)")
-        ax.set_title(f"{title}: attitude error magnitude")
-        ax.set_xlim(0, 2.5)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, ncol=2)
-        save(fig, out_dir, f"eR_{key}")
+
+def fig_error(run_dir, out_dir, metrics, key, title):
+    """|e_R| over time for one experiment."""
+    runs = read_experiment(run_dir, key, metrics)
+    fig, ax = plt.subplots(figsize=(7.5, 4), constrained_layout=True)
+    for letter, name in metrics:
+        r = runs[letter]
+        norm = [math.sqrt(x * x + y * y + z * z)
+                for x, y, z in zip(r["eR_x"], r["eR_y"], r["eR_z"])]
+        ax.plot(r["time_s"], norm, label=label(letter, name), **style(letter, key))
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("|e_R| (metric's own units)")
+    ax.set_title(f"{title}: attitude error magnitude")
+    ax.set_xlim(0, 2.5)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, ncol=2)
+    save(fig, out_dir, f"eR_{key}")
+
+
+def draw(job):
+    """One figure; run in a worker process."""
+    function, args = job
+    function(*args)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--dir", required=True)
+    ap.add_argument("--names", required=True,
+                    help="comma-separated LETTER:name pairs, in plot order")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                    help="figures drawn at once (default: the core count)")
+    args = ap.parse_args()
+    metrics = [tuple(p.split(":", 1)) for p in args.names.split(",")]
+    out_dir = os.path.join(args.dir, "figures")
+    os.makedirs(out_dir, exist_ok=True)
+
+    # Each figure reads its own runs and renders on its own: drawing is
+    # most of the time, and the figures are independent.
+    common = (args.dir, out_dir, metrics)
+    jobs = [(fig2, common), (fig3, common), (fig4, common)]
+    jobs += [(fig_error, common + (key, title)) for key, title in EXPERIMENTS]
+    if args.jobs > 1:
+        with multiprocessing.get_context("fork").Pool(min(args.jobs, len(jobs))) as pool:
+            pool.map(draw, jobs, chunksize=1)
+    else:
+        for job in jobs:
+            draw(job)
     return 0
 
 
