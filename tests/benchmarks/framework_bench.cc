@@ -42,8 +42,13 @@ void BM_Chain(benchmark::State& state) {
   Simulator sim(*diagram, nullptr, opt);
   sim.AdvanceTo(0.001);
   double t = 0.001;
+  const Eigen::VectorXd x0 = sim.context().continuous_state();
   const int64_t steps_before = sim.num_steps();
   for (auto _ : state) {
+    // The chain decays; left alone its state becomes subnormal after some
+    // 1,400 s, and subnormal arithmetic (very slow on Intel cores) would be
+    // measured instead of the framework. Each iteration starts from x0.
+    sim.context().SetTimeAndContinuousState(t, x0);
     t += 1.0;  // 1000 steps per iteration
     sim.AdvanceTo(t);
   }
@@ -65,8 +70,10 @@ void BM_MassSpringDamper(benchmark::State& state) {
   Simulator sim(*msd.diagram, nullptr, opt);
   sim.AdvanceTo(0.001);
   double t = 0.001;
+  const Eigen::VectorXd x0 = sim.context().continuous_state();
   const int64_t steps_before = sim.num_steps();
   for (auto _ : state) {
+    sim.context().SetTimeAndContinuousState(t, x0);  // no subnormals (above)
     t += 1.0;
     sim.AdvanceTo(t);
   }
