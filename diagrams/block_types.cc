@@ -450,14 +450,18 @@ void AddPlants(BlockRegistry& r) {
 
 }  // namespace
 
+void AddProjectBlocks(BlockRegistry* registry) {
+  AddPrimitives(*registry);
+  AddMetrics(*registry);
+  AddControllers(*registry);
+  AddReferences(*registry);
+  AddPlants(*registry);
+}
+
 const BlockRegistry& ProjectBlocks() {
   static const BlockRegistry* registry = [] {
     auto* r = new BlockRegistry();
-    AddPrimitives(*r);
-    AddMetrics(*r);
-    AddControllers(*r);
-    AddReferences(*r);
-    AddPlants(*r);
+    AddProjectBlocks(r);
     return r;
   }();
   return *registry;

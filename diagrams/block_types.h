@@ -25,6 +25,12 @@ namespace roterr {
 /// `...Params`), with the same names, units and defaults.
 const BlockRegistry& ProjectBlocks();
 
+/// Registers every type of ProjectBlocks() in `registry`, so that a
+/// program can add block types of its own beside them and load diagram
+/// files that use both (LoadOptions::registry; docs/own_metric.md). Throws
+/// std::logic_error if `registry` already has one of the names.
+void AddProjectBlocks(BlockRegistry* registry);
+
 // Construction parameters of blocks whose C++ constructors take plain
 // arguments. They live here rather than in the blocks' headers because they
 // only describe how the registry calls those constructors.

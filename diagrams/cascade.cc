@@ -12,8 +12,13 @@
 namespace roterr {
 
 void CascadeConfig::Validate() const {
-  MetricFromName(metric);  // throws listing the valid names
-  metric_params.Validate();
+  if (custom_metric) {
+    if (metric.empty())
+      throw InputError("CascadeConfig: metric (the custom metric's label) must not be empty");
+  } else {
+    MetricFromName(metric);  // throws listing the valid names
+    metric_params.Validate();
+  }
   position.Validate();
   attitude.Validate();
   command.Validate();
@@ -55,7 +60,18 @@ Cascade BuildCascade(const CascadeConfig& cfg) {
   cmd_params.gravity_mps2 = cfg.vehicle.gravity_mps2;
   auto* cmd = b.AddSystem("attitude_command",
                           std::make_unique<AttitudeCommand>(cmd_params));
-  auto* metric = b.AddSystem("metric", MakeMetricBlock(cfg.metric, cfg.metric_params));
+  RotationErrorMetric* metric = nullptr;
+  System* metric_block = nullptr;
+  if (cfg.custom_metric) {
+    std::unique_ptr<System> custom = cfg.custom_metric();
+    if (custom == nullptr)
+      throw InputError("CascadeConfig: custom_metric for '" + cfg.metric +
+                       "' returned no block");
+    metric_block = b.AddSystem("metric", std::move(custom));
+  } else {
+    metric = b.AddSystem("metric", MakeMetricBlock(cfg.metric, cfg.metric_params));
+    metric_block = metric;
+  }
   AttitudeControllerParams att_params = cfg.attitude;
   att_params.inertia_kgm2 = cfg.vehicle.inertia_kgm2;
   auto* att = b.AddSystem("attitude_controller",
@@ -86,9 +102,12 @@ Cascade BuildCascade(const CascadeConfig& cfg) {
   b.Connect(ref->j_ref_output(), cmd->jerk_input());
   b.Connect(ref->s_ref_output(), cmd->snap_input());
   b.Connect(ref->a_ref_output(), cmd->a_ref_input());
-  b.Connect(plant->attitude_output(), metric->R_WB_input());
-  b.Connect(cmd->R_WD_output(), metric->R_WD_input());
-  b.Connect(metric->e_R_B_output(), att->e_R_input());
+  // By name, so that a custom metric gets the builder's messages (a
+  // misspelt port lists the block's ports; type and size are checked).
+  b.Connect("plant.R_WB", "metric.R_WB");
+  b.Connect("attitude_command.R_WD", "metric.R_WD");
+  const OutputPort& e_R = metric_block->GetOutputPort("e_R_B");
+  b.Connect(e_R, att->e_R_input());
   b.Connect(plant->angular_velocity_output(), att->w_input());
   b.Connect(cmd->w_des_output(), att->w_des_input());
   b.Connect(cmd->alpha_des_output(), att->alpha_des_input());
@@ -101,7 +120,7 @@ Cascade BuildCascade(const CascadeConfig& cfg) {
 
   std::vector<LogChannel> channels = {
       LogChannel::Like(plant->state_output(), "state"),
-      LogChannel::Like(metric->e_R_B_output(), "e_R"),
+      LogChannel::Like(e_R, "e_R"),
       LogChannel::Like(cmd->R_WD_output(), "R_WD"),
       LogChannel{"thrust_N", PortType::kVector, 1, {}},
       LogChannel::Like(torque_hold->y(), "torque_Nm_B"),
@@ -109,7 +128,7 @@ Cascade BuildCascade(const CascadeConfig& cfg) {
   channels[4].components = {"x", "y", "z"};
   auto* logger = b.AddSystem("logger", std::make_unique<Logger>(channels, cfg.log_period_s));
   b.Connect(plant->state_output(), logger->GetInputPort("state"));
-  b.Connect(metric->e_R_B_output(), logger->GetInputPort("e_R"));
+  b.Connect(e_R, logger->GetInputPort("e_R"));
   b.Connect(cmd->R_WD_output(), logger->GetInputPort("R_WD"));
   b.Connect(thrust_hold->y(), logger->GetInputPort("thrust_N"));
   b.Connect(torque_hold->y(), logger->GetInputPort("torque_Nm_B"));
@@ -118,6 +137,7 @@ Cascade BuildCascade(const CascadeConfig& cfg) {
   Cascade out;
   out.plant = plant;
   out.metric = metric;
+  out.metric_block = metric_block;
   out.logger = logger;
   out.diagram = b.Build("cascade");
   return out;

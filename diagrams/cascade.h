@@ -1,5 +1,8 @@
 #pragma once
 
+#include <functional>
+#include <memory>
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -43,8 +46,18 @@ struct ReferenceConfig {
 ///     -> attitude_controller -> (thrust_hold, torque_hold at control_rate)
 ///     -> mixer -> plant -> (state back to the controllers)
 struct CascadeConfig {
-  std::string metric = "E";  ///< metric name or paper letter
-  MetricParams metric_params;
+  /// Makes a metric block of your own (docs/own_metric.md): inputs `R_WB`
+  /// and `R_WD` (rotations), output `e_R_B` (3-vector, body frame).
+  using MetricFactory = std::function<std::unique_ptr<System>()>;
+
+  /// Metric name or paper letter; with `custom_metric`, any non-empty label
+  /// (it names the run in logs and summaries).
+  std::string metric = "E";
+  MetricParams metric_params;  ///< ignored with `custom_metric`
+  /// When set, the cascade's metric block is custom_metric() instead of the
+  /// catalogue's `metric`. Called once per BuildCascade, so runs in
+  /// several threads each get their own block.
+  MetricFactory custom_metric;
   PositionControllerParams position;
   /// Gains and limits; inertia is taken from `vehicle`.
   AttitudeControllerParams attitude;
@@ -69,7 +82,10 @@ struct CascadeConfig {
 struct Cascade {
   std::unique_ptr<Diagram> diagram;
   const QuadrotorPlant* plant = nullptr;
+  /// The catalogue metric block; nullptr with a custom metric.
   const RotationErrorMetric* metric = nullptr;
+  /// The metric block, catalogue or custom.
+  const System* metric_block = nullptr;
   const Logger* logger = nullptr;
 };
 

@@ -49,11 +49,26 @@ DiagramSpec LoadPaperDiagram(const std::string& dir, const ExperimentSpec& e,
 
 CascadeConfig CascadeConfigOf(const DiagramSpec& spec) {
   CascadeConfig c;
-  std::vector<std::string> metric_types = MetricBlockTypeNames();
-  const BlockSpec& metric = Block(spec, "metric", metric_types);
-  for (MetricId id : kAllMetricIds)
-    if (MetricBlockTypeName(id) == metric.type->name) c.metric = std::string(MetricLetter(id));
-  c.metric_params = metric.params.get<MetricParams>();
+  const BlockSpec& metric = spec.GetBlock("metric");
+  bool catalogue = false;
+  for (MetricId id : kAllMetricIds) {
+    if (MetricBlockTypeName(id) == metric.type->name) {
+      c.metric = std::string(MetricLetter(id));
+      catalogue = true;
+    }
+  }
+  if (catalogue) {
+    c.metric_params = metric.params.get<MetricParams>();
+  } else {
+    // A type of the caller's own registry (docs/own_metric.md): the run
+    // makes it from the file's parameters, like BuildDiagram does.
+    c.metric = metric.type->name;
+    const BlockType* type = metric.type;
+    const BlockParams params = metric.params;
+    c.custom_metric = [type, params]() -> std::unique_ptr<System> {
+      return type->Make(params);
+    };
+  }
   c.position = Block(spec, "position_controller", {"position_controller"})
                    .params.get<PositionControllerParams>();
   c.command = Block(spec, "attitude_command", {"attitude_command"})

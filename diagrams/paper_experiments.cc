@@ -71,7 +71,8 @@ CascadeConfig PaperConfig(const ExperimentSpec& e, MetricId metric, PlantType pl
 RunSummary Summarize(const ExperimentSpec& e, const CascadeRun& run) {
   RunSummary s;
   s.experiment = e.number;
-  s.metric = MetricFromName(run.config.metric);
+  s.metric_label = run.config.metric;
+  if (!run.config.custom_metric) s.metric = MetricFromName(run.config.metric);
   s.wall_time_s = run.wall_time_s;
   const LogData& log = run.log;
   const Eigen::Vector3d p0 = e.initial.p_W;

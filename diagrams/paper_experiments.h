@@ -1,6 +1,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,7 +43,11 @@ CascadeConfig PaperConfig(const ExperimentSpec& experiment, MetricId metric,
 /// event never happens within the run (reported as empty cells).
 struct RunSummary {
   int experiment = 0;
-  MetricId metric = MetricId::kA;
+  /// The run's CascadeConfig::metric: a catalogue name or letter, or a
+  /// custom metric's label.
+  std::string metric_label;
+  /// The catalogue metric; empty for a custom metric.
+  std::optional<MetricId> metric;
   /// Time after which |roll| stays below 5 deg.
   double roll_settling_s = 0;
   /// Largest angle between the body z axis and the desired one.

@@ -45,7 +45,7 @@ target_sources(blocks_test PRIVATE blocks/quadrotor_params_schema_test.cc)
 # Diagrams from JSON: registry, loader and saver, the paper's files.
 roterr_add_test(diagram_files_test framework/block_registry_test.cc
   diagrams/block_types_test.cc diagrams/diagram_loader_test.cc
-  diagrams/paper_diagrams_test.cc
+  diagrams/paper_diagrams_test.cc diagrams/custom_metric_test.cc
   LIBS roterr::diagrams)
 target_compile_definitions(diagram_files_test PRIVATE
   ROTERR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -99,3 +99,7 @@ endif()
 add_executable(docs_example_cascade ${PROJECT_SOURCE_DIR}/docs/examples/cascade_by_hand.cc)
 target_link_libraries(docs_example_cascade PRIVATE roterr::plants roterr_warnings)
 add_test(NAME docs_example_cascade COMMAND docs_example_cascade)
+add_executable(docs_example_own_metric ${PROJECT_SOURCE_DIR}/docs/examples/own_metric.cc)
+target_link_libraries(docs_example_own_metric PRIVATE roterr::diagrams roterr_warnings)
+add_test(NAME docs_example_own_metric
+  COMMAND docs_example_own_metric ${PROJECT_SOURCE_DIR}/diagrams/paper)

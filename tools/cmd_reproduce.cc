@@ -180,8 +180,8 @@ void Reproduce(const ReproduceOptions& o) {
       "max_line_deviation_m,time_to_0p1m_s,final_position_error_m,final_yaw_error_deg,"
       "wall_time_s\n";
   for (const auto& s : summaries) {
-    csv += std::to_string(s.experiment) + "," + std::string(MetricLetter(s.metric)) + "," +
-           std::string(MetricName(s.metric)) + "," + Cell(s.roll_settling_s) + "," +
+    csv += std::to_string(s.experiment) + "," + std::string(MetricLetter(*s.metric)) + "," +
+           std::string(MetricName(*s.metric)) + "," + Cell(s.roll_settling_s) + "," +
            Cell(s.max_tilt_error_deg) + "," + Cell(s.max_abs_x_m) + "," +
            Cell(s.max_line_deviation_m) + "," + Cell(s.time_to_0p1m_s) + "," +
            Cell(s.final_position_error_m, "%.3g") + "," +
@@ -209,8 +209,8 @@ void Reproduce(const ReproduceOptions& o) {
     }
     for (const auto& s : summaries) {
       if (s.experiment != e.number) continue;
-      md += "| " + std::string(MetricLetter(s.metric)) + " (" +
-            std::string(MetricName(s.metric)) + ") | ";
+      md += "| " + std::string(MetricLetter(*s.metric)) + " (" +
+            std::string(MetricName(*s.metric)) + ") | ";
       if (e.number == 1) {
         md += MdCell(s.roll_settling_s) + " | " + MdCell(s.max_tilt_error_deg, "%.1f");
       } else if (e.number == 2) {

@@ -1,0 +1,210 @@
+// A metric of the user's own in the standard cascade: through
+// CascadeConfig::custom_metric (C++) and through a registry of the user's
+// own types loaded from the paper's experiment files (JSON).
+#include <memory>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "blocks/metric_block.h"
+#include "diagrams/block_types.h"
+#include "diagrams/cascade.h"
+#include "diagrams/diagram_loader.h"
+#include "diagrams/paper_diagrams.h"
+#include "diagrams/paper_experiments.h"
+#include "docs/examples/soft_yaw_metric.h"
+#include "framework/errors.h"
+#include "framework/leaf_system.h"
+
+namespace roterr {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kPaperDir = std::string(ROTERR_SOURCE_DIR) + "/diagrams/paper";
+
+ExperimentSpec Experiment(int number) { return PaperExperiments().at(number - 1); }
+
+// The metric of docs/examples/own_metric.cc (written with Eigen's
+// AngleAxis, independently of blocks/rotation_metrics).
+using SoftYawMetric = roterr_examples::SoftYawRotationVector;
+
+// A block that looks like a metric but names its output otherwise.
+class MisnamedMetric final : public LeafSystem {
+ public:
+  MisnamedMetric() {
+    DeclareRotationInputPort("R_WB");
+    DeclareRotationInputPort("R_WD");
+    DeclareVectorOutputPort("error", 3, &MisnamedMetric::Calc, PortDeps::All());
+  }
+  std::string type_name() const override { return "MisnamedMetric"; }
+
+ private:
+  void Calc(const LeafContext&, VectorOut e) const {
+    for (int i = 0; i < 3; ++i) e[i] = 0.0;
+  }
+};
+
+// A block whose R_WB input is a 3-vector instead of a rotation.
+class WrongInputMetric final : public LeafSystem {
+ public:
+  WrongInputMetric() {
+    DeclareVectorInputPort("R_WB", 3);
+    DeclareRotationInputPort("R_WD");
+    DeclareVectorOutputPort("e_R_B", 3, &WrongInputMetric::Calc, PortDeps::All());
+  }
+  std::string type_name() const override { return "WrongInputMetric"; }
+
+ private:
+  void Calc(const LeafContext&, VectorOut e) const {
+    for (int i = 0; i < 3; ++i) e[i] = 0.0;
+  }
+};
+
+void ExpectSameLog(const CascadeRun& a, const CascadeRun& b) {
+  ASSERT_EQ(a.log.times, b.log.times);
+  ASSERT_EQ(a.log.values.size(), b.log.values.size());
+  for (size_t i = 0; i < a.log.values.size(); ++i)
+    ASSERT_EQ(a.log.values[i], b.log.values[i]) << "value " << i;
+}
+
+TEST(CustomMetricTest, ACatalogueBlockMadeByTheFactoryGivesTheSameRun) {
+  const ExperimentSpec e = Experiment(2);
+  const CascadeConfig builtin = PaperConfig(e, MetricId::kC, PlantType::kRigidBody);
+  CascadeConfig custom = builtin;
+  custom.metric = "my C";
+  custom.custom_metric = [] { return MakeMetricBlock("C", MetricParams{}); };
+  const Cascade c = BuildCascade(custom);
+  EXPECT_EQ(c.metric, nullptr);
+  ASSERT_NE(c.metric_block, nullptr);
+  EXPECT_EQ(c.metric_block->type_name(), "metric_rotation_vector");
+  const CascadeRun a = RunCascade(builtin);
+  const CascadeRun b = RunCascade(custom);
+  ExpectSameLog(a, b);
+  const RunSummary s = Summarize(e, b);
+  EXPECT_EQ(s.metric_label, "my C");
+  EXPECT_FALSE(s.metric.has_value());
+  EXPECT_EQ(Summarize(e, a).metric, MetricId::kC);
+}
+
+TEST(CustomMetricTest, AnOwnMetricChangesTheRunAsItsFormulaSays) {
+  // With a_yaw = 1 the soft-yaw metric is the rotation vector, metric C,
+  // computed another way: the same path to rounding.
+  const ExperimentSpec e = Experiment(2);
+  const CascadeConfig c_cfg = PaperConfig(e, MetricId::kC, PlantType::kRigidBody);
+  CascadeConfig soft = c_cfg;
+  soft.metric = "soft_yaw";
+  MetricParams full;
+  full.a_yaw = 1.0;
+  soft.custom_metric = [full] { return std::make_unique<SoftYawMetric>(full); };
+  const RunSummary c = Summarize(e, RunCascade(c_cfg));
+  const RunSummary same = Summarize(e, RunCascade(soft));
+  EXPECT_NEAR(same.max_abs_x_m, c.max_abs_x_m, 1e-9);
+  EXPECT_NEAR(same.time_to_0p1m_s, c.time_to_0p1m_s, 1e-9);
+
+  // A pure 90 deg yaw step in hover (experiment 2 with the goal at the
+  // start): R_e is a rotation about body z, so e_R = (0, 0, a_yaw psi) and
+  // with J_z alpha_z = J_z (-kR_z e_z - kw_z w_z) the yaw error obeys
+  //   psi'' + kw_z psi' + a_yaw kR_z psi = 0,  kR_z = 30, kw_z = 10.
+  // a_yaw = 1 (metric C): s^2 + 10 s + 30, roots -5 +- 2.2361i; with
+  // psi(0) = 90 deg, psi'(0) = 0:
+  //   psi(1) = 90 e^-5 (cos 2.2361 + 5 / 2.2361 sin 2.2361)
+  //          = 90 (0.0067379) (-0.6173 + 1.7591) = 0.692 deg.
+  // a_yaw = 0.2: s^2 + 10 s + 6, roots (-10 +- sqrt 76) / 2 = -0.6411 and
+  // -9.3589; psi = A e^(-0.6411 t) + B e^(-9.3589 t), A + B = 90,
+  // 0.6411 A + 9.3589 B = 0 -> A = 96.619, B = -6.619;
+  //   psi(1) = 96.619 (0.52670) - 6.619 (0.000086) = 50.888 deg.
+  // The 1 kHz hold delays the torque by up to 1 ms: a tolerance of 0.05 deg.
+  CascadeConfig hover_c = c_cfg;
+  hover_c.reference.p_W = e.initial.p_W;
+  hover_c.duration_s = 1.0;
+  CascadeConfig hover_soft = hover_c;
+  hover_soft.metric = "soft_yaw";
+  MetricParams weak;
+  weak.a_yaw = 0.2;
+  hover_soft.custom_metric = [weak] { return std::make_unique<SoftYawMetric>(weak); };
+  ExperimentSpec hover = e;
+  hover.goal_W = e.initial.p_W;
+  EXPECT_NEAR(Summarize(hover, RunCascade(hover_c)).final_yaw_error_deg, 0.692, 0.05);
+  const RunSummary s = Summarize(hover, RunCascade(hover_soft));
+  EXPECT_NEAR(s.final_yaw_error_deg, 50.888, 0.05);
+  EXPECT_LT(s.final_position_error_m, 1e-9);  // yaw only: the vehicle stays put
+}
+
+TEST(CustomMetricTest, WrongCustomBlocksAreNamedInTheMessage) {
+  CascadeConfig cfg = PaperConfig(Experiment(1), MetricId::kE, PlantType::kRigidBody);
+  cfg.metric = "mine";
+  cfg.custom_metric = [] { return std::unique_ptr<System>(); };
+  try {
+    BuildCascade(cfg);
+    FAIL() << "no error";
+  } catch (const InputError& err) {
+    EXPECT_THAT(err.what(), HasSubstr("CascadeConfig: custom_metric for 'mine' returned no block"));
+  }
+  cfg.custom_metric = [] { return std::make_unique<MisnamedMetric>(); };
+  try {
+    BuildCascade(cfg);
+    FAIL() << "no error";
+  } catch (const std::exception& err) {
+    EXPECT_THAT(err.what(), HasSubstr("has no output port 'e_R_B'; output ports are: error"));
+  }
+  cfg.custom_metric = [] { return std::make_unique<WrongInputMetric>(); };
+  try {
+    BuildCascade(cfg);
+    FAIL() << "no error";
+  } catch (const std::exception& err) {
+    EXPECT_THAT(err.what(), HasSubstr("cannot connect 'plant.R_WB' (rotation) to "
+                                      "'metric.R_WB' (vector(3)): the types differ"));
+  }
+  cfg.metric = "";
+  try {
+    BuildCascade(cfg);
+    FAIL() << "no error";
+  } catch (const InputError& err) {
+    EXPECT_THAT(err.what(), HasSubstr("metric (the custom metric's label) must not be empty"));
+  }
+}
+
+TEST(CustomMetricTest, AnOwnBlockTypeRunsFromThePaperFiles) {
+  BlockRegistry registry;
+  AddProjectBlocks(&registry);
+  EXPECT_EQ(registry.size(), ProjectBlocks().size());
+  registry.Add<MetricParams>(
+      "metric_soft_yaw", "rotation vector with its z part scaled by a_yaw",
+      [](const MetricParams& p) { return std::make_unique<SoftYawMetric>(p); });
+  const ExperimentSpec e = Experiment(2);
+  LoadOptions options;
+  options.registry = &registry;
+  options.overrides = {{"metric", "type", "metric_soft_yaw"},
+                       {"metric", "a_yaw", "0.2"},
+                       {"plant", "type", "rigid_body_quadrotor_plant"},
+                       {"simulation", "duration_s", "1"}};
+  const DiagramSpec spec = LoadDiagramFile(PaperDiagramPath(kPaperDir, e), options);
+  const CascadeRun from_file = RunCascadeDiagram(spec);
+  EXPECT_EQ(from_file.config.metric, "metric_soft_yaw");
+
+  CascadeConfig cfg = PaperConfig(e, MetricId::kE, PlantType::kRigidBody);
+  cfg.duration_s = 1.0;
+  cfg.metric = "soft_yaw";
+  MetricParams weak;
+  weak.a_yaw = 0.2;
+  cfg.custom_metric = [weak] { return std::make_unique<SoftYawMetric>(weak); };
+  ExpectSameLog(from_file, RunCascade(cfg));
+
+  // The project's own registry does not know the type, and says which
+  // types it knows.
+  LoadOptions plain;
+  plain.overrides = {{"metric", "type", "metric_soft_yaw"}};
+  try {
+    LoadDiagramFile(PaperDiagramPath(kPaperDir, e), plain);
+    FAIL() << "no error";
+  } catch (const std::exception& err) {
+    EXPECT_THAT(err.what(), HasSubstr("metric_soft_yaw"));
+    EXPECT_THAT(err.what(), HasSubstr("metric_decomposed_half_angle"));
+  }
+}
+
+}  // namespace
+}  // namespace roterr
