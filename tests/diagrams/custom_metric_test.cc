@@ -31,31 +31,21 @@ ExperimentSpec Experiment(int number) { return PaperExperiments().at(number - 1)
 // AngleAxis, independently of blocks/rotation_metrics).
 using SoftYawMetric = roterr_examples::SoftYawRotationVector;
 
-// A block that looks like a metric but names its output otherwise.
-class MisnamedMetric final : public LeafSystem {
+// A metric-shaped block that gets one thing wrong: its output is called
+// `output` instead of e_R_B, or its R_WB input is a 3-vector, not a
+// rotation.
+class WrongMetric final : public LeafSystem {
  public:
-  MisnamedMetric() {
-    DeclareRotationInputPort("R_WB");
+  WrongMetric(const std::string& output, bool vector_R_WB) {
+    if (vector_R_WB) {
+      DeclareVectorInputPort("R_WB", 3);
+    } else {
+      DeclareRotationInputPort("R_WB");
+    }
     DeclareRotationInputPort("R_WD");
-    DeclareVectorOutputPort("error", 3, &MisnamedMetric::Calc, PortDeps::All());
+    DeclareVectorOutputPort(output, 3, &WrongMetric::Calc, PortDeps::All());
   }
-  std::string type_name() const override { return "MisnamedMetric"; }
-
- private:
-  void Calc(const LeafContext&, VectorOut e) const {
-    for (int i = 0; i < 3; ++i) e[i] = 0.0;
-  }
-};
-
-// A block whose R_WB input is a 3-vector instead of a rotation.
-class WrongInputMetric final : public LeafSystem {
- public:
-  WrongInputMetric() {
-    DeclareVectorInputPort("R_WB", 3);
-    DeclareRotationInputPort("R_WD");
-    DeclareVectorOutputPort("e_R_B", 3, &WrongInputMetric::Calc, PortDeps::All());
-  }
-  std::string type_name() const override { return "WrongInputMetric"; }
+  std::string type_name() const override { return "WrongMetric"; }
 
  private:
   void Calc(const LeafContext&, VectorOut e) const {
@@ -143,14 +133,14 @@ TEST(CustomMetricTest, WrongCustomBlocksAreNamedInTheMessage) {
   } catch (const InputError& err) {
     EXPECT_THAT(err.what(), HasSubstr("CascadeConfig: custom_metric for 'mine' returned no block"));
   }
-  cfg.custom_metric = [] { return std::make_unique<MisnamedMetric>(); };
+  cfg.custom_metric = [] { return std::make_unique<WrongMetric>("error", false); };
   try {
     BuildCascade(cfg);
     FAIL() << "no error";
   } catch (const std::exception& err) {
     EXPECT_THAT(err.what(), HasSubstr("has no output port 'e_R_B'; output ports are: error"));
   }
-  cfg.custom_metric = [] { return std::make_unique<WrongInputMetric>(); };
+  cfg.custom_metric = [] { return std::make_unique<WrongMetric>("e_R_B", true); };
   try {
     BuildCascade(cfg);
     FAIL() << "no error";
