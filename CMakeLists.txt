@@ -53,8 +53,19 @@ execute_process(
 if(NOT _git_result EQUAL 0 OR ROTERR_GIT_REVISION STREQUAL "")
   set(ROTERR_GIT_REVISION "unknown")
 endif()
-configure_file(cmake/version.h.in
-               "${PROJECT_BINARY_DIR}/generated/roterr/version.h" @ONLY)
+
+# Every project header is included as "roterr/<layer>/<file>.h". The build
+# makes that name resolve with one generated include folder whose roterr/
+# holds a link to each layer's source folder and to the umbrella header, plus
+# the generated version.h. The source root itself is on no include path, so
+# "framework/diagram.h" resolves neither here nor from the installed package.
+set(ROTERR_INCLUDE_DIR "${PROJECT_BINARY_DIR}/include")
+file(MAKE_DIRECTORY "${ROTERR_INCLUDE_DIR}/roterr")
+foreach(entry framework blocks plants diagrams tools roterr.h)
+  file(CREATE_LINK "${PROJECT_SOURCE_DIR}/${entry}"
+       "${ROTERR_INCLUDE_DIR}/roterr/${entry}" SYMBOLIC)
+endforeach()
+configure_file(cmake/version.h.in "${ROTERR_INCLUDE_DIR}/roterr/version.h" @ONLY)
 
 include(cmake/RoterrLibrary.cmake)
 
@@ -85,5 +96,5 @@ write_basic_package_version_file(
 install(FILES "${PROJECT_BINARY_DIR}/roterrConfig.cmake"
               "${PROJECT_BINARY_DIR}/roterrConfigVersion.cmake"
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/roterr)
-install(FILES "${PROJECT_BINARY_DIR}/generated/roterr/version.h"
-        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/roterr/roterr)
+install(FILES "${ROTERR_INCLUDE_DIR}/roterr/version.h" roterr.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/roterr)

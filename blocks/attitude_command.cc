@@ -1,8 +1,8 @@
-#include "blocks/attitude_command.h"
+#include "roterr/blocks/attitude_command.h"
 
 #include <algorithm>
 
-#include "blocks/attitude_command_math.h"
+#include "roterr/blocks/attitude_command_math.h"
 
 namespace roterr {
 

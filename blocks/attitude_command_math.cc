@@ -1,10 +1,10 @@
-#include "blocks/attitude_command_math.h"
+#include "roterr/blocks/attitude_command_math.h"
 
 #include <cmath>
 
 #include <Eigen/Geometry>
 
-#include "blocks/rotation_metrics.h"
+#include "roterr/blocks/rotation_metrics.h"
 
 namespace roterr {
 

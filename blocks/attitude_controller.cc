@@ -1,4 +1,4 @@
-#include "blocks/attitude_controller.h"
+#include "roterr/blocks/attitude_controller.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>

@@ -1,4 +1,4 @@
-#include "blocks/metric_block.h"
+#include "roterr/blocks/metric_block.h"
 
 #include <cctype>
 #include <string>

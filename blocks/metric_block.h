@@ -5,8 +5,8 @@
 #include <string_view>
 #include <vector>
 
-#include "blocks/rotation_metrics.h"
-#include "framework/leaf_system.h"
+#include "roterr/blocks/rotation_metrics.h"
+#include "roterr/framework/leaf_system.h"
 
 namespace roterr {
 

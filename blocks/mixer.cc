@@ -1,4 +1,4 @@
-#include "blocks/mixer.h"
+#include "roterr/blocks/mixer.h"
 
 #include <Eigen/LU>
 

@@ -1,8 +1,8 @@
 #pragma once
 
-#include "blocks/mixer_math.h"
-#include "blocks/quadrotor_params.h"
-#include "framework/leaf_system.h"
+#include "roterr/blocks/mixer_math.h"
+#include "roterr/blocks/quadrotor_params.h"
+#include "roterr/framework/leaf_system.h"
 
 namespace roterr {
 

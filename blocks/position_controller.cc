@@ -1,4 +1,4 @@
-#include "blocks/position_controller.h"
+#include "roterr/blocks/position_controller.h"
 
 namespace roterr {
 

@@ -2,7 +2,7 @@
 
 #include <Eigen/Core>
 
-#include "framework/parameters.h"
+#include "roterr/framework/parameters.h"
 
 namespace roterr {
 

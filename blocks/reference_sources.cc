@@ -1,4 +1,4 @@
-#include "blocks/reference_sources.h"
+#include "roterr/blocks/reference_sources.h"
 
 #include <cmath>
 

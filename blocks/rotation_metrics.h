@@ -26,7 +26,7 @@
 
 #include <Eigen/Core>
 
-#include "framework/errors.h"
+#include "roterr/framework/errors.h"
 
 namespace roterr {
 

@@ -1,7 +1,8 @@
 # roterr_add_library(<name> SOURCES ... HEADERS ... [PUBLIC_DEPS ...]
 #                    [PRIVATE_DEPS ...])
 # A static library of one layer, with its headers installed under
-# include/roterr/<layer>/ and the target exported as roterr::<name>.
+# include/roterr/<layer>/ (included as "roterr/<layer>/<file>.h") and the
+# target exported as roterr::<name>.
 function(roterr_add_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;HEADERS;PUBLIC_DEPS;PRIVATE_DEPS"
                         ${ARGN})
@@ -9,9 +10,8 @@ function(roterr_add_library name)
   add_library(roterr::${name} ALIAS roterr_${name})
   set_target_properties(roterr_${name} PROPERTIES EXPORT_NAME ${name})
   target_include_directories(roterr_${name} PUBLIC
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/roterr>)
+    $<BUILD_INTERFACE:${ROTERR_INCLUDE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   if(ROTERR_SANITIZE)
     # A sanitized library needs the sanitizer runtimes in whatever links it,
     # including an outside project using the installed package.

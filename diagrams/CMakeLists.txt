@@ -9,3 +9,11 @@ roterr_add_library(diagrams
 # `roterr reproduce` under <prefix>/share/roterr/paper.
 install(DIRECTORY paper examples DESTINATION ${CMAKE_INSTALL_DATADIR}/roterr
         FILES_MATCHING PATTERN "*.json")
+
+# roterr::roterr: every library, for programs that include the umbrella
+# header "roterr/roterr.h".
+add_library(roterr_roterr INTERFACE)
+add_library(roterr::roterr ALIAS roterr_roterr)
+set_target_properties(roterr_roterr PROPERTIES EXPORT_NAME roterr)
+target_link_libraries(roterr_roterr INTERFACE roterr::diagrams)
+install(TARGETS roterr_roterr EXPORT roterrTargets)

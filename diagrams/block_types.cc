@@ -1,4 +1,4 @@
-#include "diagrams/block_types.h"
+#include "roterr/diagrams/block_types.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,20 +6,20 @@
 
 #include <Eigen/LU>
 
-#include "blocks/attitude_command.h"
-#include "blocks/attitude_controller.h"
-#include "blocks/metric_block.h"
-#include "blocks/mixer.h"
-#include "blocks/position_controller.h"
-#include "blocks/reference_sources.h"
-#include "blocks/rotation_metrics.h"
-#include "framework/errors.h"
-#include "framework/primitives/adder.h"
-#include "framework/primitives/constant.h"
-#include "framework/primitives/gain.h"
-#include "framework/primitives/integrator.h"
-#include "framework/primitives/logger.h"
-#include "framework/primitives/zero_order_hold.h"
+#include "roterr/blocks/attitude_command.h"
+#include "roterr/blocks/attitude_controller.h"
+#include "roterr/blocks/metric_block.h"
+#include "roterr/blocks/mixer.h"
+#include "roterr/blocks/position_controller.h"
+#include "roterr/blocks/reference_sources.h"
+#include "roterr/blocks/rotation_metrics.h"
+#include "roterr/framework/errors.h"
+#include "roterr/framework/primitives/adder.h"
+#include "roterr/framework/primitives/constant.h"
+#include "roterr/framework/primitives/gain.h"
+#include "roterr/framework/primitives/integrator.h"
+#include "roterr/framework/primitives/logger.h"
+#include "roterr/framework/primitives/zero_order_hold.h"
 
 namespace roterr {
 namespace {

@@ -4,11 +4,11 @@
 
 #include <Eigen/Core>
 
-#include "blocks/mixer_math.h"
-#include "blocks/quadrotor_params.h"
-#include "framework/block_registry.h"
-#include "framework/parameters.h"
-#include "plants/quadrotor_plant.h"
+#include "roterr/blocks/mixer_math.h"
+#include "roterr/blocks/quadrotor_params.h"
+#include "roterr/framework/block_registry.h"
+#include "roterr/framework/parameters.h"
+#include "roterr/plants/quadrotor_plant.h"
 
 namespace roterr {
 

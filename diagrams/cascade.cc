@@ -1,13 +1,13 @@
-#include "diagrams/cascade.h"
+#include "roterr/diagrams/cascade.h"
 
 #include <chrono>
 #include <cmath>
 
 #include <Eigen/Geometry>
 
-#include "blocks/rotation_metrics.h"
-#include "framework/diagram_builder.h"
-#include "framework/primitives/zero_order_hold.h"
+#include "roterr/blocks/rotation_metrics.h"
+#include "roterr/framework/diagram_builder.h"
+#include "roterr/framework/primitives/zero_order_hold.h"
 
 namespace roterr {
 

@@ -5,17 +5,17 @@
 #include <string>
 #include <vector>
 
-#include "blocks/attitude_command.h"
-#include "blocks/attitude_controller.h"
-#include "blocks/metric_block.h"
-#include "blocks/mixer.h"
-#include "blocks/position_controller.h"
-#include "blocks/quadrotor_params.h"
-#include "blocks/reference_sources.h"
-#include "framework/diagram.h"
-#include "framework/primitives/logger.h"
-#include "framework/simulator.h"
-#include "plants/quadrotor_plant.h"
+#include "roterr/blocks/attitude_command.h"
+#include "roterr/blocks/attitude_controller.h"
+#include "roterr/blocks/metric_block.h"
+#include "roterr/blocks/mixer.h"
+#include "roterr/blocks/position_controller.h"
+#include "roterr/blocks/quadrotor_params.h"
+#include "roterr/blocks/reference_sources.h"
+#include "roterr/framework/diagram.h"
+#include "roterr/framework/primitives/logger.h"
+#include "roterr/framework/simulator.h"
+#include "roterr/plants/quadrotor_plant.h"
 
 namespace roterr {
 

@@ -1,4 +1,4 @@
-#include "diagrams/diagram_loader.h"
+#include "roterr/diagrams/diagram_loader.h"
 
 #include <cerrno>
 #include <cmath>
@@ -13,9 +13,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "diagrams/block_types.h"
-#include "framework/csv_writer.h"
-#include "plants/quadrotor_plant.h"
+#include "roterr/diagrams/block_types.h"
+#include "roterr/framework/csv_writer.h"
+#include "roterr/plants/quadrotor_plant.h"
 
 namespace roterr {
 namespace {

@@ -3,9 +3,9 @@
 #include <string>
 #include <vector>
 
-#include "diagrams/diagram_spec.h"
-#include "framework/block_registry.h"
-#include "framework/parameters.h"
+#include "roterr/diagrams/diagram_spec.h"
+#include "roterr/framework/block_registry.h"
+#include "roterr/framework/parameters.h"
 
 namespace roterr {
 

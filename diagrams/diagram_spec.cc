@@ -1,11 +1,11 @@
-#include "diagrams/diagram_spec.h"
+#include "roterr/diagrams/diagram_spec.h"
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <set>
 
-#include "framework/leaf_system.h"
+#include "roterr/framework/leaf_system.h"
 
 namespace roterr {
 namespace {

@@ -5,13 +5,13 @@
 #include <string>
 #include <vector>
 
-#include "framework/block_registry.h"
-#include "framework/diagram.h"
-#include "framework/diagram_builder.h"
-#include "framework/errors.h"
-#include "framework/parameters.h"
-#include "framework/primitives/logger.h"
-#include "framework/simulator.h"
+#include "roterr/framework/block_registry.h"
+#include "roterr/framework/diagram.h"
+#include "roterr/framework/diagram_builder.h"
+#include "roterr/framework/errors.h"
+#include "roterr/framework/parameters.h"
+#include "roterr/framework/primitives/logger.h"
+#include "roterr/framework/simulator.h"
 
 namespace roterr {
 

@@ -1,14 +1,14 @@
-#include "diagrams/mass_spring_damper.h"
+#include "roterr/diagrams/mass_spring_damper.h"
 
 #include <cmath>
 
-#include "framework/diagram_builder.h"
-#include "framework/errors.h"
-#include "framework/parameters.h"
-#include "framework/primitives/adder.h"
-#include "framework/primitives/constant.h"
-#include "framework/primitives/gain.h"
-#include "framework/primitives/integrator.h"
+#include "roterr/framework/diagram_builder.h"
+#include "roterr/framework/errors.h"
+#include "roterr/framework/parameters.h"
+#include "roterr/framework/primitives/adder.h"
+#include "roterr/framework/primitives/constant.h"
+#include "roterr/framework/primitives/gain.h"
+#include "roterr/framework/primitives/integrator.h"
 
 namespace roterr {
 

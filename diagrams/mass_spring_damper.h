@@ -2,8 +2,8 @@
 
 #include <memory>
 
-#include "framework/diagram.h"
-#include "framework/primitives/logger.h"
+#include "roterr/framework/diagram.h"
+#include "roterr/framework/primitives/logger.h"
 
 namespace roterr {
 

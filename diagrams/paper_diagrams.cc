@@ -1,14 +1,14 @@
-#include "diagrams/paper_diagrams.h"
+#include "roterr/diagrams/paper_diagrams.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 
-#include "blocks/attitude_command.h"
-#include "blocks/attitude_controller.h"
-#include "blocks/position_controller.h"
-#include "diagrams/block_types.h"
-#include "diagrams/diagram_loader.h"
+#include "roterr/blocks/attitude_command.h"
+#include "roterr/blocks/attitude_controller.h"
+#include "roterr/blocks/position_controller.h"
+#include "roterr/diagrams/block_types.h"
+#include "roterr/diagrams/diagram_loader.h"
 
 namespace roterr {
 namespace {

@@ -3,10 +3,10 @@
 #include <string>
 #include <vector>
 
-#include "blocks/metric_block.h"
-#include "diagrams/cascade.h"
-#include "diagrams/diagram_spec.h"
-#include "diagrams/paper_experiments.h"
+#include "roterr/blocks/metric_block.h"
+#include "roterr/diagrams/cascade.h"
+#include "roterr/diagrams/diagram_spec.h"
+#include "roterr/diagrams/paper_experiments.h"
 
 namespace roterr {
 

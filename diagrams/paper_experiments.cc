@@ -1,4 +1,4 @@
-#include "diagrams/paper_experiments.h"
+#include "roterr/diagrams/paper_experiments.h"
 
 #include <atomic>
 #include <cmath>

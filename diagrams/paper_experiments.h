@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "blocks/rotation_metrics.h"
-#include "diagrams/cascade.h"
+#include "roterr/blocks/rotation_metrics.h"
+#include "roterr/diagrams/cascade.h"
 
 namespace roterr {
 

@@ -1,9 +1,9 @@
-#include "framework/block_registry.h"
+#include "roterr/framework/block_registry.h"
 
 #include <algorithm>
 #include <stdexcept>
 
-#include "framework/errors.h"
+#include "roterr/framework/errors.h"
 
 namespace roterr {
 

@@ -7,9 +7,9 @@
 #include <typeindex>
 #include <vector>
 
-#include "framework/abstract_value.h"
-#include "framework/leaf_system.h"
-#include "framework/parameters.h"
+#include "roterr/framework/abstract_value.h"
+#include "roterr/framework/leaf_system.h"
+#include "roterr/framework/parameters.h"
 
 namespace roterr {
 

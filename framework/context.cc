@@ -1,11 +1,11 @@
-#include "framework/context.h"
+#include "roterr/framework/context.h"
 
 #include <algorithm>
 #include <cstring>
 
-#include "framework/errors.h"
-#include "framework/leaf_system.h"
-#include "framework/system.h"
+#include "roterr/framework/errors.h"
+#include "roterr/framework/leaf_system.h"
+#include "roterr/framework/system.h"
 
 namespace roterr {
 

@@ -6,11 +6,11 @@
 
 #include <Eigen/Core>
 
-#include "framework/abstract_value.h"
-#include "framework/output_calc.h"
-#include "framework/flat_system.h"
-#include "framework/parameters.h"
-#include "framework/port.h"
+#include "roterr/framework/abstract_value.h"
+#include "roterr/framework/output_calc.h"
+#include "roterr/framework/flat_system.h"
+#include "roterr/framework/parameters.h"
+#include "roterr/framework/port.h"
 
 namespace roterr {
 

@@ -1,4 +1,4 @@
-#include "framework/csv_writer.h"
+#include "roterr/framework/csv_writer.h"
 
 #include <unistd.h>
 
@@ -9,7 +9,7 @@
 #include <fstream>
 #include <string>
 
-#include "framework/errors.h"
+#include "roterr/framework/errors.h"
 
 namespace roterr {
 

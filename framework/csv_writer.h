@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "framework/primitives/logger.h"
+#include "roterr/framework/primitives/logger.h"
 
 namespace roterr {
 

@@ -1,8 +1,8 @@
-#include "framework/diagram.h"
+#include "roterr/framework/diagram.h"
 
-#include "framework/errors.h"
-#include "framework/flat_system.h"
-#include "framework/leaf_system.h"
+#include "roterr/framework/errors.h"
+#include "roterr/framework/flat_system.h"
+#include "roterr/framework/leaf_system.h"
 
 namespace roterr {
 

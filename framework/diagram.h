@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "framework/system.h"
+#include "roterr/framework/system.h"
 
 namespace roterr {
 

@@ -1,11 +1,11 @@
-#include "framework/diagram_builder.h"
+#include "roterr/framework/diagram_builder.h"
 
 #include <algorithm>
 #include <functional>
 
-#include "framework/errors.h"
-#include "framework/flat_system.h"
-#include "framework/leaf_system.h"
+#include "roterr/framework/errors.h"
+#include "roterr/framework/flat_system.h"
+#include "roterr/framework/leaf_system.h"
 
 namespace roterr {
 

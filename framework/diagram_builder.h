@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "framework/diagram.h"
+#include "roterr/framework/diagram.h"
 
 namespace roterr {
 

@@ -1,11 +1,11 @@
-#include "framework/dot_export.h"
+#include "roterr/framework/dot_export.h"
 
 #include <cctype>
 #include <sstream>
 
-#include "framework/diagram.h"
-#include "framework/flat_system.h"
-#include "framework/leaf_system.h"
+#include "roterr/framework/diagram.h"
+#include "roterr/framework/flat_system.h"
+#include "roterr/framework/leaf_system.h"
 
 namespace roterr {
 namespace {

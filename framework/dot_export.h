@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "framework/system.h"
+#include "roterr/framework/system.h"
 
 namespace roterr {
 

@@ -1,4 +1,4 @@
-#include "framework/leaf_system.h"
+#include "roterr/framework/leaf_system.h"
 
 #include <cxxabi.h>
 
@@ -6,9 +6,9 @@
 #include <cstdlib>
 #include <typeinfo>
 
-#include "framework/context.h"
-#include "framework/errors.h"
-#include "framework/flat_system.h"
+#include "roterr/framework/context.h"
+#include "roterr/framework/errors.h"
+#include "roterr/framework/flat_system.h"
 
 namespace roterr {
 

@@ -9,10 +9,10 @@
 
 #include <Eigen/Core>
 
-#include "framework/abstract_value.h"
-#include "framework/output_calc.h"
-#include "framework/parameters.h"
-#include "framework/system.h"
+#include "roterr/framework/abstract_value.h"
+#include "roterr/framework/output_calc.h"
+#include "roterr/framework/parameters.h"
+#include "roterr/framework/system.h"
 
 namespace roterr {
 
@@ -293,4 +293,4 @@ class LeafSystem : public System {
 };
 
 }  // namespace roterr
-#include "framework/context.h"
+#include "roterr/framework/context.h"

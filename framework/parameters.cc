@@ -1,4 +1,4 @@
-#include "framework/parameters.h"
+#include "roterr/framework/parameters.h"
 
 #include <cmath>
 #include <cstdio>

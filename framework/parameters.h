@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "framework/errors.h"
+#include "roterr/framework/errors.h"
 
 namespace roterr {
 

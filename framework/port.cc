@@ -1,7 +1,7 @@
-#include "framework/port.h"
+#include "roterr/framework/port.h"
 
-#include "framework/context.h"
-#include "framework/system.h"
+#include "roterr/framework/context.h"
+#include "roterr/framework/system.h"
 
 namespace roterr {
 

@@ -1,12 +1,12 @@
-#include "framework/simulator.h"
+#include "roterr/framework/simulator.h"
 
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
 
-#include "framework/errors.h"
-#include "framework/flat_system.h"
+#include "roterr/framework/errors.h"
+#include "roterr/framework/flat_system.h"
 
 namespace roterr {
 namespace {

@@ -7,9 +7,9 @@
 
 #include <Eigen/Core>
 
-#include "framework/context.h"
-#include "framework/leaf_system.h"
-#include "framework/system.h"
+#include "roterr/framework/context.h"
+#include "roterr/framework/leaf_system.h"
+#include "roterr/framework/system.h"
 
 namespace roterr {
 

@@ -1,8 +1,8 @@
-#include "framework/system.h"
+#include "roterr/framework/system.h"
 
-#include "framework/context.h"
-#include "framework/errors.h"
-#include "framework/flat_system.h"
+#include "roterr/framework/context.h"
+#include "roterr/framework/errors.h"
+#include "roterr/framework/flat_system.h"
 
 namespace roterr {
 

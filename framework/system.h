@@ -5,7 +5,7 @@
 #include <string_view>
 #include <vector>
 
-#include "framework/port.h"
+#include "roterr/framework/port.h"
 
 namespace roterr {
 

@@ -1,11 +1,11 @@
-#include "plants/quadrotor_plant.h"
+#include "roterr/plants/quadrotor_plant.h"
 
 #include <cmath>
 
 #include <Eigen/Geometry>
 
-#include "plants/rigid_body_dynamics.h"
-#include "plants/simbody_quadrotor.h"
+#include "roterr/plants/rigid_body_dynamics.h"
+#include "roterr/plants/simbody_quadrotor.h"
 
 namespace roterr {
 

@@ -2,8 +2,8 @@
 
 #include <memory>
 
-#include "blocks/quadrotor_params.h"
-#include "framework/leaf_system.h"
+#include "roterr/blocks/quadrotor_params.h"
+#include "roterr/framework/leaf_system.h"
 
 namespace roterr {
 

@@ -1,5 +1,5 @@
-#include "framework/errors.h"
-#include "plants/rigid_body_dynamics.h"
+#include "roterr/framework/errors.h"
+#include "roterr/plants/rigid_body_dynamics.h"
 
 #include <cmath>
 #include <sstream>

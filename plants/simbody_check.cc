@@ -1,4 +1,4 @@
-#include "plants/simbody_check.h"
+#include "roterr/plants/simbody_check.h"
 
 #include <Simbody.h>
 

@@ -1,8 +1,8 @@
 // Simbody translation unit: compile with -UNDEBUG (see SIMBODY.md), or
 // Simbody's CacheEntryInfo layout differs from the library's and
 // realizeTopology() segfaults.
-#include "framework/errors.h"
-#include "plants/simbody_quadrotor.h"
+#include "roterr/framework/errors.h"
+#include "roterr/plants/simbody_quadrotor.h"
 
 #include <cmath>
 #include <cstring>
@@ -14,7 +14,7 @@
 #include <Eigen/Geometry>
 #include <Simbody.h>
 
-#include "plants/rigid_body_dynamics.h"
+#include "roterr/plants/rigid_body_dynamics.h"
 
 namespace roterr {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <Eigen/Core>
 
-#include "framework/errors.h"
-#include "blocks/quadrotor_params.h"
+#include "roterr/framework/errors.h"
+#include "roterr/blocks/quadrotor_params.h"
 
 namespace roterr {
 

@@ -47,6 +47,8 @@ roterr_add_test(diagram_files_test framework/block_registry_test.cc
   diagrams/block_types_test.cc diagrams/diagram_loader_test.cc
   diagrams/paper_diagrams_test.cc diagrams/custom_metric_test.cc
   LIBS roterr::diagrams)
+# custom_metric_test flies the docs' example metric (soft_yaw_metric.h).
+target_include_directories(diagram_files_test PRIVATE ${PROJECT_SOURCE_DIR}/docs/examples)
 target_compile_definitions(diagram_files_test PRIVATE
   ROTERR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/diagram_files")
@@ -56,6 +58,7 @@ add_test(NAME install_consumer
   COMMAND ${CMAKE_COMMAND}
     -DROTERR_BUILD_DIR=${PROJECT_BINARY_DIR}
     -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
+    -DREADME_FILE=${PROJECT_SOURCE_DIR}/README.md
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
     -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)

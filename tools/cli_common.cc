@@ -1,10 +1,10 @@
-#include "tools/cli_common.h"
+#include "roterr/tools/cli_common.h"
 
 #include <filesystem>
 #include <system_error>
 #include <thread>
 
-#include "framework/errors.h"
+#include "roterr/framework/errors.h"
 
 namespace roterr::cli {
 

@@ -8,10 +8,10 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "diagrams/block_types.h"
-#include "diagrams/diagram_loader.h"
-#include "framework/block_registry.h"
-#include "tools/commands.h"
+#include "roterr/diagrams/block_types.h"
+#include "roterr/diagrams/diagram_loader.h"
+#include "roterr/framework/block_registry.h"
+#include "roterr/tools/commands.h"
 
 namespace roterr::cli {
 namespace {

@@ -5,12 +5,12 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
-#include "diagrams/mass_spring_damper.h"
-#include "framework/csv_writer.h"
-#include "framework/dot_export.h"
-#include "framework/simulator.h"
-#include "tools/cli_common.h"
-#include "tools/commands.h"
+#include "roterr/diagrams/mass_spring_damper.h"
+#include "roterr/framework/csv_writer.h"
+#include "roterr/framework/dot_export.h"
+#include "roterr/framework/simulator.h"
+#include "roterr/tools/cli_common.h"
+#include "roterr/tools/commands.h"
 
 namespace roterr::cli {
 

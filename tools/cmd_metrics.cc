@@ -22,12 +22,12 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
-#include "blocks/rotation_metrics.h"
-#include "framework/csv_writer.h"
-#include "framework/errors.h"
-#include "tools/cli_common.h"
-#include "tools/commands.h"
-#include "tools/plot_runner.h"
+#include "roterr/blocks/rotation_metrics.h"
+#include "roterr/framework/csv_writer.h"
+#include "roterr/framework/errors.h"
+#include "roterr/tools/cli_common.h"
+#include "roterr/tools/commands.h"
+#include "roterr/tools/plot_runner.h"
 
 extern char** environ;
 

@@ -10,14 +10,14 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
-#include "diagrams/paper_diagrams.h"
-#include "diagrams/paper_experiments.h"
-#include "framework/csv_writer.h"
+#include "roterr/diagrams/paper_diagrams.h"
+#include "roterr/diagrams/paper_experiments.h"
+#include "roterr/framework/csv_writer.h"
 #include "roterr/version.h"
-#include "tools/cli_common.h"
-#include "tools/commands.h"
-#include "tools/diagram_dirs.h"
-#include "tools/plot_runner.h"
+#include "roterr/tools/cli_common.h"
+#include "roterr/tools/commands.h"
+#include "roterr/tools/diagram_dirs.h"
+#include "roterr/tools/plot_runner.h"
 
 namespace roterr::cli {
 namespace {

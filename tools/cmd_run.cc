@@ -16,15 +16,15 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
-#include "diagrams/diagram_loader.h"
-#include "diagrams/diagram_spec.h"
-#include "framework/csv_writer.h"
-#include "framework/dot_export.h"
-#include "framework/simulator.h"
+#include "roterr/diagrams/diagram_loader.h"
+#include "roterr/diagrams/diagram_spec.h"
+#include "roterr/framework/csv_writer.h"
+#include "roterr/framework/dot_export.h"
+#include "roterr/framework/simulator.h"
 #include "roterr/version.h"
-#include "tools/cli_common.h"
-#include "tools/commands.h"
-#include "tools/plot_runner.h"
+#include "roterr/tools/cli_common.h"
+#include "roterr/tools/commands.h"
+#include "roterr/tools/plot_runner.h"
 
 namespace roterr::cli {
 namespace {

@@ -1,11 +1,11 @@
-#include "tools/diagram_dirs.h"
+#include "roterr/tools/diagram_dirs.h"
 
 #include <filesystem>
 #include <stdexcept>
 #include <system_error>
 #include <vector>
 
-#include "framework/errors.h"
+#include "roterr/framework/errors.h"
 
 namespace roterr::cli {
 

@@ -9,9 +9,9 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include "framework/errors.h"
+#include "roterr/framework/errors.h"
 #include "roterr/version.h"
-#include "tools/commands.h"
+#include "roterr/tools/commands.h"
 
 int main(int argc, char** argv) {
   // Messages go to standard error so standard output stays for data.

@@ -1,4 +1,4 @@
-#include "tools/plot_runner.h"
+#include "roterr/tools/plot_runner.h"
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <system_error>
 
-#include "framework/errors.h"
+#include "roterr/framework/errors.h"
 
 extern char** environ;
 

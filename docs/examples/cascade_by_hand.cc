@@ -12,16 +12,16 @@
 #include <cstdio>
 #include <memory>
 
-#include "blocks/attitude_command.h"
-#include "blocks/attitude_controller.h"
-#include "blocks/metric_block.h"
-#include "blocks/mixer.h"
-#include "blocks/position_controller.h"
-#include "blocks/reference_sources.h"
-#include "framework/diagram_builder.h"
-#include "framework/primitives/zero_order_hold.h"
-#include "framework/simulator.h"
-#include "plants/quadrotor_plant.h"
+#include "roterr/blocks/attitude_command.h"
+#include "roterr/blocks/attitude_controller.h"
+#include "roterr/blocks/metric_block.h"
+#include "roterr/blocks/mixer.h"
+#include "roterr/blocks/position_controller.h"
+#include "roterr/blocks/reference_sources.h"
+#include "roterr/framework/diagram_builder.h"
+#include "roterr/framework/primitives/zero_order_hold.h"
+#include "roterr/framework/simulator.h"
+#include "roterr/plants/quadrotor_plant.h"
 
 int main() {
   using namespace roterr;

@@ -18,12 +18,12 @@
 #include <memory>
 #include <string>
 
-#include "blocks/metric_block.h"
-#include "diagrams/block_types.h"
-#include "diagrams/diagram_loader.h"
-#include "diagrams/paper_diagrams.h"
-#include "diagrams/paper_experiments.h"
-#include "docs/examples/soft_yaw_metric.h"
+#include "roterr/blocks/metric_block.h"
+#include "roterr/diagrams/block_types.h"
+#include "roterr/diagrams/diagram_loader.h"
+#include "roterr/diagrams/paper_diagrams.h"
+#include "roterr/diagrams/paper_experiments.h"
+#include "soft_yaw_metric.h"
 
 namespace {
 

@@ -8,8 +8,8 @@
 
 #include <Eigen/Geometry>
 
-#include "blocks/metric_block.h"
-#include "framework/leaf_system.h"
+#include "roterr/blocks/metric_block.h"
+#include "roterr/framework/leaf_system.h"
 
 namespace roterr_examples {
 

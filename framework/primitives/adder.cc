@@ -1,4 +1,4 @@
-#include "framework/primitives/adder.h"
+#include "roterr/framework/primitives/adder.h"
 
 namespace roterr {
 

@@ -2,7 +2,7 @@
 
 #include <vector>
 
-#include "framework/leaf_system.h"
+#include "roterr/framework/leaf_system.h"
 
 namespace roterr {
 

@@ -1,4 +1,4 @@
-#include "framework/primitives/constant.h"
+#include "roterr/framework/primitives/constant.h"
 
 namespace roterr {
 

@@ -1,4 +1,4 @@
-#include "framework/primitives/gain.h"
+#include "roterr/framework/primitives/gain.h"
 
 namespace roterr {
 

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "framework/leaf_system.h"
+#include "roterr/framework/leaf_system.h"
 
 namespace roterr {
 

@@ -1,4 +1,4 @@
-#include "framework/primitives/integrator.h"
+#include "roterr/framework/primitives/integrator.h"
 
 namespace roterr {
 

@@ -1,4 +1,4 @@
-#include "framework/primitives/logger.h"
+#include "roterr/framework/primitives/logger.h"
 
 #include <cmath>
 #include <cstring>

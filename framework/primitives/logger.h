@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "framework/leaf_system.h"
+#include "roterr/framework/leaf_system.h"
 
 namespace roterr {
 

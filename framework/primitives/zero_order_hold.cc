@@ -1,4 +1,4 @@
-#include "framework/primitives/zero_order_hold.h"
+#include "roterr/framework/primitives/zero_order_hold.h"
 
 namespace roterr {
 

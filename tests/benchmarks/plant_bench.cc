@@ -8,12 +8,12 @@
 #include <Simbody.h>
 #include <benchmark/benchmark.h>
 
-#include "diagrams/cascade.h"
-#include "diagrams/paper_experiments.h"
-#include "framework/diagram_builder.h"
-#include "framework/primitives/constant.h"
-#include "framework/simulator.h"
-#include "plants/quadrotor_plant.h"
+#include "roterr/diagrams/cascade.h"
+#include "roterr/diagrams/paper_experiments.h"
+#include "roterr/framework/diagram_builder.h"
+#include "roterr/framework/primitives/constant.h"
+#include "roterr/framework/simulator.h"
+#include "roterr/plants/quadrotor_plant.h"
 
 namespace roterr {
 namespace {

@@ -8,13 +8,13 @@
 
 #include <Eigen/Geometry>
 
-#include "blocks/attitude_command.h"
-#include "blocks/attitude_command_math.h"
-#include "blocks/attitude_controller.h"
-#include "blocks/mixer.h"
-#include "blocks/position_controller.h"
-#include "blocks/reference_sources.h"
-#include "blocks/rotation_metrics.h"
+#include "roterr/blocks/attitude_command.h"
+#include "roterr/blocks/attitude_command_math.h"
+#include "roterr/blocks/attitude_controller.h"
+#include "roterr/blocks/mixer.h"
+#include "roterr/blocks/position_controller.h"
+#include "roterr/blocks/reference_sources.h"
+#include "roterr/blocks/rotation_metrics.h"
 
 namespace roterr {
 namespace {

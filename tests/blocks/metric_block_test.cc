@@ -1,4 +1,4 @@
-#include "blocks/metric_block.h"
+#include "roterr/blocks/metric_block.h"
 
 #include <cmath>
 #include <functional>
@@ -13,8 +13,8 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
-#include "framework/context.h"
-#include "framework/diagram_builder.h"
+#include "roterr/framework/context.h"
+#include "roterr/framework/diagram_builder.h"
 
 namespace roterr {
 namespace {

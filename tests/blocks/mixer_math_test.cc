@@ -1,5 +1,5 @@
-#include "framework/errors.h"
-#include "blocks/mixer_math.h"
+#include "roterr/framework/errors.h"
+#include "roterr/blocks/mixer_math.h"
 
 #include <cmath>
 #include <random>

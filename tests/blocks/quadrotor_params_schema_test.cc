@@ -3,7 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "blocks/quadrotor_params.h"
+#include "roterr/blocks/quadrotor_params.h"
 
 namespace roterr {
 namespace {

@@ -1,5 +1,5 @@
-#include "framework/errors.h"
-#include "blocks/quadrotor_params.h"
+#include "roterr/framework/errors.h"
+#include "roterr/blocks/quadrotor_params.h"
 
 #include <cmath>
 #include <functional>

@@ -1,4 +1,4 @@
-#include "blocks/rotation_metrics.h"
+#include "roterr/blocks/rotation_metrics.h"
 
 #include <cmath>
 #include <functional>

@@ -1,19 +1,19 @@
 // ProjectBlocks(): every block class of the project is registered, every
 // type makes a block from its defaults, and the factories pass the
 // parameters on.
-#include "diagrams/block_types.h"
+#include "roterr/diagrams/block_types.h"
 
 #include <set>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "blocks/metric_block.h"
-#include "blocks/mixer.h"
-#include "framework/context.h"
-#include "framework/primitives/gain.h"
-#include "framework/primitives/zero_order_hold.h"
-#include "plants/quadrotor_plant.h"
+#include "roterr/blocks/metric_block.h"
+#include "roterr/blocks/mixer.h"
+#include "roterr/framework/context.h"
+#include "roterr/framework/primitives/gain.h"
+#include "roterr/framework/primitives/zero_order_hold.h"
+#include "roterr/plants/quadrotor_plant.h"
 
 namespace roterr {
 namespace {

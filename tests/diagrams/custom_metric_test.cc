@@ -8,15 +8,15 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "blocks/metric_block.h"
-#include "diagrams/block_types.h"
-#include "diagrams/cascade.h"
-#include "diagrams/diagram_loader.h"
-#include "diagrams/paper_diagrams.h"
-#include "diagrams/paper_experiments.h"
-#include "docs/examples/soft_yaw_metric.h"
-#include "framework/errors.h"
-#include "framework/leaf_system.h"
+#include "roterr/blocks/metric_block.h"
+#include "roterr/diagrams/block_types.h"
+#include "roterr/diagrams/cascade.h"
+#include "roterr/diagrams/diagram_loader.h"
+#include "roterr/diagrams/paper_diagrams.h"
+#include "roterr/diagrams/paper_experiments.h"
+#include "soft_yaw_metric.h"
+#include "roterr/framework/errors.h"
+#include "roterr/framework/leaf_system.h"
 
 namespace roterr {
 namespace {

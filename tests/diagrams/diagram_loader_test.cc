@@ -2,7 +2,7 @@
 // message names the file, the JSON path and what is wrong), overrides,
 // rotations, and save/load round trips that give the same trajectories bit
 // for bit.
-#include "diagrams/diagram_loader.h"
+#include "roterr/diagrams/diagram_loader.h"
 
 #include <cmath>
 #include <filesystem>
@@ -12,9 +12,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "diagrams/block_types.h"
-#include "diagrams/mass_spring_damper.h"
-#include "plants/quadrotor_plant.h"
+#include "roterr/diagrams/block_types.h"
+#include "roterr/diagrams/mass_spring_damper.h"
+#include "roterr/plants/quadrotor_plant.h"
 
 namespace roterr {
 namespace {

@@ -1,9 +1,9 @@
-#include "diagrams/mass_spring_damper.h"
+#include "roterr/diagrams/mass_spring_damper.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "framework/simulator.h"
+#include "roterr/framework/simulator.h"
 
 namespace roterr {
 namespace {

@@ -3,8 +3,8 @@
 // PaperConfig + BuildCascade cannot drift apart.
 #include <gtest/gtest.h>
 
-#include "diagrams/diagram_loader.h"
-#include "diagrams/paper_diagrams.h"
+#include "roterr/diagrams/diagram_loader.h"
+#include "roterr/diagrams/paper_diagrams.h"
 
 namespace roterr {
 namespace {

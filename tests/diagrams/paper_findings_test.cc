@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "diagrams/paper_experiments.h"
+#include "roterr/diagrams/paper_experiments.h"
 
 namespace roterr {
 namespace {

@@ -7,12 +7,12 @@
 
 #include <gtest/gtest.h>
 
-#include "diagrams/mass_spring_damper.h"
-#include "framework/diagram_builder.h"
-#include "framework/primitives/gain.h"
-#include "framework/primitives/integrator.h"
-#include "framework/primitives/zero_order_hold.h"
-#include "framework/simulator.h"
+#include "roterr/diagrams/mass_spring_damper.h"
+#include "roterr/framework/diagram_builder.h"
+#include "roterr/framework/primitives/gain.h"
+#include "roterr/framework/primitives/integrator.h"
+#include "roterr/framework/primitives/zero_order_hold.h"
+#include "roterr/framework/simulator.h"
 
 namespace {
 std::atomic<long> g_allocations{0};

@@ -1,12 +1,12 @@
 // BlockRegistry and BlockParams with a block type made up for the test.
-#include "framework/block_registry.h"
+#include "roterr/framework/block_registry.h"
 
 #include <stdexcept>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "framework/primitives/gain.h"
+#include "roterr/framework/primitives/gain.h"
 
 namespace roterr {
 namespace {

@@ -1,15 +1,15 @@
-#include "framework/context.h"
+#include "roterr/framework/context.h"
 
 #include <thread>
 
 #include <gtest/gtest.h>
 
-#include "framework/diagram_builder.h"
-#include "framework/primitives/gain.h"
-#include "framework/primitives/integrator.h"
-#include "framework/primitives/logger.h"
-#include "framework/primitives/zero_order_hold.h"
-#include "framework/simulator.h"
+#include "roterr/framework/diagram_builder.h"
+#include "roterr/framework/primitives/gain.h"
+#include "roterr/framework/primitives/integrator.h"
+#include "roterr/framework/primitives/logger.h"
+#include "roterr/framework/primitives/zero_order_hold.h"
+#include "roterr/framework/simulator.h"
 #include "test_blocks.h"
 
 namespace roterr {

@@ -1,11 +1,11 @@
-#include "framework/dot_export.h"
+#include "roterr/framework/dot_export.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "framework/diagram_builder.h"
-#include "framework/primitives/gain.h"
-#include "framework/primitives/integrator.h"
+#include "roterr/framework/diagram_builder.h"
+#include "roterr/framework/primitives/gain.h"
+#include "roterr/framework/primitives/integrator.h"
 
 namespace roterr {
 namespace {

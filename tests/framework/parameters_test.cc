@@ -1,10 +1,10 @@
-#include "framework/parameters.h"
+#include "roterr/framework/parameters.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "framework/context.h"
-#include "framework/primitives/gain.h"
+#include "roterr/framework/context.h"
+#include "roterr/framework/primitives/gain.h"
 
 namespace roterr {
 namespace {

@@ -6,15 +6,15 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "framework/csv_writer.h"
-#include "framework/diagram_builder.h"
-#include "framework/primitives/adder.h"
-#include "framework/primitives/constant.h"
-#include "framework/primitives/gain.h"
-#include "framework/primitives/integrator.h"
-#include "framework/primitives/logger.h"
-#include "framework/primitives/zero_order_hold.h"
-#include "framework/simulator.h"
+#include "roterr/framework/csv_writer.h"
+#include "roterr/framework/diagram_builder.h"
+#include "roterr/framework/primitives/adder.h"
+#include "roterr/framework/primitives/constant.h"
+#include "roterr/framework/primitives/gain.h"
+#include "roterr/framework/primitives/integrator.h"
+#include "roterr/framework/primitives/logger.h"
+#include "roterr/framework/primitives/zero_order_hold.h"
+#include "roterr/framework/simulator.h"
 
 namespace roterr {
 namespace {

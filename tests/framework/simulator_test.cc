@@ -1,14 +1,14 @@
-#include "framework/simulator.h"
+#include "roterr/framework/simulator.h"
 
 #include <cmath>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "framework/diagram_builder.h"
-#include "framework/primitives/gain.h"
-#include "framework/primitives/integrator.h"
-#include "framework/primitives/logger.h"
+#include "roterr/framework/diagram_builder.h"
+#include "roterr/framework/primitives/gain.h"
+#include "roterr/framework/primitives/integrator.h"
+#include "roterr/framework/primitives/logger.h"
 #include "test_blocks.h"
 
 namespace roterr {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "framework/leaf_system.h"
+#include "roterr/framework/leaf_system.h"
 
 namespace roterr::test {
 

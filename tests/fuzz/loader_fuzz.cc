@@ -9,11 +9,11 @@
 #include <cstdlib>
 #include <string>
 
-#include "diagrams/diagram_loader.h"
-#include "diagrams/diagram_spec.h"
-#include "framework/flat_system.h"
-#include "framework/leaf_system.h"
-#include "framework/simulator.h"
+#include "roterr/diagrams/diagram_loader.h"
+#include "roterr/diagrams/diagram_spec.h"
+#include "roterr/framework/flat_system.h"
+#include "roterr/framework/leaf_system.h"
+#include "roterr/framework/simulator.h"
 
 namespace {
 

@@ -1,7 +1,7 @@
 // The plants as framework blocks: ports, hover, free fall, motor lag,
 // initial conditions, and the Simbody plant against the rigid-body plant
 // inside diagrams.
-#include "plants/quadrotor_plant.h"
+#include "roterr/plants/quadrotor_plant.h"
 
 #include <cmath>
 
@@ -10,9 +10,9 @@
 
 #include <Eigen/Geometry>
 
-#include "framework/diagram_builder.h"
-#include "framework/primitives/constant.h"
-#include "framework/simulator.h"
+#include "roterr/framework/diagram_builder.h"
+#include "roterr/framework/primitives/constant.h"
+#include "roterr/framework/simulator.h"
 
 namespace roterr {
 namespace {

@@ -1,5 +1,5 @@
-#include "framework/errors.h"
-#include "plants/rigid_body_dynamics.h"
+#include "roterr/framework/errors.h"
+#include "roterr/plants/rigid_body_dynamics.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -8,8 +8,8 @@
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
-#include "blocks/quadrotor_params.h"
-#include "tests/plants/rk4.h"
+#include "roterr/blocks/quadrotor_params.h"
+#include "rk4.h"
 
 namespace roterr {
 namespace {

@@ -1,5 +1,5 @@
-#include "framework/errors.h"
-#include "plants/simbody_quadrotor.h"
+#include "roterr/framework/errors.h"
+#include "roterr/plants/simbody_quadrotor.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -12,9 +12,9 @@
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
-#include "blocks/quadrotor_params.h"
-#include "plants/rigid_body_dynamics.h"
-#include "tests/plants/rk4.h"
+#include "roterr/blocks/quadrotor_params.h"
+#include "roterr/plants/rigid_body_dynamics.h"
+#include "rk4.h"
 
 namespace roterr {
 namespace {

@@ -2,10 +2,10 @@
 #include <cstdio>
 #include <memory>
 
-#include "framework/diagram_builder.h"
-#include "framework/primitives/gain.h"
-#include "framework/primitives/integrator.h"
-#include "framework/simulator.h"
+#include "roterr/framework/diagram_builder.h"
+#include "roterr/framework/primitives/gain.h"
+#include "roterr/framework/primitives/integrator.h"
+#include "roterr/framework/simulator.h"
 
 int main() {
   roterr::DiagramBuilder b;
