@@ -24,7 +24,7 @@ struct AttitudeCommandParams {
   void Validate() const { Schema().Validate(this); }
 };
 
-/// Reference conversion (SPEC.md, cascade step 2): thrust vector
+/// Reference conversion (docs/conventions.md, cascade step 2): thrust vector
 /// f = a_des + g e3, thrust u = f . z_B (or |f|), z_D = f / |f|, R_WD from
 /// z_D and the desired yaw (ZYX); desired body rate and angular
 /// acceleration from the reference's jerk and snap (tracking).

@@ -5,7 +5,7 @@
 namespace roterr {
 
 /// Desired attitude from a thrust direction and a yaw angle, ZYX
-/// convention (SPEC.md, "Attitude command"):
+/// convention (docs/conventions.md, "Attitude command"):
 ///   y_c = (-sin psi, cos psi, 0), x_D = normalize(y_c x z_D),
 ///   y_D = z_D x x_D, R_WD = [x_D y_D z_D].
 /// `z_D_W` must be a unit vector. When z_D is parallel to y_c (the cross

@@ -13,7 +13,7 @@ struct PositionControllerParams {
   void Validate() const { Schema().Validate(this); }
 };
 
-/// PD position control with feedforward (SPEC.md, cascade step 1):
+/// PD position control with feedforward (docs/conventions.md, cascade step 1):
 ///   a_des = -K_p (p - p_des) - K_v (v - v_des) + a_ff.
 ///
 ///     position_W, velocity_W, p_des_W, v_des_W, a_ff_W

@@ -4,7 +4,7 @@
 /// Rotational error metrics of Spitzer & Michael, "Rotational Error Metrics
 /// for Quadrotor Control" (arXiv 2011.11909), as plain functions.
 ///
-/// Conventions (shared/paper/SPEC.md):
+/// Conventions (docs/conventions.md):
 /// - R_WB is the current attitude: it maps body-frame (B) vectors to the
 ///   world frame (W). R_WD is the desired attitude (desired body frame D).
 /// - The rotation error is R_e = R_des^T R = R_WD^T R_WB = R_DB (eq. 2), with

@@ -87,7 +87,7 @@ struct Cascade {
   const Logger* logger = nullptr;
 };
 
-/// Builds the whole loop of DESIGN.md from one config. The logger records
+/// Builds the cascade (docs/architecture.md) from one config. The logger records
 /// `plant.state` (p, v, q_WB wxyz, w_B), `e_R` (the metric's output),
 /// `R_WD`, `thrust_N`, `torque_Nm_B` (held, as applied) and
 /// `rotor_thrust_N` (actual) every log_period_s.

@@ -50,6 +50,7 @@ SimulatorOptions SimulationSettings::options() const {
   o.atol = atol;
   o.initial_step_s = initial_step_s;
   o.check_finite = check_finite;
+  o.max_steps = max_steps;
   return o;
 }
 
@@ -71,6 +72,10 @@ const ParamSchema& SimulationSettings::Schema() {
                 "first adaptive step; 0: chosen from the dynamics", NonNegative())
           .Bool("check_finite", &S::check_finite,
                 "stop when a state or output becomes NaN or infinite")
+          .Int("max_steps", &S::max_steps, "-",
+               "integration steps (accepted and rejected) before the run is stopped "
+               "with an error naming the time and the step; 0: no limit",
+               NonNegative())
           .Build();
   return s;
 }

@@ -45,6 +45,9 @@ struct SimulationSettings {
   double atol = 1e-9;  ///< Dormand-Prince only
   double initial_step_s = 0.0;  ///< Dormand-Prince only; 0: automatic
   bool check_finite = true;
+  /// Integration steps (accepted and rejected) before the run is stopped;
+  /// 0: no limit.
+  int max_steps = 10'000'000;
 
   SimulatorOptions options() const;
   static const ParamSchema& Schema();

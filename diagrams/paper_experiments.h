@@ -10,7 +10,7 @@
 
 namespace roterr {
 
-/// One of the paper's three experiments (Section III, SPEC.md).
+/// One of the paper's three experiments (Section III, docs/conventions.md).
 struct ExperimentSpec {
   int number = 0;
   std::string key;    ///< "exp1_direction_change", used in file names

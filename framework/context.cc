@@ -12,6 +12,13 @@ namespace roterr {
 // ---------------------------------------------------------------- LeafContext
 
 
+void LeafContext::InvalidateRoot() { root_->Invalidate(); }
+
+void LeafContext::ThrowNoAbstractState() const {
+  throw InputError("block '" + root_->flat().leaves[leaf_].path +
+                   "' has no abstract state");
+}
+
 VectorOut LeafContext::mutable_continuous_state() {
   root_->Invalidate();
   return VectorOut(root_->xc_.data() + xc_start_, xc_size_);
@@ -111,6 +118,7 @@ void Context::Init() {
     if (s.default_params()) params_[i] = s.default_params()->Clone();
     if (s.default_abstract_state())
       abstract_[i] = s.default_abstract_state()->Clone();
+    lc.abstract_feeds_outputs_ = s.num_output_ports() > 0;
   }
   // Output cache.
   const int n_out = static_cast<int>(f.outputs.size());

@@ -68,12 +68,21 @@ class LeafContext {
   void SetParam(const std::string& name, const ParamValue& value);
   ParamValue GetParam(const std::string& name) const;
 
+  /// The leaf's abstract state (the type its DeclareAbstractState used).
+  /// Throws InputError if the leaf declared none.
   template <typename T>
   const T& abstract_state() const {
+    if (abstract_ == nullptr) ThrowNoAbstractState();
     return *static_cast<const T*>(abstract_);
   }
+  /// The same, for writing. Invalidates the context's cache of output
+  /// values when this leaf has outputs (they may read the abstract state);
+  /// a leaf without outputs, such as a logger, invalidates nothing, since
+  /// no cached value can depend on its abstract state.
   template <typename T>
   T& mutable_abstract_state() {
+    if (abstract_ == nullptr) ThrowNoAbstractState();
+    if (abstract_feeds_outputs_) InvalidateRoot();
     return *static_cast<T*>(abstract_);
   }
 
@@ -84,6 +93,8 @@ class LeafContext {
  private:
   friend class Context;
   void SetParamsUnchecked(const void* p);
+  void InvalidateRoot();
+  [[noreturn]] void ThrowNoAbstractState() const;
 
   Context* root_ = nullptr;
   const LeafSystem* system_ = nullptr;
@@ -94,6 +105,7 @@ class LeafContext {
   const detail::SlotEntry* slots_ = nullptr;  // this leaf's input slots
   const void* params_ = nullptr;
   void* abstract_ = nullptr;
+  bool abstract_feeds_outputs_ = false;  // the leaf has output ports
 };
 
 /// All the data of one run of a system: time, continuous and discrete state,

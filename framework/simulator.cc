@@ -4,6 +4,8 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <string>
 
 #include "roterr/framework/errors.h"
 #include "roterr/framework/flat_system.h"
@@ -51,6 +53,8 @@ void SimulatorOptions::Validate() const {
     throw bad("atol", atol, "must be finite and > 0");
   if (!(std::isfinite(initial_step_s) && initial_step_s >= 0))
     throw bad("initial_step_s", initial_step_s, "must be finite and >= 0");
+  if (max_steps < 0)
+    throw bad("max_steps", static_cast<double>(max_steps), "must be >= 0 (0: no limit)");
 }
 
 Simulator::Simulator(const System& system, std::unique_ptr<Context> context,
@@ -180,6 +184,7 @@ void Simulator::IntegrateTo(double t_target) {
         break;
       }
       const bool last = remaining <= options_.step_s * (1 + 1e-9);
+      BeforeStep();
       StepRk4(last ? remaining : options_.step_s);
       if (last) context_->SetTime(t_target);
     }
@@ -197,6 +202,7 @@ void Simulator::IntegrateTo(double t_target) {
     const bool last = h >= remaining * (1 - 1e-9);
     if (last) h = remaining;
     double err = 0;
+    BeforeStep();
     if (StepDormandPrince(h, &err)) {
       const double factor =
           err == 0 ? 5.0 : std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0);
@@ -206,16 +212,101 @@ void Simulator::IntegrateTo(double t_target) {
       if (last) context_->SetTime(t_target);
     } else {
       ++num_rejected_;
-      h_next_ = h * std::clamp(0.9 * std::pow(err, -0.2), 0.2, 1.0);
-      if (!(h_next_ > 1e-14 * std::max(1.0, std::abs(t))))
+      const bool finite_trial = std::isfinite(err);
+      // A non-finite trial says nothing about the error's size: shrink hard.
+      h_next_ = finite_trial ? h * std::clamp(0.9 * std::pow(err, -0.2), 0.2, 1.0)
+                             : h * 0.25;
+      const double h_min = 1e-14 * std::max(1.0, std::abs(t));
+      if (!(h_next_ > h_min)) {
+        if (!finite_trial) throw SimulationError(NonFiniteTrialMessage(t, h));
         throw SimulationError(
-            "Simulator: at t = " + FormatTime(t) +
-            " s, the adaptive step fell below 1e-14 s: the dynamics are too "
-            "stiff or not smooth for the tolerances (rtol " +
+            "Simulator: at t = " + FormatTime(t) + " s, the adaptive step fell below " +
+            FormatTime(h_min) + " s (last tried " + FormatTime(h) +
+            " s): the dynamics are too stiff or not smooth for the tolerances (rtol " +
             FormatTime(options_.rtol) + ", atol " + FormatTime(options_.atol) +
-            ")");
+            "); the largest error estimate is in " + StateName(LargestErrorIndex()) +
+            "; the run was stopped");
+      }
     }
   }
+}
+
+std::string Simulator::StateName(int index) const {
+  const Context& c = *context_;
+  for (int i = 0; i < c.num_leaves(); ++i) {
+    const LeafContext& lc = c.leaf_at(i);
+    const int start = lc.continuous_state_start();
+    if (index < start || index >= start + lc.num_continuous_states()) continue;
+    return "continuous state '" + lc.system().continuous_state_names()[index - start] +
+           "' (index " + std::to_string(index - start) + ") of block '" +
+           c.flat().leaves[i].path + "'";
+  }
+  return "continuous state " + std::to_string(index);
+}
+
+int Simulator::LargestErrorIndex() const {
+  int worst = 0;
+  double worst_ratio = -1;
+  for (int i = 0; i < err_.size(); ++i) {
+    const double sc = options_.atol +
+                      options_.rtol * std::max(std::abs(x0_[i]), std::abs(xnew_[i]));
+    const double ratio = std::abs(err_[i]) / sc;
+    if (!(ratio <= worst_ratio)) {  // NaN counts as the largest
+      worst = i;
+      worst_ratio = std::isnan(ratio) ? std::numeric_limits<double>::infinity() : ratio;
+    }
+  }
+  return worst;
+}
+
+std::string Simulator::NonFiniteTrialMessage(double t, double h) const {
+  // The first stage whose derivative is not finite names the culprit: the
+  // later stages and the solution only inherit its NaN or inf.
+  const Eigen::VectorXd* stages[] = {&k1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_};
+  std::string what = "a non-finite error estimate";
+  for (int s = 0; s < 7; ++s) {
+    const Eigen::VectorXd& k = *stages[s];
+    for (int i = 0; i < k.size(); ++i) {
+      if (std::isfinite(k[i])) continue;
+      char v[32];
+      std::snprintf(v, sizeof(v), "%g", k[i]);
+      what = std::string("a time derivative of ") + v + " for " + StateName(i) +
+             " (stage " + std::to_string(s + 1) + " of 7)";
+      s = 7;
+      break;
+    }
+  }
+  return "Simulator: at t = " + FormatTime(t) + " s, every Dormand-Prince trial step down to " +
+         FormatTime(h) + " s gives " + what +
+         ": the dynamics leave their domain there; the run was stopped";
+}
+
+void Simulator::set_monitor(std::function<void(const Simulator&)> monitor,
+                            int64_t every_steps) {
+  if (every_steps < 1)
+    throw InputError("Simulator::set_monitor: every_steps (" + std::to_string(every_steps) +
+                     ") must be >= 1");
+  monitor_ = std::move(monitor);
+  monitor_every_ = every_steps;
+  steps_since_monitor_ = 0;
+}
+
+void Simulator::BeforeStep() {
+  if (monitor_ && ++steps_since_monitor_ >= monitor_every_) {
+    steps_since_monitor_ = 0;
+    monitor_(*this);
+  }
+  if (options_.max_steps == 0 || num_steps_ + num_rejected_ < options_.max_steps) return;
+  throw SimulationError(
+      "Simulator: at t = " + FormatTime(context_->time()) + " s, the run reached max_steps (" +
+      std::to_string(options_.max_steps) + " steps, " + std::to_string(num_rejected_) +
+      " of them rejected) with the step at " +
+      FormatTime(current_step_s()) +
+      " s" +
+      (options_.integrator == IntegratorType::kDormandPrince && err_.size() > 0
+           ? "; the largest error estimate is in " + StateName(LargestErrorIndex())
+           : std::string()) +
+      "; the run was stopped (raise max_steps, or loosen the tolerances)");
 }
 
 void Simulator::StepRk4(double h) {
@@ -306,16 +397,11 @@ bool Simulator::StepDormandPrince(double h, double* err_norm) {
   const double err = std::sqrt(s / static_cast<double>(err_.size()));
   *err_norm = err;
   if (!std::isfinite(err) || err > 1.0) {
+    // A trial that leaves the dynamics' domain (NaN or inf in a stage or in
+    // the error estimate) is rejected like any other; IntegrateTo shrinks
+    // the step and reports only once it reaches the minimum step.
     context_->SetTimeAndContinuousState(t, x0_);
     fsal_valid_ = false;
-    if (!std::isfinite(err)) {
-      *err_norm = 1e10;  // shrink the step as far as allowed, then report
-      if (options_.check_finite) {
-        context_->SetTimeAndContinuousState(t + h, xnew_);
-        CheckFinite();
-        context_->SetTimeAndContinuousState(t, x0_);
-      }
-    }
     return false;
   }
   // The context already sits at (t + h, xnew) from the k7 evaluation.

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,6 +32,12 @@ struct SimulatorOptions {
   /// Stop with SimulationError when a state or an output becomes NaN or
   /// infinite, naming the time, the block and the state or port.
   bool check_finite = true;
+  /// Stop with SimulationError, naming the time reached, the step size and
+  /// (Dormand-Prince) the state that limits the step, once the simulator has
+  /// taken this many integration steps, accepted and rejected together, so
+  /// a stiff run cannot crawl unattended for hours. 0: no limit. The default
+  /// allows 1e4 s of simulated time at RK4's default 1 ms step.
+  int64_t max_steps = 10'000'000;
 
   /// Throws InputError naming the field and value.
   void Validate() const;
@@ -60,6 +67,18 @@ class Simulator {
   /// Advances to time `t` (>= the context's time).
   void AdvanceTo(double t);
 
+  /// Calls `monitor(*this)` between integration steps, once every
+  /// `every_steps` steps (accepted and rejected), for progress reports on
+  /// long runs; it sees the context at a step's end and must not change it.
+  /// An empty function removes the monitor.
+  void set_monitor(std::function<void(const Simulator&)> monitor,
+                   int64_t every_steps = 1000);
+  /// The step the integrator takes next (RK4: step_s; Dormand-Prince: its
+  /// current proposal, 0 before the first step).
+  double current_step_s() const {
+    return options_.integrator == IntegratorType::kRk4 ? options_.step_s : h_next_;
+  }
+
   /// Integration steps taken (accepted) and rejected so far.
   int64_t num_steps() const { return num_steps_; }
   int64_t num_rejected_steps() const { return num_rejected_; }
@@ -80,6 +99,10 @@ class Simulator {
   bool StepDormandPrince(double h, double* err_norm);
   double InitialStep(double t_target);
   void CheckFinite() const;
+  void BeforeStep();
+  std::string StateName(int continuous_index) const;
+  int LargestErrorIndex() const;
+  std::string NonFiniteTrialMessage(double t, double h) const;
 
   const System& system_;
   std::unique_ptr<Context> context_;
@@ -91,6 +114,9 @@ class Simulator {
   int64_t num_rejected_ = 0;
   int64_t num_derivatives_ = 0;
   double h_next_ = 0.0;  // Dormand-Prince's proposed next step
+  std::function<void(const Simulator&)> monitor_;
+  int64_t monitor_every_ = 1000;
+  int64_t steps_since_monitor_ = 0;
   bool fsal_valid_ = false;
   // Scratch, allocated once.
   Eigen::VectorXd x0_, xt_, k1_, k2_, k3_, k4_, k5_, k6_, k7_, xnew_, err_;

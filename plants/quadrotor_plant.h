@@ -114,7 +114,7 @@ enum class RotorModel {
 /// x = [q; u] (set q and u, realize Acceleration, read qdot and udot); the
 /// framework's integrator advances them. Each plant owns its own Simbody
 /// System and one scratch State, so a plant object must be used by one
-/// thread at a time: give every parallel run its own plant (SIMBODY.md).
+/// thread at a time: give every parallel run its own plant (docs/simbody.md).
 class SimbodyQuadrotorPlant final : public QuadrotorPlant {
  public:
   explicit SimbodyQuadrotorPlant(const QuadrotorParams& params = {},

@@ -14,7 +14,7 @@ struct SimbodyCheckResult {
 /// Builds a Simbody MultibodySystem with a free body and gravity along -z,
 /// realizes it to Acceleration and returns what it computed. Exists to
 /// prove, in every build type, that Simbody links and that the NDEBUG
-/// layout trap (see SIMBODY.md) is handled: if it were not, this crashes in
+/// layout trap (docs/simbody.md) is handled: if it were not, this crashes in
 /// realizeTopology().
 SimbodyCheckResult RunSimbodyCheck(double gravity_mps2);
 

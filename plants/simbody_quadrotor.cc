@@ -1,4 +1,4 @@
-// Simbody translation unit: compile with -UNDEBUG (see SIMBODY.md), or
+// Simbody translation unit: compile with -UNDEBUG (see docs/simbody.md), or
 // Simbody's CacheEntryInfo layout differs from the library's and
 // realizeTopology() segfaults.
 #include "roterr/framework/errors.h"
@@ -77,7 +77,7 @@ struct SimbodyQuadrotorModel::Impl {
   SimTK::MobilizedBody::Pin rotors[4];
   // The inputs live in the State as discrete variables that invalidate
   // Dynamics: a value in a member would let Simbody reuse forces cached
-  // for an older input (SIMBODY.md).
+  // for an older input (docs/simbody.md).
   SimTK::Measure_<SimTK::Vec4>::Variable thrust_input;
   SimTK::Measure_<SimTK::Vec3>::Variable external_force_input;
   // The one scratch State; copying a State costs ~30 us.

@@ -49,22 +49,6 @@ DiagramSpec Load(const DiagramOptions& o) {
   return LoadDiagramFile(o.file, options);
 }
 
-// Reports the simulated time to a progress bar. It publishes at exactly
-// the times of an event the diagram already has (same period and offset),
-// so it adds no step boundary and the run is the same bit for bit.
-class ProgressMeter final : public LeafSystem {
- public:
-  ProgressMeter(double period_s, double offset_s, std::function<void(double)> report)
-      : report_(std::move(report)) {
-    DeclarePeriodicPublish(period_s, offset_s, &ProgressMeter::Report);
-  }
-  std::string type_name() const override { return "ProgressMeter"; }
-
- private:
-  void Report(LeafContext& context) const { report_(context.time()); }
-  std::function<void(double)> report_;
-};
-
 // A bar on standard error, drawn only once the run has taken a second and
 // then at most ten times a second.
 class ProgressBar {
@@ -102,18 +86,6 @@ class ProgressBar {
   bool drawn_ = false;
 };
 
-// The event with the longest period among the builder's blocks, or none.
-const PeriodicEvent* SlowestEvent(const DiagramBuilder& b) {
-  const PeriodicEvent* best = nullptr;
-  for (const auto& name : b.system_names()) {
-    const auto* leaf = dynamic_cast<const LeafSystem*>(&b.GetSystem(name));
-    if (leaf == nullptr) continue;
-    for (const PeriodicEvent& e : leaf->periodic_events())
-      if (best == nullptr || e.period_s > best->period_s) best = &e;
-  }
-  return best;
-}
-
 struct RunOptions {
   DiagramOptions diagram;
   std::string out;
@@ -131,16 +103,7 @@ void Run(const RunOptions& o) {
                     (o.progress == "auto" && isatty(STDERR_FILENO) &&
                      spdlog::get_level() <= spdlog::level::info);
   ProgressBar bar(t_end);
-  BuildOptions build;
-  if (show) {
-    build.add_extras = [&bar](DiagramBuilder& b) {
-      if (const PeriodicEvent* e = SlowestEvent(b))
-        b.AddSystem("progress_meter",
-                    std::make_unique<ProgressMeter>(e->period_s, e->offset_s,
-                                                    [&bar](double t) { bar.Update(t); }));
-    };
-  }
-  BuiltDiagram built = BuildDiagram(spec, build);
+  BuiltDiagram built = BuildDiagram(spec);
   if (built.diagram->num_input_ports() > 0)
     spec.Fail("/exports/inputs",
               "a diagram with exported inputs cannot run on its own: feed them "
@@ -149,6 +112,23 @@ void Run(const RunOptions& o) {
 
   const auto t0 = std::chrono::steady_clock::now();
   Simulator sim(*built.diagram, nullptr, spec.simulation.options());
+  // Progress from the simulator's step monitor, which sees every step (also
+  // the steps of an adaptive run that crawls between two events) and does
+  // not change the run: a bar on a terminal, else a log line every 10 s.
+  auto last_report = t0;
+  sim.set_monitor([&](const Simulator& s) {
+    if (show) {
+      bar.Update(s.context().time());
+      return;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_report < std::chrono::seconds(10)) return;
+    last_report = now;
+    spdlog::info("at t = {:.6g} of {:.6g} s after {:.0f} s wall: {} steps ({} rejected), "
+                 "step {:.3g} s",
+                 s.context().time(), t_end, std::chrono::duration<double>(now - t0).count(),
+                 s.num_steps(), s.num_rejected_steps(), s.current_step_s());
+  }, 256);
   sim.AdvanceTo(t_end);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

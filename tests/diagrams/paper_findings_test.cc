@@ -1,4 +1,4 @@
-// The paper's findings (Section III, SPEC.md) as numbers: every experiment
+// The paper's findings (Section III, docs/conventions.md) as numbers: every experiment
 // for every metric on both plants, then the claims checked on the summaries.
 #include <map>
 

@@ -113,6 +113,48 @@ TEST(ContextTest, CacheIsInvalidatedByStateChanges) {
   EXPECT_EQ(x.y().Eval(*c)[0], 3.0);
 }
 
+// Before the fix, mutable_abstract_state() left the cached output of a
+// block that reads its abstract state stale.
+TEST(ContextTest, CacheIsInvalidatedByAbstractStateChanges) {
+  test::AbstractCounter counter;
+  auto c = counter.CreateDefaultContext();
+  const OutputPort& count = counter.get_output_port(0);
+  EXPECT_EQ(c->EvalOutput(count)[0], 0.0);
+  c->leaf(counter).mutable_abstract_state<int>() = 5;
+  EXPECT_EQ(c->EvalOutput(count)[0], 5.0);
+  c->leaf(counter).mutable_abstract_state<int>() += 2;
+  EXPECT_EQ(c->EvalOutput(count)[0], 7.0);
+}
+
+// A block without outputs (a logger) changes its abstract state on every
+// publish; no cached value can depend on it, so the cache stays valid.
+TEST(ContextTest, AbstractStateOfABlockWithoutOutputsKeepsTheCache) {
+  DiagramBuilder b;
+  auto* clock = b.AddSystem("clock", std::make_unique<test::CountingClock>());
+  auto* log = b.AddSystem(
+      "log", std::make_unique<Logger>(
+                 std::vector<LogChannel>{{"t", PortType::kVector, 1, {}}}, 0.1));
+  b.Connect("clock.t", "log.t");
+  auto d = b.Build();
+  auto c = d->CreateDefaultContext();
+  c->EvalOutput(clock->get_output_port(0));
+  EXPECT_EQ(clock->calls, 1);
+  c->leaf(*log).mutable_abstract_state<LogData>();
+  c->EvalOutput(clock->get_output_port(0));
+  EXPECT_EQ(clock->calls, 1);
+}
+
+TEST(ContextTest, AbstractStateOfABlockWithoutOneIsAnError) {
+  Gain gain(1, 2.0);
+  auto c = gain.CreateDefaultContext();
+  try {
+    c->leaf(gain).abstract_state<int>();
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "block '<Gain>' has no abstract state");
+  }
+}
+
 }  // namespace
 }  // namespace roterr
 

@@ -212,6 +212,74 @@ TEST(SimulatorTest, OutputBecomingNanStopsTheRun) {
   EXPECT_EQ(log->log(sim.context()).num_samples(), 7);
 }
 
+// Before the fix, the first trial step (0.5 s, far past x = 0 at 0.2 s)
+// gave NaN and the run stopped instead of retrying with a smaller step.
+TEST(SimulatorTest, DormandPrinceRetriesATrialStepThatLeavesTheDomain) {
+  test::SqrtDecay decay(0.01);  // x(t) = (0.1 - t / 2)^2, 0 at t = 0.2
+  SimulatorOptions opt;
+  opt.integrator = IntegratorType::kDormandPrince;
+  opt.step_s = 1.0;
+  opt.initial_step_s = 0.5;
+  Simulator sim(decay, nullptr, opt);
+  sim.AdvanceTo(0.1);
+  EXPECT_NEAR(sim.context().continuous_state()[0], 0.0025, 1e-7);
+  EXPECT_GE(sim.num_rejected_steps(), 1);
+}
+
+TEST(SimulatorTest, DormandPrinceReportsADomainItCannotStayIn) {
+  test::NanDerivativeAfter block(0.5);
+  SimulatorOptions opt;
+  opt.integrator = IntegratorType::kDormandPrince;
+  opt.step_s = 0.1;
+  Simulator sim(block, nullptr, opt);
+  try {
+    sim.AdvanceTo(1.0);
+    FAIL() << "no error";
+  } catch (const SimulationError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("Simulator: at t = 0.5"));
+    EXPECT_THAT(e.what(), HasSubstr("every Dormand-Prince trial step down to "));
+    EXPECT_THAT(e.what(), HasSubstr("gives a time derivative of nan for continuous "
+                                    "state 'x' (index 0) of block '<NanDerivativeAfter>'"));
+    EXPECT_THAT(e.what(), HasSubstr("the dynamics leave their domain there; the run "
+                                    "was stopped"));
+  }
+  EXPECT_NEAR(sim.context().time(), 0.5, 1e-9);
+}
+
+TEST(SimulatorTest, MaxStepsStopsAStiffRunAndNamesTheState) {
+  test::StiffTracker stiff(1e8);  // needs steps of about 3e-8 s
+  SimulatorOptions opt;
+  opt.integrator = IntegratorType::kDormandPrince;
+  opt.max_steps = 20000;
+  Simulator sim(stiff, nullptr, opt);
+  try {
+    sim.AdvanceTo(10.0);
+    FAIL() << "no error";
+  } catch (const SimulationError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("the run reached max_steps (20000 steps, "));
+    EXPECT_THAT(e.what(), HasSubstr("the largest error estimate is in continuous state "
+                                    "'tracked' (index 0) of block '<StiffTracker>'"));
+    EXPECT_THAT(e.what(), HasSubstr("raise max_steps, or loosen the tolerances"));
+  }
+  EXPECT_EQ(sim.num_steps() + sim.num_rejected_steps(), 20000);
+  EXPECT_LT(sim.context().time(), 0.01);
+}
+
+TEST(SimulatorTest, MaxStepsBoundsRk4Too) {
+  test::Oscillator osc(1, 1, 0);
+  SimulatorOptions opt;
+  opt.max_steps = 100;
+  Simulator sim(osc, nullptr, opt);
+  sim.AdvanceTo(0.0995);  // 100 steps: allowed
+  try {
+    sim.AdvanceTo(0.2);
+    FAIL() << "no error";
+  } catch (const SimulationError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("the run reached max_steps (100 steps, 0 of them "
+                                    "rejected) with the step at 0.001 s"));
+  }
+}
+
 TEST(SimulatorTest, BadOptionsAndTimesAreRejected) {
   test::Oscillator osc(1, 1, 0);
   SimulatorOptions opt;

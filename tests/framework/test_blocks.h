@@ -133,3 +133,88 @@ class TextLength final : public LeafSystem {
 };
 
 }  // namespace roterr::test
+
+namespace roterr::test {
+
+/// x' = -sqrt(x): x(t) = (sqrt(x0) - t / 2)^2 until x reaches 0 at
+/// t = 2 sqrt(x0). For x < 0 the derivative is NaN, so a trial step that
+/// overshoots leaves the domain.
+class SqrtDecay final : public LeafSystem {
+ public:
+  explicit SqrtDecay(double x0) {
+    DeclareContinuousState(Eigen::VectorXd::Constant(1, x0), {"level"});
+    DeclareStateOutputPort("y", 0, 1);
+  }
+  std::string type_name() const override { return "SqrtDecay"; }
+
+ private:
+  void DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot) const override {
+    xdot[0] = -std::sqrt(c.continuous_state()[0]);
+  }
+};
+
+/// x' = -x, and a NaN derivative once t > t_bad, whatever the step.
+class NanDerivativeAfter final : public LeafSystem {
+ public:
+  explicit NanDerivativeAfter(double t_bad) : t_bad_(t_bad) {
+    DeclareContinuousState(Eigen::VectorXd::Ones(1), {"x"});
+  }
+  std::string type_name() const override { return "NanDerivativeAfter"; }
+
+ private:
+  void DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot) const override {
+    xdot[0] = c.time() > t_bad_ ? std::numeric_limits<double>::quiet_NaN()
+                                : -c.continuous_state()[0];
+  }
+  double t_bad_;
+};
+
+/// x' = -lambda (x - cos t): stiff for large lambda, so an explicit
+/// adaptive integrator needs steps of about 3 / lambda.
+class StiffTracker final : public LeafSystem {
+ public:
+  explicit StiffTracker(double lambda) : lambda_(lambda) {
+    DeclareContinuousState(Eigen::VectorXd::Zero(1), {"tracked"});
+  }
+  std::string type_name() const override { return "StiffTracker"; }
+
+ private:
+  void DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot) const override {
+    xdot[0] = -lambda_ * (c.continuous_state()[0] - std::cos(c.time()));
+  }
+  double lambda_;
+};
+
+/// Abstract state `int`, and an output that reads it: `count`.
+class AbstractCounter final : public LeafSystem {
+ public:
+  AbstractCounter() {
+    DeclareAbstractState(0);
+    DeclareVectorOutputPort("count", 1, &AbstractCounter::CalcCount, PortDeps::None());
+  }
+  std::string type_name() const override { return "AbstractCounter"; }
+
+ private:
+  void CalcCount(const LeafContext& c, VectorOut y) const {
+    y[0] = c.abstract_state<int>();
+  }
+};
+
+/// Outputs the time and counts how often it was computed (test
+/// instrumentation only: real blocks keep nothing mutable).
+class CountingClock final : public LeafSystem {
+ public:
+  CountingClock() {
+    DeclareVectorOutputPort("t", 1, &CountingClock::CalcT, PortDeps::None());
+  }
+  std::string type_name() const override { return "CountingClock"; }
+  mutable int calls = 0;
+
+ private:
+  void CalcT(const LeafContext& c, VectorOut y) const {
+    ++calls;
+    y[0] = c.time();
+  }
+};
+
+}  // namespace roterr::test
