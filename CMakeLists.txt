@@ -15,6 +15,7 @@ endif()
 option(ROTERR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ROTERR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(ROTERR_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(ROTERR_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
 option(ROTERR_BUILD_FUZZ "Build the diagram loader's libFuzzer target (clang)" OFF)
 
 include(GNUInstallDirs)
@@ -30,6 +31,14 @@ if(ROTERR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(ROTERR_SANITIZE_THREAD)
+  if(ROTERR_SANITIZE)
+    message(FATAL_ERROR "ROTERR_SANITIZE_THREAD and ROTERR_SANITIZE cannot be combined")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 if(ROTERR_BUILD_FUZZ)

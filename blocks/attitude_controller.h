@@ -17,10 +17,13 @@ struct AttitudeControllerParams {
   void Validate() const { Schema().Validate(this); }
 };
 
-/// Rotation-error PD attitude control (eq. 1, tracking form):
-///   alpha = -K_R e_R - K_w (w - w_des) + alpha_des,
+/// Rotation-error PD attitude control (eq. 1) in the geometric tracking
+/// form, with w_des = R_BD w_D and alpha_des = R_BD alpha_D (body frame):
+///   alpha = -K_R e_R - K_w (w - w_des) - w x w_des + alpha_des,
 ///   tau = J alpha + w x (J w),
-/// with e_R from whichever metric block is wired in front of it.
+/// with e_R from whichever metric block is wired in front of it. The
+/// w x w_des term is the part of d/dt(R_BD w_D) that comes from the body's
+/// own rotation; for set-points (w_des = 0) the law is eq. 1 as printed.
 ///
 ///     e_R_B, w_B, w_des_B, alpha_des_B -> [AttitudeController] -> torque_Nm_B
 ///

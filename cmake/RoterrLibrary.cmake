@@ -16,6 +16,8 @@ function(roterr_add_library name)
     # A sanitized library needs the sanitizer runtimes in whatever links it,
     # including an outside project using the installed package.
     target_link_options(roterr_${name} INTERFACE -fsanitize=address,undefined)
+  elseif(ROTERR_SANITIZE_THREAD)
+    target_link_options(roterr_${name} INTERFACE -fsanitize=thread)
   endif()
   target_link_libraries(roterr_${name} PUBLIC ${ARG_PUBLIC_DEPS}
                         PRIVATE ${ARG_PRIVATE_DEPS} $<BUILD_INTERFACE:roterr_warnings>)

@@ -7,6 +7,7 @@
 
 #include "roterr/blocks/rotation_metrics.h"
 #include "roterr/framework/diagram_builder.h"
+#include "roterr/framework/errors.h"
 #include "roterr/framework/primitives/zero_order_hold.h"
 
 namespace roterr {
@@ -125,6 +126,9 @@ Cascade BuildCascade(const CascadeConfig& cfg) {
       LogChannel{"thrust_N", PortType::kVector, 1, {}},
       LogChannel::Like(torque_hold->y(), "torque_Nm_B"),
       LogChannel::Like(plant->rotor_thrust_output(), "rotor_thrust_N")};
+  // Named components whatever the blocks call theirs: summaries and the
+  // run CSV find the columns by these names (LogColumn).
+  channels[1].components = {"x", "y", "z"};
   channels[4].components = {"x", "y", "z"};
   auto* logger = b.AddSystem("logger", std::make_unique<Logger>(channels, cfg.log_period_s));
   b.Connect(plant->state_output(), logger->GetInputPort("state"));
@@ -167,8 +171,37 @@ std::vector<std::string> RunCsvHeader() {
           "rotor2_N", "rotor3_N"};
 }
 
+int LogColumn(const CascadeRun& run, const std::string& name, const std::string& needed_by) {
+  if (static_cast<int>(run.columns.size()) != run.log.row_size)
+    throw InputError(needed_by + ": the run has " + std::to_string(run.columns.size()) +
+                     " column names for rows of " + std::to_string(run.log.row_size) +
+                     " values");
+  for (size_t i = 0; i < run.columns.size(); ++i)
+    if (run.columns[i] == name) return static_cast<int>(i);
+  throw InputError(needed_by + " needs the logged column '" + name +
+                   "', which this run's log does not have; its columns are: " +
+                   JoinNames(run.columns));
+}
+
 std::vector<std::vector<double>> RunCsvRows(const CascadeRun& run) {
-  // Logger columns: state(13) e_R(3) R_WD(9) thrust(1) torque(3) rotors(4).
+  // Every column the CSV needs, found by name once.
+  const std::string who = "the run CSV of metric '" + run.config.metric + "'";
+  auto columns = [&](const std::string& prefix, std::initializer_list<const char*> parts) {
+    std::vector<int> idx;
+    for (const char* part : parts)
+      idx.push_back(LogColumn(run, part[0] ? prefix + "." + part : prefix, who));
+    return idx;
+  };
+  const std::vector<int> pvq = columns("state", {"px", "py", "pz", "vx", "vy", "vz",
+                                                 "qw", "qx", "qy", "qz"});
+  const std::vector<int> w_B = columns("state", {"wx", "wy", "wz"});
+  const std::vector<int> e_R = columns("e_R", {"x", "y", "z"});
+  const std::vector<int> R_WD = columns("R_WD", {"R00", "R10", "R20", "R01", "R11", "R21",
+                                                 "R02", "R12", "R22"});
+  std::vector<int> wrench = columns("thrust_N", {""});
+  for (int k : columns("torque_Nm_B", {"x", "y", "z"})) wrench.push_back(k);
+  for (int k : columns("rotor_thrust_N", {"0", "1", "2", "3"})) wrench.push_back(k);
+
   std::vector<std::vector<double>> rows;
   rows.reserve(run.log.num_samples());
   constexpr double kDeg = 180.0 / M_PI;
@@ -177,20 +210,21 @@ std::vector<std::vector<double>> RunCsvRows(const CascadeRun& run) {
     std::vector<double> r;
     r.reserve(32);
     r.push_back(run.log.times[i]);
-    for (int k = 0; k < 10; ++k) r.push_back(v[k]);  // p, v, q
-    const Eigen::Quaterniond q(v[6], v[7], v[8], v[9]);
+    for (int k : pvq) r.push_back(v[k]);
+    const Eigen::Quaterniond q(v[pvq[6]], v[pvq[7]], v[pvq[8]], v[pvq[9]]);
     const Eigen::Vector3d rpy = EulerZYXFromRotation(q.normalized().toRotationMatrix());
     for (int k = 0; k < 3; ++k) r.push_back(rpy[k] * kDeg);
-    for (int k = 10; k < 13; ++k) r.push_back(v[k]);  // w_B
-    for (int k = 13; k < 16; ++k) r.push_back(v[k]);  // e_R
-    const Eigen::Map<const Eigen::Matrix3d> R_WD(v + 16);
-    Eigen::Quaterniond qd(R_WD);
+    for (int k : w_B) r.push_back(v[k]);
+    for (int k : e_R) r.push_back(v[k]);
+    Eigen::Matrix3d R;
+    for (int k = 0; k < 9; ++k) R.data()[k] = v[R_WD[k]];  // column-major
+    Eigen::Quaterniond qd(R);
     if (qd.w() < 0) qd.coeffs() *= -1;
     r.push_back(qd.w());
     r.push_back(qd.x());
     r.push_back(qd.y());
     r.push_back(qd.z());
-    for (int k = 25; k < 33; ++k) r.push_back(v[k]);  // thrust, torque, rotors
+    for (int k : wrench) r.push_back(v[k]);
     rows.push_back(std::move(r));
   }
   return rows;

@@ -105,10 +105,18 @@ struct CascadeRun {
 /// Builds and simulates a cascade for config.duration_s.
 CascadeRun RunCascade(const CascadeConfig& config);
 
+/// Where a logged column is in a run's rows: the index of `name` in
+/// run.columns (e.g. "state.qw", "R_WD.R01", "torque_Nm_B.x"). Throws
+/// InputError naming the column, `needed_by` and the columns the log has
+/// when it is missing, or when the columns do not match the rows.
+int LogColumn(const CascadeRun& run, const std::string& name, const std::string& needed_by);
+
 /// Column names and values of the per-run CSV: time, position, velocity,
 /// quaternion, roll/pitch/yaw (deg), body rate, e_R, R_des quaternion,
 /// thrust, torque, rotor thrusts.
 std::vector<std::string> RunCsvHeader();
+/// Reads the logger's columns by name (LogColumn): state.*, e_R.*,
+/// R_WD.*, thrust_N, torque_Nm_B.*, rotor_thrust_N.*.
 std::vector<std::vector<double>> RunCsvRows(const CascadeRun& run);
 
 }  // namespace roterr

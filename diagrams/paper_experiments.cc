@@ -75,16 +75,31 @@ RunSummary Summarize(const ExperimentSpec& e, const CascadeRun& run) {
   if (!run.config.custom_metric) s.metric = MetricFromName(run.config.metric);
   s.wall_time_s = run.wall_time_s;
   const LogData& log = run.log;
+  // The columns the summary reads, by name.
+  const std::string who = "the summary of experiment " + std::to_string(e.number) +
+                          ", metric '" + run.config.metric + "'";
+  int ip[3], iq[4], iR[9];
+  const char* p_names[] = {"state.px", "state.py", "state.pz"};
+  const char* q_names[] = {"state.qw", "state.qx", "state.qy", "state.qz"};
+  for (int k = 0; k < 3; ++k) ip[k] = LogColumn(run, p_names[k], who);
+  for (int k = 0; k < 4; ++k) iq[k] = LogColumn(run, q_names[k], who);
+  for (int k = 0; k < 9; ++k)  // column-major: entry k is row k % 3, column k / 3
+    iR[k] = LogColumn(run, "R_WD.R" + std::to_string(k % 3) + std::to_string(k / 3), who);
+  auto position = [&](const double* v) { return Eigen::Vector3d(v[ip[0]], v[ip[1]], v[ip[2]]); };
+  auto attitude = [&](const double* v) {
+    return Eigen::Quaterniond(v[iq[0]], v[iq[1]], v[iq[2]], v[iq[3]]).normalized()
+        .toRotationMatrix();
+  };
   const Eigen::Vector3d p0 = e.initial.p_W;
   const Eigen::Vector3d line = (e.goal_W - p0).normalized();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   double last_roll_out = -1, last_far = -1;
   for (int i = 0; i < log.num_samples(); ++i) {
     const double* v = &log.values[static_cast<size_t>(i) * log.row_size];
-    const Eigen::Vector3d p(v[0], v[1], v[2]);
-    const Eigen::Quaterniond q = Eigen::Quaterniond(v[6], v[7], v[8], v[9]).normalized();
-    const Eigen::Matrix3d R_WB = q.toRotationMatrix();
-    const Eigen::Map<const Eigen::Matrix3d> R_WD(v + 16);
+    const Eigen::Vector3d p = position(v);
+    const Eigen::Matrix3d R_WB = attitude(v);
+    Eigen::Matrix3d R_WD;
+    for (int k = 0; k < 9; ++k) R_WD.data()[k] = v[iR[k]];
     const double roll = EulerZYXFromRotation(R_WB)[0];
     if (std::abs(roll) >= 5 * kDeg) last_roll_out = log.times[i];
     const Eigen::Vector3d z_B = R_WB.col(2), z_D = R_WD.col(2);
@@ -106,9 +121,8 @@ RunSummary Summarize(const ExperimentSpec& e, const CascadeRun& run) {
   s.time_to_0p1m_s = last_far < 0 ? 0 : (last_far >= t_end ? nan : last_far + dt);
   if (log.num_samples() > 0) {
     const double* v = &log.values[static_cast<size_t>(log.num_samples() - 1) * log.row_size];
-    s.final_position_error_m = (Eigen::Vector3d(v[0], v[1], v[2]) - e.goal_W).norm();
-    const Eigen::Quaterniond q = Eigen::Quaterniond(v[6], v[7], v[8], v[9]).normalized();
-    const double yaw = EulerZYXFromRotation(q.toRotationMatrix())[2];
+    s.final_position_error_m = (position(v) - e.goal_W).norm();
+    const double yaw = EulerZYXFromRotation(attitude(v))[2];
     s.final_yaw_error_deg = std::abs(WrapToPi(yaw - e.goal_yaw_rad)) / kDeg;
   }
   return s;

@@ -19,6 +19,11 @@ void LeafContext::ThrowNoAbstractState() const {
                    "' has no abstract state");
 }
 
+void LeafContext::ThrowNoScratch() const {
+  throw InputError("block '" + root_->flat().leaves[leaf_].path +
+                   "' declared no scratch");
+}
+
 VectorOut LeafContext::mutable_continuous_state() {
   root_->Invalidate();
   return VectorOut(root_->xc_.data() + xc_start_, xc_size_);
@@ -100,6 +105,7 @@ void Context::Init() {
   leaves_.resize(n_leaves);
   params_.resize(n_leaves);
   abstract_.resize(n_leaves);
+  scratch_.resize(n_leaves);
   int ic = 0, id = 0;
   for (int i = 0; i < n_leaves; ++i) {
     const LeafSystem& s = *f.leaves[i].system;
@@ -119,6 +125,7 @@ void Context::Init() {
     if (s.default_abstract_state())
       abstract_[i] = s.default_abstract_state()->Clone();
     lc.abstract_feeds_outputs_ = s.num_output_ports() > 0;
+    scratch_[i] = s.MakeScratch();
   }
   // Output cache.
   const int n_out = static_cast<int>(f.outputs.size());
@@ -150,6 +157,7 @@ void Context::RebindLeaves() {
     leaves_[i].root_ = this;
     leaves_[i].params_ = params_[i] ? params_[i]->data() : nullptr;
     leaves_[i].abstract_ = abstract_[i] ? abstract_[i]->mutable_data() : nullptr;
+    leaves_[i].scratch_ = scratch_[i].get();
   }
   for (size_t i = 0; i < leaves_.size(); ++i)
     leaves_[i].slots_ = slots_.data() + leaves_[i].first_slot_;

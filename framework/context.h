@@ -86,6 +86,14 @@ class LeafContext {
     return *static_cast<T*>(abstract_);
   }
 
+  /// The leaf's per-context work memory (LeafSystem::DeclareScratch), for
+  /// writing from const calc methods. Throws InputError if it declared none.
+  template <typename T>
+  T& scratch() const {
+    if (scratch_ == nullptr) ThrowNoScratch();
+    return *static_cast<T*>(scratch_);
+  }
+
   /// Input port `i` of this leaf (the port's own Eval is the usual way).
   inline const double* EvalInput(int i) const;
   const AbstractValue& EvalAbstractInput(int i) const;
@@ -95,6 +103,7 @@ class LeafContext {
   void SetParamsUnchecked(const void* p);
   void InvalidateRoot();
   [[noreturn]] void ThrowNoAbstractState() const;
+  [[noreturn]] void ThrowNoScratch() const;
 
   Context* root_ = nullptr;
   const LeafSystem* system_ = nullptr;
@@ -106,11 +115,12 @@ class LeafContext {
   const void* params_ = nullptr;
   void* abstract_ = nullptr;
   bool abstract_feeds_outputs_ = false;  // the leaf has output ports
+  void* scratch_ = nullptr;
 };
 
 /// All the data of one run of a system: time, continuous and discrete state,
-/// parameters, abstract state, fixed input values and the cache of output
-/// values. A system can have many contexts; each may run in its own thread.
+/// parameters, abstract state, fixed input values, the cache of output
+/// values and the blocks' scratch (work memory such as a Simbody State). A system can have many contexts; each may run in its own thread.
 /// Any change of time, state, parameters or inputs invalidates the cache.
 class Context {
  public:
@@ -216,6 +226,7 @@ class Context {
   std::vector<LeafContext> leaves_;
   std::vector<std::unique_ptr<AbstractValue>> params_;
   std::vector<std::unique_ptr<AbstractValue>> abstract_;
+  std::vector<std::shared_ptr<void>> scratch_;  // per leaf; never copied
 
   // Output cache, one entry per global output.
   mutable std::vector<double> out_values_;

@@ -61,6 +61,13 @@ class LeafSystem : public System {
     return abstract0_.get();
   }
 
+  /// Whether the block declared per-context scratch (DeclareScratch).
+  bool has_scratch() const { return static_cast<bool>(scratch_make_); }
+  /// A new scratch object for a new context (nullptr without scratch).
+  std::shared_ptr<void> MakeScratch() const {
+    return scratch_make_ ? scratch_make_() : nullptr;
+  }
+
   /// Computes output port `port` into `out` (numeric ports).
   void CalcOutput(int port, const LeafContext& context, double* out) const {
     const OutputCalc& c = calcs_[port];
@@ -218,6 +225,21 @@ class LeafSystem : public System {
     abstract0_ = std::make_unique<Value<T>>(initial);
   }
 
+  /// Declares per-context work memory: `make()` builds one T for every new
+  /// context (a clone gets a new one, never a copy), and calc methods reach
+  /// it through LeafContext::scratch<T>(), writable even from const
+  /// methods. For an engine's working data that must not be shared between
+  /// runs, such as a Simbody System and its State: two contexts of one
+  /// diagram can then run in two threads. Scratch is not state: every use
+  /// must first set whatever it reads from the context, so outputs and
+  /// derivatives stay functions of the context alone.
+  template <typename T>
+  void DeclareScratch(std::function<std::unique_ptr<T>()> make) {
+    scratch_make_ = [make = std::move(make)]() -> std::shared_ptr<void> {
+      return std::shared_ptr<T>(make());
+    };
+  }
+
   virtual void DoCalcTimeDerivatives(const LeafContext& context,
                                      VectorOut xdot) const;
 
@@ -290,6 +312,7 @@ class LeafSystem : public System {
   const ParamSchema* param_schema_ = nullptr;
   std::unique_ptr<AbstractValue> params0_;
   std::unique_ptr<AbstractValue> abstract0_;
+  std::function<std::shared_ptr<void>()> scratch_make_;
 };
 
 }  // namespace roterr

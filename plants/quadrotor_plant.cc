@@ -92,7 +92,7 @@ Eigen::Vector4d QuadrotorPlant::ActualThrust(const LeafContext& c) const {
 void QuadrotorPlant::DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot) const {
   const auto x = c.continuous_state();
   const Eigen::Vector4d thrust = ActualThrust(c);
-  EngineDerivatives(x.data(), thrust, f_ext_->Eval(c), xdot.data());
+  EngineDerivatives(c, x.data(), thrust, f_ext_->Eval(c), xdot.data());
   if (has_motor_state())
     xdot.tail<4>() = (Eigen::Vector4d(cmd_->Eval(c)) - thrust) /
                      params_.motor_time_constant_s;
@@ -152,7 +152,7 @@ void RigidBodyQuadrotorPlant::EngineInitialState(const PlantInitialState& s,
   SetRigidBodyState(s.p_W, s.v_W, s.R_WB, s.w_B, x);
 }
 
-void RigidBodyQuadrotorPlant::EngineDerivatives(const double* x,
+void RigidBodyQuadrotorPlant::EngineDerivatives(const LeafContext&, const double* x,
                                                 const Eigen::Vector4d& thrust_N,
                                                 const Eigen::Vector3d& f_ext_N_W,
                                                 double* xdot) const {
@@ -195,11 +195,15 @@ SimbodyQuadrotorPlant::SimbodyQuadrotorPlant(const QuadrotorParams& params,
     : QuadrotorPlant(params, rotor_model == RotorModel::kBodies ? 21 : 13,
                      SimbodyStateNames(rotor_model)),
       rotor_model_(rotor_model),
-      model_(std::make_unique<SimbodyQuadrotorModel>(params, ToModel(rotor_model))) {
-  if (model_->num_states() != engine_states())
+      layout_(std::make_unique<SimbodyQuadrotorModel>(params, ToModel(rotor_model))) {
+  if (layout_->num_states() != engine_states())
     throw std::logic_error("SimbodyQuadrotorPlant: the Simbody model has " +
-                           std::to_string(model_->num_states()) + " states, expected " +
+                           std::to_string(layout_->num_states()) + " states, expected " +
                            std::to_string(engine_states()));
+  const QuadrotorParams p = this->params();
+  DeclareScratch<SimbodyQuadrotorModel>([p, rotor_model] {
+    return std::make_unique<SimbodyQuadrotorModel>(p, ToModel(rotor_model));
+  });
   Init(initial);
 }
 
@@ -208,20 +212,20 @@ SimbodyQuadrotorPlant::~SimbodyQuadrotorPlant() = default;
 void SimbodyQuadrotorPlant::EngineInitialState(const PlantInitialState& s,
                                                const Eigen::Vector4d& thrust,
                                                double* x) const {
-  model_->SetInitialState(s.p_W, s.v_W, s.R_WB, s.w_B, thrust, x);
+  layout_->SetInitialState(s.p_W, s.v_W, s.R_WB, s.w_B, thrust, x);
 }
 
-void SimbodyQuadrotorPlant::EngineDerivatives(const double* x,
+void SimbodyQuadrotorPlant::EngineDerivatives(const LeafContext& context, const double* x,
                                               const Eigen::Vector4d& thrust_N,
                                               const Eigen::Vector3d& f_ext_N_W,
                                               double* xdot) const {
-  model_->CalcDerivatives(x, thrust_N, f_ext_N_W, xdot);
+  context.scratch<SimbodyQuadrotorModel>().CalcDerivatives(x, thrust_N, f_ext_N_W, xdot);
 }
 
 void SimbodyQuadrotorPlant::EngineOutputs(const double* x, Eigen::Vector3d* p_W,
                                           Eigen::Vector3d* v_W, Eigen::Matrix3d* R_WB,
                                           Eigen::Vector3d* w_B) const {
-  model_->ReadOutputs(x, p_W, v_W, R_WB, w_B);
+  layout_->ReadOutputs(x, p_W, v_W, R_WB, w_B);
 }
 
 }  // namespace roterr

@@ -62,7 +62,10 @@ class QuadrotorPlant : public LeafSystem {
   virtual void EngineInitialState(const PlantInitialState& s,
                                   const Eigen::Vector4d& rotor_thrust_N,
                                   double* x) const = 0;
-  virtual void EngineDerivatives(const double* x, const Eigen::Vector4d& thrust_N,
+  /// `context` is the plant's own, for engines that keep per-context work
+  /// memory (LeafContext::scratch); x is its engine part of the state.
+  virtual void EngineDerivatives(const LeafContext& context, const double* x,
+                                 const Eigen::Vector4d& thrust_N,
                                  const Eigen::Vector3d& f_ext_N_W,
                                  double* xdot) const = 0;
   virtual void EngineOutputs(const double* x, Eigen::Vector3d* p_W,
@@ -97,8 +100,9 @@ class RigidBodyQuadrotorPlant final : public QuadrotorPlant {
  private:
   void EngineInitialState(const PlantInitialState& s, const Eigen::Vector4d& thrust,
                           double* x) const override;
-  void EngineDerivatives(const double* x, const Eigen::Vector4d& thrust_N,
-                         const Eigen::Vector3d& f_ext_N_W, double* xdot) const override;
+  void EngineDerivatives(const LeafContext& context, const double* x,
+                         const Eigen::Vector4d& thrust_N, const Eigen::Vector3d& f_ext_N_W,
+                         double* xdot) const override;
   void EngineOutputs(const double* x, Eigen::Vector3d* p_W, Eigen::Vector3d* v_W,
                      Eigen::Matrix3d* R_WB, Eigen::Vector3d* w_B) const override;
 };
@@ -112,9 +116,11 @@ enum class RotorModel {
 
 /// The Simbody multibody plant. Simbody computes the derivatives of
 /// x = [q; u] (set q and u, realize Acceleration, read qdot and udot); the
-/// framework's integrator advances them. Each plant owns its own Simbody
-/// System and one scratch State, so a plant object must be used by one
-/// thread at a time: give every parallel run its own plant (docs/simbody.md).
+/// framework's integrator advances them. Simbody's System and State are
+/// per-context scratch: every context of a diagram builds its own (about
+/// 70 us and 50 KB), since a Simbody System must not be shared between
+/// threads even with separate States (docs/simbody.md). Contexts of one
+/// diagram can therefore run in parallel threads.
 class SimbodyQuadrotorPlant final : public QuadrotorPlant {
  public:
   explicit SimbodyQuadrotorPlant(const QuadrotorParams& params = {},
@@ -127,13 +133,15 @@ class SimbodyQuadrotorPlant final : public QuadrotorPlant {
  private:
   void EngineInitialState(const PlantInitialState& s, const Eigen::Vector4d& thrust,
                           double* x) const override;
-  void EngineDerivatives(const double* x, const Eigen::Vector4d& thrust_N,
-                         const Eigen::Vector3d& f_ext_N_W, double* xdot) const override;
+  void EngineDerivatives(const LeafContext& context, const double* x,
+                         const Eigen::Vector4d& thrust_N, const Eigen::Vector3d& f_ext_N_W,
+                         double* xdot) const override;
   void EngineOutputs(const double* x, Eigen::Vector3d* p_W, Eigen::Vector3d* v_W,
                      Eigen::Matrix3d* R_WB, Eigen::Vector3d* w_B) const override;
   RotorModel rotor_model_;
-  // Simbody's scratch State is written on every derivative evaluation.
-  mutable std::unique_ptr<SimbodyQuadrotorModel> model_;
+  // For the state layout and the outputs only (const methods that never
+  // call Simbody); derivatives use the context's own model (scratch).
+  std::unique_ptr<const SimbodyQuadrotorModel> layout_;
 };
 
 }  // namespace roterr

@@ -9,6 +9,12 @@ scripts/install-deps.sh
 cmake --preset release
 cmake --build --preset release
 
+# Contexts of one diagram in parallel threads, under ThreadSanitizer: only
+# the two threaded test programs are built in this configuration.
+cmake --preset tsan
+cmake --build --preset tsan
+ctest --preset tsan
+
 # The diagram loader's fuzz target, 60 s under ASan + UBSan, when clang is
 # there (install-deps.sh installs it with its runtime as optional extras).
 # It runs before ctest so the test summary is the last thing printed.

@@ -37,7 +37,12 @@ roterr_add_test(plants_test plants/simbody_check_test.cc
   LIBS roterr::plants)
 
 roterr_add_test(diagrams_test diagrams/mass_spring_damper_test.cc
-  diagrams/paper_findings_test.cc
+  diagrams/paper_findings_test.cc diagrams/log_columns_test.cc
+  LIBS roterr::diagrams)
+
+# Contexts of one diagram in parallel threads; its own executable, so the
+# tsan preset (ThreadSanitizer) can build and run just this.
+roterr_add_test(parallel_contexts_test diagrams/parallel_contexts_test.cc
   LIBS roterr::diagrams)
 
 target_sources(blocks_test PRIVATE blocks/quadrotor_params_schema_test.cc)

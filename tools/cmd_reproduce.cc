@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "roterr/diagrams/diagram_loader.h"
 #include "roterr/diagrams/paper_diagrams.h"
 #include "roterr/diagrams/paper_experiments.h"
 #include "roterr/framework/csv_writer.h"
@@ -40,71 +41,6 @@ std::string Cell(double v, const char* fmt = "%.4g") {
 
 std::string MdCell(double v, const char* fmt = "%.3f") {
   return std::isfinite(v) ? Cell(v, fmt) : "not reached";
-}
-
-nlohmann::json ToJson(const Eigen::MatrixXd& m) {
-  nlohmann::json a = nlohmann::json::array();
-  for (int r = 0; r < m.rows(); ++r) {
-    if (m.cols() == 1) {
-      a.push_back(m(r, 0));
-    } else {
-      nlohmann::json row = nlohmann::json::array();
-      for (int c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
-      a.push_back(row);
-    }
-  }
-  return a;
-}
-
-nlohmann::json ConfigJson(const CascadeConfig& c) {
-  nlohmann::json j;
-  j["metric"] = c.metric;
-  j["metric_params"] = {{"a_yaw", c.metric_params.a_yaw},
-                        {"d_yaw", c.metric_params.d_yaw == DYawTerm::kSin ? "sin" : "none"}};
-  j["position_controller"] = {{"kp_per_s2", ToJson(c.position.kp_per_s2)},
-                              {"kv_per_s", ToJson(c.position.kv_per_s)}};
-  j["attitude_controller"] = {{"kR_per_s2", ToJson(c.attitude.kR_per_s2)},
-                              {"kw_per_s", ToJson(c.attitude.kw_per_s)},
-                              {"max_torque_norm_Nm", c.attitude.max_torque_norm_Nm}};
-  j["attitude_command"] = {
-      {"thrust_mode", c.command.thrust_mode == ThrustMode::kProjectZ ? "project_z" : "norm"},
-      {"thrust_min_N", c.command.thrust_min_N},
-      {"thrust_max_N", c.command.thrust_max_N},
-      {"tracking_feedforward", c.command.tracking_feedforward}};
-  const QuadrotorParams& v = c.vehicle;
-  j["vehicle"] = {{"mass_kg", v.mass_kg},
-                  {"inertia_kgm2", ToJson(v.inertia_kgm2)},
-                  {"arm_length_m", v.arm_length_m},
-                  {"arm_angle_rad", v.arm_angle_rad},
-                  {"rotor_positions_m_B", ToJson(v.rotor_positions_m_B)},
-                  {"spin_directions", ToJson(v.spin_directions)},
-                  {"rotor_drag_torque_ratio_m", v.rotor_drag_torque_ratio_m},
-                  {"motor_time_constant_s", v.motor_time_constant_s},
-                  {"rotor_thrust_min_N", v.rotor_thrust_min_N},
-                  {"rotor_thrust_max_N", v.rotor_thrust_max_N},
-                  {"rotor_spin_inertia_kgm2", v.rotor_spin_inertia_kgm2},
-                  {"rotor_thrust_coefficient", v.rotor_thrust_coefficient},
-                  {"linear_drag_coefficient_Ns_per_m", v.linear_drag_coefficient_Ns_per_m},
-                  {"gravity_mps2", v.gravity_mps2}};
-  j["plant"] = c.plant == PlantType::kSimbody ? "simbody" : "rigid_body";
-  j["rotor_model"] = c.rotor_model == RotorModel::kBodies ? "bodies" : "forces";
-  j["mixer_mode"] = c.mixer_mode == MixerParams::Mode::kIdeal ? "ideal" : "saturated";
-  j["control_rate_hz"] = c.control_rate_hz;
-  j["simulator"] = {
-      {"integrator", c.simulator.integrator == IntegratorType::kRk4 ? "rk4" : "dormand_prince"},
-      {"step_s", c.simulator.step_s},
-      {"rtol", c.simulator.rtol},
-      {"atol", c.simulator.atol}};
-  j["initial"] = {{"p_W", ToJson(c.initial.p_W)},
-                  {"v_W", ToJson(c.initial.v_W)},
-                  {"R_WB", ToJson(c.initial.R_WB)},
-                  {"w_B", ToJson(c.initial.w_B)}};
-  j["reference"] = {{"kind", "setpoint"},
-                    {"p_W", ToJson(c.reference.p_W)},
-                    {"yaw_rad", c.reference.yaw_rad}};
-  j["duration_s"] = c.duration_s;
-  j["log_period_s"] = c.log_period_s;
-  return j;
 }
 
 void Reproduce(const ReproduceOptions& o) {
@@ -248,11 +184,13 @@ void Reproduce(const ReproduceOptions& o) {
   for (size_t i = 0; i < runs.size(); ++i) {
     nlohmann::json r;
     r["experiment"] = which[i]->key;
-    r["diagram"] = PaperDiagramPath(dir, *which[i]);
+    r["diagram_file"] = PaperDiagramPath(dir, *which[i]);
     r["csv"] = "runs/" + which[i]->key + "_" + labels[i] + ".csv";
     r["wall_time_s"] = runs[i].wall_time_s;
     r["steps"] = runs[i].steps;
-    r["config"] = ConfigJson(runs[i].config);
+    // What ran, as the loader resolved it: the file with the metric and
+    // plant set, every default filled in (reference, vehicle, gains, ...).
+    r["diagram"] = nlohmann::json::parse(SaveDiagramJson(specs[i]));
     jr.push_back(r);
   }
   j["runs"] = jr;

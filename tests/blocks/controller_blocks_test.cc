@@ -15,6 +15,7 @@
 #include "roterr/blocks/position_controller.h"
 #include "roterr/blocks/reference_sources.h"
 #include "roterr/blocks/rotation_metrics.h"
+#include "../plants/rk4.h"
 
 namespace roterr {
 namespace {
@@ -186,6 +187,88 @@ TEST(AttitudeControllerTest, GoldenTorques) {
   c->FixInput(ac.alpha_des_input(), Eigen::Vector3d(10, 0, 0));
   EXPECT_TRUE(Eigen::Vector3d(ac.torque_output().Eval(*c))
                   .isApprox(Eigen::Vector3d(0.05 - 0.006, -0.003, 0.004), 1e-12));
+}
+
+TEST(AttitudeControllerTest, GoldenTrackingTorqueHasTheRotationTerm) {
+  AttitudeControllerParams p;
+  p.inertia_kgm2.setIdentity();
+  AttitudeController ac(p);
+  auto c = ac.CreateDefaultContext();
+  // e_R = 0, w = (1, 0, 0), w_des = (0, 1, 0), alpha_des = 0, J = I:
+  // alpha = -K_w (w - w_des) - w x w_des = -(16, -16, 0) - (0, 0, 1);
+  // tau = J alpha + w x J w = (-16, 16, -1).
+  c->FixInput(ac.e_R_input(), Eigen::Vector3d::Zero());
+  c->FixInput(ac.w_input(), Eigen::Vector3d(1, 0, 0));
+  c->FixInput(ac.w_des_input(), Eigen::Vector3d(0, 1, 0));
+  EXPECT_TRUE(Eigen::Vector3d(ac.torque_output().Eval(*c))
+                  .isApprox(Eigen::Vector3d(-16, 16, -1), 1e-14));
+}
+
+// Tracking R_WD(t) = Rz(a t) Rx(b t), whose rate w_D turns in D, with e_R
+// held at 0: the geometric law makes the rate error obey e_w' = -K_w e_w,
+// so e_w(t) = exp(-K_w t) e_w(0) component by component in B. Without the
+// w x w_des term the error would also turn with w_des (by about
+// |w_des| t, here radians within the first second).
+TEST(AttitudeControllerTest, RateErrorDecaysExponentiallyWhileTracking) {
+  const double a = 1.5, b = 2.0;  // rad/s
+  auto R_WD = [&](double t) { return Eigen::Matrix3d(Rz(a * t) * Rx(b * t)); };
+  // w_D = Rx(b t)^T (0, 0, a) + (b, 0, 0) and its derivative, by hand.
+  auto w_D = [&](double t) {
+    return Eigen::Vector3d(b, a * std::sin(b * t), a * std::cos(b * t));
+  };
+  auto alpha_D = [&](double t) {
+    return Eigen::Vector3d(0, a * b * std::cos(b * t), -a * b * std::sin(b * t));
+  };
+  // The hand-derived rate against differencing R_WD itself.
+  for (double t : {0.2, 0.7}) {
+    const double h = 1e-6;
+    const Eigen::Vector3d w_fd =
+        (LogSO3(R_WD(t).transpose() * R_WD(t + h)) - LogSO3(R_WD(t).transpose() * R_WD(t - h))) /
+        (2 * h);
+    ASSERT_NEAR((w_fd - w_D(t)).norm(), 0, 1e-6);
+  }
+
+  AttitudeControllerParams p;  // the authors' gains and inertia
+  AttitudeController ac(p);
+  auto c = ac.CreateDefaultContext();
+  c->FixInput(ac.e_R_input(), Eigen::Vector3d::Zero());
+  const Eigen::Matrix3d J = p.inertia_kgm2;
+  // x = [q_WB (w, x, y, z); w_B]; starts on R_WD(0) = I with a rate error.
+  const Eigen::Vector3d e0(0.4, -0.3, 0.2);
+  std::vector<double> x = {1, 0, 0, 0};
+  for (int i = 0; i < 3; ++i) x.push_back(w_D(0)[i] + e0[i]);
+  auto f = [&](double t, const double* y, double* ydot) {
+    const Eigen::Matrix3d R_WB =
+        Eigen::Quaterniond(y[0], y[1], y[2], y[3]).normalized().toRotationMatrix();
+    const Eigen::Vector3d w_B(y[4], y[5], y[6]);
+    const Eigen::Matrix3d R_BD = R_WB.transpose() * R_WD(t);
+    c->FixInput(ac.w_input(), w_B);
+    c->FixInput(ac.w_des_input(), Eigen::Vector3d(R_BD * w_D(t)));
+    c->FixInput(ac.alpha_des_input(), Eigen::Vector3d(R_BD * alpha_D(t)));
+    const Eigen::Vector3d tau = ac.torque_output().Eval(*c);
+    const Eigen::Vector3d w_dot = J.ldlt().solve(tau - w_B.cross(J * w_B));
+    const Eigen::Vector4d qv(y[0], y[1], y[2], y[3]);
+    // q_dot = 0.5 q (x) (0, w_B)
+    ydot[0] = 0.5 * (-qv[1] * w_B.x() - qv[2] * w_B.y() - qv[3] * w_B.z());
+    ydot[1] = 0.5 * (qv[0] * w_B.x() + qv[2] * w_B.z() - qv[3] * w_B.y());
+    ydot[2] = 0.5 * (qv[0] * w_B.y() + qv[3] * w_B.x() - qv[1] * w_B.z());
+    ydot[3] = 0.5 * (qv[0] * w_B.z() + qv[1] * w_B.y() - qv[2] * w_B.x());
+    for (int i = 0; i < 3; ++i) ydot[4 + i] = w_dot[i];
+  };
+  testing::Rk4 rk4(7);
+  const double h = 1e-4;
+  double worst = 0;
+  for (int k = 0; k < 10000; ++k) {  // 1 s
+    rk4.Step(f, k * h, h, x.data());
+    const double t = (k + 1) * h;
+    const Eigen::Matrix3d R_WB =
+        Eigen::Quaterniond(x[0], x[1], x[2], x[3]).normalized().toRotationMatrix();
+    const Eigen::Vector3d e_w =
+        Eigen::Vector3d(x[4], x[5], x[6]) - R_WB.transpose() * R_WD(t) * w_D(t);
+    const Eigen::Vector3d expected = (-p.kw_per_s * t).array().exp().matrix().cwiseProduct(e0);
+    worst = std::max(worst, (e_w - expected).norm());
+  }
+  EXPECT_LT(worst, 1e-7);
 }
 
 TEST(AttitudeControllerTest, TorqueNormIsClipped) {
