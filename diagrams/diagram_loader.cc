@@ -1,5 +1,6 @@
 #include "roterr/diagrams/diagram_loader.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <type_traits>
 
 #include <nlohmann/json.hpp>
 
@@ -252,8 +254,8 @@ class Loader {
                            "; this roterr reads version " +
                            std::to_string(kDiagramFormatVersion));
     CheckKeys(root, "", "the top level",
-              {"$schema", "format", "version", "description", "blocks", "connections",
-               "exports", "simulation", "log"});
+              {"$schema", "format", "version", "description", "vehicle", "blocks",
+               "connections", "exports", "simulation", "log"});
     if (const json* s = Optional(root, "$schema")) spec_.schema_ref = String(*s, "/$schema");
     if (const json* d = Optional(root, "description"))
       spec_.description = String(*d, "/description");
@@ -265,6 +267,7 @@ class Loader {
                           std::to_string(kMaxBlocks));
     ReadBlockNames(blocks);
     CheckOverrideTargets();
+    ReadVehicle(Optional(root, "vehicle"));
     for (size_t i = 0; i < blocks.size(); ++i) ReadBlock(blocks[i], Join("/blocks", i));
 
     if (const json* c = Optional(root, "connections")) ReadConnections(*c);
@@ -332,10 +335,10 @@ class Loader {
       if (name.empty() || name.find_first_of("./ ") != std::string::npos)
         Fail(path + "/name", "block name '" + name +
                                  "' must be non-empty without '.', '/' or spaces");
-      if (name == kLogBlockName || name == kSimulationName)
+      if (name == kLogBlockName || name == kSimulationName || name == kVehicleName)
         Fail(path + "/name", "block name '" + name +
-                                 "' is reserved (the \"log\" section's logger and "
-                                 "--set simulation.<key>)");
+                                 "' is reserved (the \"log\" section's logger, "
+                                 "--set simulation.<key> and --set vehicle.<key>)");
       auto [it, fresh] = first.emplace(name, path);
       if (!fresh) Fail(path + "/name", "duplicate block name '" + name + "' (also " +
                                            it->second + ")");
@@ -345,12 +348,13 @@ class Loader {
 
   void CheckOverrideTargets() const {
     for (const DiagramOverride& o : override_order_) {
-      if (o.block == kSimulationName || o.block == kLogBlockName) continue;
+      if (o.block == kSimulationName || o.block == kLogBlockName || o.block == kVehicleName)
+        continue;
       bool found = false;
       for (const auto& n : names_) found = found || n == o.block;
       if (!found)
         Fail(o.origin(), "no block named '" + o.block + "'; blocks are: " +
-                             JoinNames(names_) + " (and simulation, log)");
+                             JoinNames(names_) + " (and vehicle, simulation, log)");
     }
   }
 
@@ -470,7 +474,8 @@ class Loader {
 
   template <typename Settings>
   void ReadSettings(const json* section, const std::string& path, const std::string& name,
-                    Settings* out, std::initializer_list<const char*> other_keys) {
+                    Settings* out, std::initializer_list<const char*> other_keys,
+                    std::vector<std::pair<std::string, std::string>>* given_out = nullptr) {
     std::vector<Entry> entries;
     if (section != nullptr) {
       Object(*section, path, "\"" + name + "\"");
@@ -486,12 +491,53 @@ class Loader {
     BlockParams params = BlockParams::Of(*out);
     std::vector<std::pair<std::string, std::string>> given;
     ApplyEntries(entries, &params, nullptr, "\"" + name + "\"", &given);
+    if constexpr (std::is_same_v<Settings, QuadrotorParams>) {
+      // As for a block: new arms without rotor positions move the rotors.
+      auto has = [&](const char* n) {
+        for (const auto& g : given) if (g.first == n) return true;
+        return false;
+      };
+      if ((has("arm_length_m") || has("arm_angle_rad")) && !has("rotor_positions_m_B")) {
+        QuadrotorParams& q = *static_cast<QuadrotorParams*>(params.mutable_data());
+        const Eigen::RowVector4d z = q.rotor_positions_m_B.row(2);
+        q.SetArmGeometry(q.arm_length_m, q.arm_angle_rad);
+        q.rotor_positions_m_B.row(2) = z;
+      }
+    }
     try {
       params.Validate();
     } catch (const InputError& e) {
-      Fail(path, e.what());
+      std::string where = path;
+      const std::string field = FieldNamedIn(e.what(), params.schema());
+      for (const auto& g : given) if (g.first == field) where = g.second;
+      Fail(where, e.what());
     }
     *out = params.get<Settings>();
+    if (given_out != nullptr) *given_out = std::move(given);
+  }
+
+  void ReadVehicle(const json* v) {
+    ReadSettings(v, "/vehicle", kVehicleName, &spec_.vehicle, {}, &spec_.vehicle_given);
+  }
+
+  // The vehicle's value for each parameter of the block that the vehicle
+  // has and that the block does not give itself.
+  void ApplyVehicle(const std::vector<Entry>& block_entries, BlockSpec* block) const {
+    const BlockParams vehicle = BlockParams::Of(spec_.vehicle);
+    const ParamSchema& schema = block->params.schema();
+    for (const ParamField& f : vehicle.schema().fields()) {
+      if (!schema.has_field(f.name)) continue;
+      bool own = false;
+      for (const Entry& e : block_entries) own = own || e.key == f.name;
+      if (own) continue;
+      try {
+        block->params.Set(f.name, vehicle.Get(f.name));
+      } catch (const InputError& e) {
+        Fail(block->path + "/params", "the vehicle's " + f.name + " does not fit block '" +
+                                          block->name + "': " + e.what());
+      }
+      block->from_vehicle.push_back(f.name);
+    }
   }
 
   void ReadBlock(const json& b, const std::string& path) {
@@ -527,6 +573,7 @@ class Loader {
       Fail(type_where, "unknown block type '" + type_name + "'; valid types are: " +
                            JoinNames(registry_->type_names()));
     block.params = block.type->defaults;
+    ApplyVehicle(entries, &block);
     ApplyEntries(entries, &block.params, block.type,
                  "block '" + block.name + "' (" + block.type->name + ")", &block.given);
     if (block.type->resolve) block.type->resolve(&block.params, block.given_names());
@@ -742,9 +789,11 @@ void Pretty(const ordered_json& j, size_t indent, std::string* out) {
   *out += in + (array ? "]" : "}");
 }
 
-ordered_json ParamsJson(const BlockParams& p) {
+ordered_json ParamsJson(const BlockParams& p, const std::vector<std::string>& skip = {}) {
   ordered_json o = ordered_json::object();
-  for (const ParamField& f : p.schema().fields()) o[f.name] = ToJson(p.Get(f.name));
+  for (const ParamField& f : p.schema().fields())
+    if (std::find(skip.begin(), skip.end(), f.name) == skip.end())
+      o[f.name] = ToJson(p.Get(f.name));
   return o;
 }
 
@@ -756,7 +805,7 @@ DiagramOverride DiagramOverride::Parse(const std::string& assignment) {
   if (eq == std::string::npos || dot == std::string::npos || dot == 0 || dot + 1 >= eq)
     throw InputError("--set '" + assignment +
                      "' must be of the form block.param=value (e.g. "
-                     "metric.type=G, plant.mass_kg=0.7, simulation.duration_s=2)");
+                     "metric.type=G, vehicle.mass_kg=0.7, simulation.duration_s=2)");
   DiagramOverride o;
   o.block = assignment.substr(0, dot);
   o.key = assignment.substr(dot + 1, eq - dot - 1);
@@ -807,13 +856,16 @@ std::string SaveDiagramJson(const DiagramSpec& spec) {
   j["format"] = kDiagramFormat;
   j["version"] = kDiagramFormatVersion;
   if (!spec.description.empty()) j["description"] = spec.description;
+  j["vehicle"] = ParamsJson(BlockParams::Of(spec.vehicle));
   ordered_json blocks = ordered_json::array();
   for (const BlockSpec& b : spec.blocks) {
     ordered_json o;
     o["name"] = b.name;
     o["type"] = b.type->name;
     if (!b.description.empty()) o["description"] = b.description;
-    o["params"] = ParamsJson(b.params);
+    // What the block takes from the vehicle stays with the vehicle, so that
+    // the saved file, loaded again, still follows --set vehicle.KEY.
+    o["params"] = ParamsJson(b.params, b.from_vehicle);
     blocks.push_back(std::move(o));
   }
   j["blocks"] = std::move(blocks);

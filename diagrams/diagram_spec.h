@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "roterr/blocks/quadrotor_params.h"
 #include "roterr/framework/block_registry.h"
 #include "roterr/framework/diagram.h"
 #include "roterr/framework/diagram_builder.h"
@@ -68,6 +69,9 @@ struct BlockSpec {
   /// The parameters the file (or a --set) gave, in that order, each with
   /// where it was given (its JSON path or the --set).
   std::vector<std::pair<std::string, std::string>> given;
+  /// The parameters taken from the diagram's "vehicle" section (those of
+  /// its fields that the block has and does not give itself).
+  std::vector<std::string> from_vehicle;
   /// Where parameter `param` was given; the block's "/params" path when
   /// it has its default.
   std::string WhereIs(const std::string& param) const;
@@ -109,6 +113,13 @@ struct DiagramSpec {
   std::vector<BlockSpec> blocks;
   std::vector<ConnectionSpec> connections;
   std::vector<ExportSpec> exported_inputs, exported_outputs;
+  /// The "vehicle" section, every default filled in: the one description
+  /// of the vehicle. Every block with a parameter of the same name (mass_kg,
+  /// inertia_kgm2, arm_length_m, ...) takes the vehicle's value unless the
+  /// block gives that parameter itself.
+  QuadrotorParams vehicle;
+  /// The vehicle fields the file (or a --set vehicle.KEY) gave, with where.
+  std::vector<std::pair<std::string, std::string>> vehicle_given;
   SimulationSettings simulation;
   LogSettings log;
   std::vector<LogSignalSpec> log_signals;
@@ -124,9 +135,11 @@ struct DiagramSpec {
 };
 
 /// The name under which the "log" section's logger is added; no block may
-/// use it, nor "simulation".
+/// use it, nor "simulation" or "vehicle" (the targets of --set
+/// simulation.KEY and vehicle.KEY).
 inline constexpr const char* kLogBlockName = "log";
 inline constexpr const char* kSimulationName = "simulation";
+inline constexpr const char* kVehicleName = "vehicle";
 
 struct BuildOptions {
   /// Called after the file's blocks, connections and logger are added and

@@ -51,6 +51,7 @@ target_sources(blocks_test PRIVATE blocks/quadrotor_params_schema_test.cc)
 roterr_add_test(diagram_files_test framework/block_registry_test.cc
   diagrams/block_types_test.cc diagrams/diagram_loader_test.cc
   diagrams/paper_diagrams_test.cc diagrams/custom_metric_test.cc
+  diagrams/vehicle_section_test.cc
   LIBS roterr::diagrams)
 # custom_metric_test flies the docs' example metric (soft_yaw_metric.h).
 target_include_directories(diagram_files_test PRIVATE ${PROJECT_SOURCE_DIR}/docs/examples)

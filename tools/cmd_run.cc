@@ -38,7 +38,7 @@ void AddDiagramOptions(CLI::App* cmd, DiagramOptions* o) {
   cmd->add_option("file", o->file, "diagram file (JSON, see docs/diagrams.md)")->required();
   cmd->add_option("--set", o->sets,
                   "override before checking: block.param=value (value in JSON; "
-                  "bare text is a string), block.type=TYPE, simulation.KEY=value, "
+                  "bare text is a string), block.type=TYPE, vehicle.KEY=value, simulation.KEY=value, "
                   "log.period_s=value; repeatable")
       ->type_name("BLOCK.PARAM=VALUE");
 }

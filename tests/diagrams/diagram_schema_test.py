@@ -67,6 +67,8 @@ bad("reserved block name", lambda d: d["blocks"][0].update(name="log"))
 bad("connection of three", lambda d: d["connections"].append(["a.y", "b.u", "c.u"]))
 bad("port without a dot", lambda d: d["connections"].append(["a", "b.u"]))
 bad("unknown simulation key", lambda d: d["simulation"].update(step=1))
+bad("unknown vehicle key", lambda d: d.update(vehicle={"mass": 1.0}))
+bad("vehicle not an object", lambda d: d.update(vehicle=[1.0]))
 bad("negative duration", lambda d: d["simulation"].update(duration_s=-1))
 bad("unknown integrator", lambda d: d["simulation"].update(integrator="euler"))
 bad("null parameter", lambda d: d["blocks"][0]["params"].update(t_step_s=None))
@@ -84,6 +86,13 @@ check(registered == in_schema,
       "docs/diagram.schema.json lists the registered block types and aliases: "
       f"missing {sorted(set(registered) - set(in_schema))}, "
       f"extra {sorted(set(in_schema) - set(registered))}")
+
+# The schema's vehicle keys are the vehicle fields the plant blocks take.
+plant = next(t for t in catalog if t["name"] == "rigid_body_quadrotor_plant")
+plant_params = {f["name"] for f in plant["params"]}
+vehicle_keys = set(schema["properties"]["vehicle"]["properties"])
+check(len(vehicle_keys) >= 10 and vehicle_keys <= plant_params,
+      f"the schema's vehicle keys are plant parameters: {sorted(vehicle_keys - plant_params)}")
 
 print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)
