@@ -1,6 +1,25 @@
+# The paper's experiment files, built into the library (paper_files.cc):
+# PaperConfig() and PaperExperiments() read them, so the experiments are
+# defined once, in the files users edit. Editing a file re-runs CMake.
+set(ROTERR_PAPER_FILE_CASES "")
+foreach(key exp1_direction_change exp2_yaw_step exp3_diagonal)
+  set(file "${CMAKE_CURRENT_SOURCE_DIR}/paper/${key}.json")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${file}")
+  file(READ "${file}" text)
+  string(FIND "${text}" ")roterr_json\"" clash)
+  if(NOT clash EQUAL -1)
+    message(FATAL_ERROR "${file} holds the raw-string delimiter )roterr_json\"")
+  endif()
+  string(APPEND ROTERR_PAPER_FILE_CASES
+         "  if (key == \"${key}\") return R\"roterr_json(${text})roterr_json\";\n")
+endforeach()
+configure_file("${PROJECT_SOURCE_DIR}/cmake/paper_files.cc.in"
+               "${CMAKE_CURRENT_BINARY_DIR}/paper_files.cc" @ONLY)
+
 roterr_add_library(diagrams
   SOURCES mass_spring_damper.cc cascade.cc paper_experiments.cc
     block_types.cc diagram_spec.cc diagram_loader.cc paper_diagrams.cc
+    ${CMAKE_CURRENT_BINARY_DIR}/paper_files.cc
   HEADERS mass_spring_damper.h cascade.h paper_experiments.h
     block_types.h diagram_spec.h diagram_loader.h paper_diagrams.h
   PUBLIC_DEPS roterr::plants

@@ -28,6 +28,33 @@ std::vector<double> ToStd(const Eigen::VectorXd& v) {
 
 }  // namespace
 
+namespace internal {
+const char* PaperDiagramText(const std::string& key);  // paper_files.cc
+}
+
+namespace {
+DiagramOverride PlantOverride(PlantType plant) {
+  return {"plant", "type",
+          plant == PlantType::kSimbody ? "simbody_quadrotor_plant" : "rigid_body_quadrotor_plant"};
+}
+
+DiagramSpec LoadBuiltIn(const std::string& key, const LoadOptions& options) {
+  const char* text = internal::PaperDiagramText(key);
+  if (text == nullptr)
+    throw InputError("no built-in paper experiment file '" + key +
+                     ".json'; they are: exp1_direction_change, exp2_yaw_step, exp3_diagonal");
+  return LoadDiagramString(text, "<built-in diagrams/paper/" + key + ".json>", options);
+}
+}  // namespace
+
+DiagramSpec LoadBuiltInPaperDiagram(const std::string& key) { return LoadBuiltIn(key, {}); }
+
+DiagramSpec LoadBuiltInPaperDiagram(const std::string& key, MetricId metric, PlantType plant) {
+  LoadOptions options;
+  options.overrides = {{"metric", "type", MetricBlockTypeName(metric)}, PlantOverride(plant)};
+  return LoadBuiltIn(key, options);
+}
+
 std::string PaperDiagramPath(const std::string& dir, const ExperimentSpec& e) {
   return dir + "/" + e.key + ".json";
 }
@@ -42,8 +69,7 @@ DiagramSpec LoadPaperDiagram(const std::string& dir, const ExperimentSpec& e,
       {"metric", "type", MetricBlockTypeName(metric)},
       {"metric", "a_yaw", a_yaw},
       {"metric", "d_yaw", metric_params.d_yaw == DYawTerm::kSin ? "sin" : "none"},
-      {"plant", "type",
-       plant == PlantType::kSimbody ? "simbody_quadrotor_plant" : "rigid_body_quadrotor_plant"}};
+      PlantOverride(plant)};
   return LoadDiagramFile(PaperDiagramPath(dir, e), options);
 }
 

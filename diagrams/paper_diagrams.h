@@ -22,6 +22,16 @@ DiagramSpec LoadPaperDiagram(const std::string& dir, const ExperimentSpec& e,
                              MetricId metric, const MetricParams& metric_params,
                              PlantType plant);
 
+/// The library's built-in copy of the experiment file `<key>.json` (built
+/// from diagrams/paper/ with the library), as it is; with `metric` and
+/// `plant`, switched like LoadPaperDiagram does, the metric keeping the
+/// file's parameters. PaperExperiments() and PaperConfig() are read from
+/// these, so the files are the one definition of the paper's runs. Throws
+/// InputError for a key that is not one of PaperExperiments()'.
+DiagramSpec LoadBuiltInPaperDiagram(const std::string& key);
+DiagramSpec LoadBuiltInPaperDiagram(const std::string& key, MetricId metric,
+                                    PlantType plant);
+
 /// What a diagram wired like BuildCascade's says, in CascadeConfig's terms:
 /// it reads the blocks reference, position_controller, attitude_command,
 /// metric, attitude_controller, thrust_hold, mixer and plant, and the

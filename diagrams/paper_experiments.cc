@@ -5,9 +5,12 @@
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include <Eigen/Geometry>
+
+#include "roterr/diagrams/paper_diagrams.h"
 
 namespace roterr {
 namespace {
@@ -15,29 +18,35 @@ constexpr double kDeg = M_PI / 180.0;
 }
 
 std::vector<ExperimentSpec> PaperExperiments() {
-  using M = MetricId;
-  std::vector<ExperimentSpec> out(3);
-  out[0].number = 1;
-  out[0].key = "exp1_direction_change";
-  out[0].title = "Exp. 1: direction change";
-  out[0].initial.v_W = Eigen::Vector3d(0, -5, 0);
-  out[0].initial.R_WB = PlantInitialState::FromRollPitchYaw(80 * kDeg, 0, 0);
-  out[0].goal_W = Eigen::Vector3d(0, 3, 0);
-  out[0].paper_metrics = {M::kA, M::kB, M::kC, M::kE};
-
-  out[1].number = 2;
-  out[1].key = "exp2_yaw_step";
-  out[1].title = "Exp. 2: position and yaw step";
-  out[1].initial.R_WB = PlantInitialState::FromRollPitchYaw(0, 0, 90 * kDeg);
-  out[1].goal_W = Eigen::Vector3d(0, 3, 0);
-  out[1].paper_metrics = {M::kA, M::kB, M::kC, M::kE, M::kF, M::kG, M::kZYX};
-
-  out[2].number = 3;
-  out[2].key = "exp3_diagonal";
-  out[2].title = "Exp. 3: diagonal step";
-  out[2].goal_W = Eigen::Vector3d(3, 3, 0);
-  out[2].paper_metrics = {M::kA, M::kB, M::kC, M::kE, M::kF, M::kG, M::kZYX};
-  return out;
+  // What is not in the files: numbers, names, titles and the metrics each
+  // figure of the paper shows. Starts and goals come from the built-in
+  // copies of diagrams/paper/*.json, the one definition of the runs.
+  static const std::vector<ExperimentSpec> experiments = [] {
+    using M = MetricId;
+    std::vector<ExperimentSpec> out(3);
+    out[0].number = 1;
+    out[0].key = "exp1_direction_change";
+    out[0].title = "Exp. 1: direction change";
+    out[0].paper_metrics = {M::kA, M::kB, M::kC, M::kE};
+    out[1].number = 2;
+    out[1].key = "exp2_yaw_step";
+    out[1].title = "Exp. 2: position and yaw step";
+    out[1].paper_metrics = {M::kA, M::kB, M::kC, M::kE, M::kF, M::kG, M::kZYX};
+    out[2].number = 3;
+    out[2].key = "exp3_diagonal";
+    out[2].title = "Exp. 3: diagonal step";
+    out[2].paper_metrics = {M::kA, M::kB, M::kC, M::kE, M::kF, M::kG, M::kZYX};
+    for (ExperimentSpec& e : out) {
+      const CascadeConfig c = CascadeConfigOf(LoadBuiltInPaperDiagram(e.key));
+      if (c.reference.kind != ReferenceConfig::Kind::kSetpoint)
+        throw std::logic_error("the built-in " + e.key + ".json has no set-point reference");
+      e.initial = c.initial;
+      e.goal_W = c.reference.p_W;
+      e.goal_yaw_rad = c.reference.yaw_rad;
+    }
+    return out;
+  }();
+  return experiments;
 }
 
 std::vector<MetricId> PaperMetrics() {
@@ -45,26 +54,15 @@ std::vector<MetricId> PaperMetrics() {
 }
 
 CascadeConfig PaperConfig(const ExperimentSpec& e, MetricId metric, PlantType plant) {
-  CascadeConfig c;
-  c.metric = std::string(MetricLetter(metric));
-  c.metric_params.a_yaw = 0.5;
-  c.metric_params.d_yaw = DYawTerm::kSin;
-  c.vehicle.motor_time_constant_s = 0.0;  // ideal motors
-  c.plant = plant;
-  c.rotor_model = RotorModel::kForces;
-  c.mixer_mode = MixerParams::Mode::kIdeal;
-  c.control_rate_hz = 1000.0;
-  c.simulator.integrator = IntegratorType::kRk4;
-  c.simulator.step_s = 1e-3;
-  c.command.thrust_min_N = 0.0;
-  c.command.thrust_max_N = 200.0;
-  c.attitude.max_torque_norm_Nm = 50.0;
+  // The experiment's built-in file with the metric and plant switched,
+  // as `roterr reproduce` runs it; its metric parameters (F: a_yaw 0.5,
+  // D: the sin yaw term) stay the file's.
+  CascadeConfig c = CascadeConfigOf(LoadBuiltInPaperDiagram(e.key, metric, plant));
+  // An ExperimentSpec of the caller's own keeps its start and goal (for
+  // PaperExperiments()' own these are the file's values).
   c.initial = e.initial;
-  c.reference.kind = ReferenceConfig::Kind::kSetpoint;
   c.reference.p_W = e.goal_W;
   c.reference.yaw_rad = e.goal_yaw_rad;
-  c.duration_s = 5.0;
-  c.log_period_s = 0.001;
   return c;
 }
 

@@ -25,7 +25,8 @@ struct ExperimentSpec {
 /// Experiment 1 (direction change): v0 = (0, -5, 0), roll 80 deg, goal
 /// (0, 3, 0), yaw 0. Experiment 2 (position and yaw step): yaw 90 deg at
 /// rest, goal (0, 3, 0) with yaw 0. Experiment 3 (diagonal step): goal
-/// (3, 3, 0), yaw 0 throughout. All start at the origin.
+/// (3, 3, 0), yaw 0 throughout. All start at the origin. The starts and
+/// goals are read from the built-in experiment files.
 std::vector<ExperimentSpec> PaperExperiments();
 
 /// The metrics run by `roterr reproduce`: A, B, C, D (yaw sin), E,
@@ -35,7 +36,11 @@ std::vector<MetricId> PaperMetrics();
 /// The cascade of one run, as in the authors' simulator: their gains and
 /// vehicle, 5 s, 1 kHz control, ideal mixer, ideal motors (time constant
 /// 0), RK4 at 1 ms, total thrust clipped to [0, 200] N and torque norm to
-/// 50 N m.
+/// 50 N m. Read from the library's built-in copy of the experiment's file
+/// (diagrams/paper/<key>.json, LoadBuiltInPaperDiagram), with the metric
+/// and plant switched and e's start and goal; so the C++ runs and the
+/// files cannot differ. Throws InputError if e.key is not a paper
+/// experiment.
 CascadeConfig PaperConfig(const ExperimentSpec& experiment, MetricId metric,
                           PlantType plant);
 

@@ -5,6 +5,7 @@
 
 #include "roterr/diagrams/diagram_loader.h"
 #include "roterr/diagrams/paper_diagrams.h"
+#include "roterr/blocks/rotation_metrics.h"
 
 namespace roterr {
 namespace {
@@ -74,6 +75,52 @@ void ExpectSameConfig(const CascadeConfig& a, const CascadeConfig& b) {
   EXPECT_EQ(a.reference.yaw_rad, b.reference.yaw_rad);
   EXPECT_EQ(a.duration_s, b.duration_s);
   EXPECT_EQ(a.log_period_s, b.log_period_s);
+}
+
+// PaperConfig reads the library's built-in copies of the files; the
+// source tree's files must say the same, field by field, and resolve to
+// the same diagram text (a stale build or an edited install would not).
+TEST(PaperDiagramsTest, BuiltInCopiesAreTheFiles) {
+  for (const ExperimentSpec& e : PaperExperiments()) {
+    const DiagramSpec disk = LoadDiagramFile(PaperDiagramPath(kPaperDir, e));
+    const DiagramSpec built_in = LoadBuiltInPaperDiagram(e.key);
+    EXPECT_EQ(SaveDiagramJson(disk), SaveDiagramJson(built_in)) << e.key;
+  }
+  try {
+    LoadBuiltInPaperDiagram("exp4");
+    FAIL() << "no error";
+  } catch (const InputError& err) {
+    EXPECT_STREQ(err.what(), "no built-in paper experiment file 'exp4.json'; they are: "
+                             "exp1_direction_change, exp2_yaw_step, exp3_diagonal");
+  }
+}
+
+// The authors' setup (the paper and their simulator), typed here by hand
+// from the paper, against what the files say.
+TEST(PaperDiagramsTest, TheFilesHoldTheAuthorsSetup) {
+  const auto experiments = PaperExperiments();
+  ASSERT_EQ(experiments.size(), 3u);
+  const CascadeConfig c = PaperConfig(experiments[1], MetricId::kF, PlantType::kRigidBody);
+  EXPECT_EQ(c.position.kp_per_s2, Eigen::Vector3d(7, 7, 6));
+  EXPECT_EQ(c.position.kv_per_s, Eigen::Vector3d(4, 4, 4));
+  EXPECT_EQ(c.attitude.kR_per_s2, Eigen::Vector3d(120, 120, 30));
+  EXPECT_EQ(c.attitude.kw_per_s, Eigen::Vector3d(16, 16, 10));
+  EXPECT_EQ(c.vehicle.mass_kg, 0.665);
+  EXPECT_EQ(c.vehicle.inertia_kgm2, Eigen::Vector3d(0.005, 0.007, 0.006).asDiagonal().toDenseMatrix());
+  EXPECT_EQ(c.vehicle.motor_time_constant_s, 0.0);
+  EXPECT_EQ(c.metric_params.a_yaw, 0.5);
+  EXPECT_EQ(c.metric_params.d_yaw, DYawTerm::kSin);
+  EXPECT_EQ(c.control_rate_hz, 1000.0);
+  EXPECT_EQ(c.simulator.step_s, 1e-3);
+  EXPECT_EQ(c.duration_s, 5.0);
+  EXPECT_EQ(c.mixer_mode, MixerParams::Mode::kIdeal);
+  EXPECT_EQ(experiments[0].initial.v_W, Eigen::Vector3d(0, -5, 0));
+  EXPECT_NEAR(EulerZYXFromRotation(experiments[0].initial.R_WB)[0], 80 * M_PI / 180, 1e-12);
+  EXPECT_NEAR(EulerZYXFromRotation(experiments[1].initial.R_WB)[2], 90 * M_PI / 180, 1e-12);
+  EXPECT_EQ(experiments[0].goal_W, Eigen::Vector3d(0, 3, 0));
+  EXPECT_EQ(experiments[1].goal_W, Eigen::Vector3d(0, 3, 0));
+  EXPECT_EQ(experiments[2].goal_W, Eigen::Vector3d(3, 3, 0));
+  for (const auto& e : experiments) EXPECT_EQ(e.goal_yaw_rad, 0.0) << e.key;
 }
 
 TEST(PaperDiagramsTest, FilesSayWhatPaperConfigSays) {
