@@ -89,6 +89,16 @@ target_compile_definitions(run_cli_test PRIVATE
   TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/run_cli")
 add_dependencies(run_cli_test roterr)
 
+# `roterr reproduce` end to end on the rigid-body plant, against the
+# findings, the C++ path and the files.
+roterr_add_test(reproduce_cli_test tools/cmd_reproduce_test.cc LIBS roterr::diagrams)
+target_link_libraries(reproduce_cli_test PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(reproduce_cli_test PRIVATE
+  ROTERR_EXE="$<TARGET_FILE:roterr>"
+  ROTERR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/reproduce_cli")
+add_dependencies(reproduce_cli_test roterr)
+
 # Every shipped diagram file against docs/diagram.schema.json (Debian's
 # python3-jsonschema), and every command shown in docs/diagrams.md.
 add_test(NAME diagram_schema

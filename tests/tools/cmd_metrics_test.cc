@@ -14,9 +14,16 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "cli_test_support.h"
+
 namespace {
 
 namespace fs = std::filesystem;
+using roterr::testing::ReadFile;
+using roterr::testing::Result;
+using roterr::testing::RunRoterr;
+using roterr::testing::WorkDir;
+using roterr::testing::WriteFile;
 using ::testing::HasSubstr;
 
 constexpr double kPi = 3.14159265358979323846;
@@ -33,50 +40,6 @@ const char* const kRx90 = "1,0,0, 0,0,-1, 0,1,0";
 const char* const kRz90 = "0,-1,0, 1,0,0, 0,0,1";
 const char* const kRz90Rx90 = "0,0,1, 1,0,0, 0,1,0";
 
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void WriteFile(const fs::path& p, const std::string& content) {
-  std::ofstream out(p, std::ios::binary);
-  out << content;
-}
-
-// A fresh folder for one test (tests may run in parallel processes).
-fs::path WorkDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir =
-      fs::path(TEST_WORK_DIR) /
-      (std::string(info->test_suite_name()) + "." + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-struct Result {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-// Runs `env roterr args < stdin_text` in `dir`, through the shell.
-Result RunRoterr(const fs::path& dir, const std::string& args,
-                 const std::string& stdin_text = "",
-                 const std::string& env = "") {
-  WriteFile(dir / "stdin.txt", stdin_text);
-  const std::string cmd = env + " '" + std::string(ROTERR_EXE) + "' " + args +
-                          " < '" + (dir / "stdin.txt").string() + "' > '" +
-                          (dir / "stdout.txt").string() + "' 2> '" +
-                          (dir / "stderr.txt").string() + "'";
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = ReadFile(dir / "stdout.txt");
-  r.err = ReadFile(dir / "stderr.txt");
-  return r;
-}
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;

@@ -13,9 +13,16 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_test_support.h"
+
 namespace {
 
 namespace fs = std::filesystem;
+using roterr::testing::ReadFile;
+using roterr::testing::Result;
+using roterr::testing::Roterr;
+using roterr::testing::WorkDir;
+using roterr::testing::WriteFile;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using ::testing::StartsWith;
@@ -23,43 +30,6 @@ using ::testing::StartsWith;
 const std::string kSource = ROTERR_SOURCE_DIR;
 const std::string kExp1 = kSource + "/diagrams/paper/exp1_direction_change.json";
 const std::string kHover = kSource + "/diagrams/examples/hover_step.json";
-
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void WriteFile(const fs::path& p, const std::string& content) {
-  std::ofstream out(p, std::ios::binary);
-  out << content;
-}
-
-fs::path WorkDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(TEST_WORK_DIR) /
-                       (std::string(info->test_suite_name()) + "." + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-struct Result {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-Result Roterr(const fs::path& dir, const std::string& args) {
-  const std::string cmd = "cd '" + dir.string() + "' && '" + std::string(ROTERR_EXE) + "' " +
-                          args + " < /dev/null > stdout.txt 2> stderr.txt";
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = ReadFile(dir / "stdout.txt");
-  r.err = ReadFile(dir / "stderr.txt");
-  return r;
-}
 
 TEST(CmdRunTest, RunWritesTheLogAndTheResolvedConfiguration) {
   const fs::path dir = WorkDir();
