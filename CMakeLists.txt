@@ -54,15 +54,9 @@ endif()
 add_library(roterr_warnings INTERFACE)
 target_compile_options(roterr_warnings INTERFACE -Wall -Wextra)
 
-# Version and git revision, baked in at configure time.
-execute_process(
-  COMMAND git -C "${PROJECT_SOURCE_DIR}" rev-parse --short=12 HEAD
-  OUTPUT_VARIABLE ROTERR_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
-  ERROR_QUIET RESULT_VARIABLE _git_result)
-if(NOT _git_result EQUAL 0 OR ROTERR_GIT_REVISION STREQUAL "")
-  set(ROTERR_GIT_REVISION "unknown")
-endif()
-
+# Version and git revision: version.h is rewritten at every build (when its
+# text changes), so the revision the tool reports is the one it was built
+# from; cmake/write_version.cmake.
 # Every project header is included as "roterr/<layer>/<file>.h". The build
 # makes that name resolve with one generated include folder whose roterr/
 # holds a link to each layer's source folder and to the umbrella header, plus
@@ -74,7 +68,14 @@ foreach(entry framework blocks plants diagrams tools roterr.h)
   file(CREATE_LINK "${PROJECT_SOURCE_DIR}/${entry}"
        "${ROTERR_INCLUDE_DIR}/roterr/${entry}" SYMBOLIC)
 endforeach()
-configure_file(cmake/version.h.in "${ROTERR_INCLUDE_DIR}/roterr/version.h" @ONLY)
+set(ROTERR_VERSION_ARGS -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DOUTPUT=${ROTERR_INCLUDE_DIR}/roterr/version.h -DPROJECT_VERSION=${PROJECT_VERSION}
+    -P ${PROJECT_SOURCE_DIR}/cmake/write_version.cmake)
+execute_process(COMMAND ${CMAKE_COMMAND} ${ROTERR_VERSION_ARGS})
+add_custom_target(roterr_version ALL
+  COMMAND ${CMAKE_COMMAND} ${ROTERR_VERSION_ARGS}
+  BYPRODUCTS ${ROTERR_INCLUDE_DIR}/roterr/version.h
+  COMMENT "roterr version.h (git revision)")
 
 include(cmake/RoterrLibrary.cmake)
 

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cstdio>
@@ -29,8 +30,54 @@ std::string FormatFull(double x) {
   return s;
 }
 
+namespace {
+
+// The temporary files being written, for RemoveTemporaryFiles() to find
+// from a signal handler: fixed slots (no allocation, no lock), each owned
+// by one WriteFileAtomically call while `used` is true. A call that finds
+// no free slot still writes its file, only unregistered.
+struct TempSlot {
+  std::atomic<bool> used{false};
+  std::atomic<bool> ready{false};  // path complete
+  char path[4096];
+};
+TempSlot g_temp_slots[64];
+
+class TempRegistration {
+ public:
+  explicit TempRegistration(const std::string& tmp) {
+    if (tmp.size() >= sizeof(TempSlot::path)) return;
+    for (TempSlot& s : g_temp_slots) {
+      bool expected = false;
+      if (!s.used.compare_exchange_strong(expected, true)) continue;
+      std::memcpy(s.path, tmp.c_str(), tmp.size() + 1);
+      s.ready.store(true);
+      slot_ = &s;
+      return;
+    }
+  }
+  ~TempRegistration() {
+    if (slot_ == nullptr) return;
+    slot_->ready.store(false);
+    slot_->used.store(false);
+  }
+  TempRegistration(const TempRegistration&) = delete;
+  TempRegistration& operator=(const TempRegistration&) = delete;
+
+ private:
+  TempSlot* slot_ = nullptr;
+};
+
+}  // namespace
+
+void RemoveTemporaryFiles() noexcept {
+  for (TempSlot& s : g_temp_slots)
+    if (s.ready.load()) ::unlink(s.path);
+}
+
 void WriteFileAtomically(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const TempRegistration registration(tmp);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out)

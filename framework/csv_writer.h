@@ -12,6 +12,12 @@ namespace roterr {
 /// naming the path and the system's reason when it cannot.
 void WriteFileAtomically(const std::string& path, const std::string& content);
 
+/// Removes the temporary files of every WriteFileAtomically still under
+/// way, in any thread. Async-signal-safe (it only calls unlink): a
+/// program's SIGINT/SIGTERM handler calls it so that an interrupted run
+/// leaves no half-written `*.tmp.<pid>` file behind.
+void RemoveTemporaryFiles() noexcept;
+
 /// A number with 17 significant digits, as printf's "%.17g" writes it
 /// (round-trips exactly).
 std::string FormatFull(double x);

@@ -108,7 +108,16 @@ add_test(NAME diagrams_doc_commands
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/doc_commands_test.py
           ${PROJECT_SOURCE_DIR} $<TARGET_FILE_DIR:roterr>
           ${CMAKE_CURRENT_BINARY_DIR}/diagrams_doc)
-set_tests_properties(diagram_schema diagrams_doc_commands PROPERTIES TIMEOUT 600)
+# docs/results.md's tables against a fresh `roterr reproduce --report`.
+add_test(NAME results_doc
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/results_doc_test.py
+          ${PROJECT_SOURCE_DIR} $<TARGET_FILE:roterr> ${CMAKE_CURRENT_BINARY_DIR}/results_doc)
+# Ctrl-C while reproduce writes: no temporary files, the folder marked.
+add_test(NAME interrupt_reproduce
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/interrupt_test.py
+          $<TARGET_FILE:roterr> ${CMAKE_CURRENT_BINARY_DIR}/interrupt)
+set_tests_properties(diagram_schema diagrams_doc_commands results_doc interrupt_reproduce
+                     PROPERTIES TIMEOUT 600)
 
 if(ROTERR_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

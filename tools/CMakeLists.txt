@@ -4,6 +4,7 @@ target_sources(roterr PRIVATE cmd_metrics.cc)
 target_sources(roterr PRIVATE cmd_run.cc cmd_blocks.cc diagram_dirs.cc)
 target_link_libraries(roterr PRIVATE roterr::diagrams CLI11::CLI11
                       spdlog::spdlog nlohmann_json::nlohmann_json roterr_warnings)
+add_dependencies(roterr roterr_version)
 install(TARGETS roterr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The plot scripts (plot_metrics.py, plot_paper.py) are installed to

@@ -1,9 +1,14 @@
 #include "roterr/tools/cli_common.h"
 
+#include <unistd.h>
+
 #include <filesystem>
+#include <fstream>
+#include <string>
 #include <system_error>
 #include <thread>
 
+#include "roterr/framework/csv_writer.h"
 #include "roterr/framework/errors.h"
 
 namespace roterr::cli {
@@ -19,6 +24,53 @@ void EnsureDirectory(const std::string& dir) {
 int CoreCount() {
   const unsigned n = std::thread::hardware_concurrency();
   return n == 0 ? 1 : static_cast<int>(n);
+}
+
+OutputFolder::OutputFolder(const std::string& dir, const std::string& command) : dir_(dir) {
+  EnsureDirectory(dir);
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::remove(fs::path(dir) / "run.json", ec);
+  // Leftovers of a killed run: "<name>.tmp.<pid>" in the folder and its
+  // subfolders (one level: runs/).
+  auto is_leftover = [](const fs::path& p) {
+    const std::string name = p.filename().string();
+    const size_t at = name.rfind(".tmp.");
+    return at != std::string::npos && at + 5 < name.size() &&
+           name.find_first_not_of("0123456789", at + 5) == std::string::npos;
+  };
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    if (entry.is_directory(ec)) {
+      for (const auto& inner : fs::directory_iterator(entry.path(), ec))
+        if (is_leftover(inner.path())) fs::remove(inner.path(), ec);
+    } else if (is_leftover(entry.path())) {
+      fs::remove(entry.path(), ec);
+    }
+  }
+  WriteFileAtomically(dir + "/INCOMPLETE",
+                      "`" + command + "` is writing this folder (process " +
+                          std::to_string(::getpid()) +
+                          "). While this file is here the folder's files are partial: the "
+                          "command is still running, or it was interrupted or failed. "
+                          "run.json is written last, when everything is complete.\n");
+}
+
+void OutputFolder::MarkComplete() {
+  std::error_code ec;
+  std::filesystem::remove(dir_ + "/INCOMPLETE", ec);
+}
+
+std::string CpuModelName() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) != 0) continue;
+    const size_t colon = line.find(':');
+    if (colon == std::string::npos) break;
+    const size_t start = line.find_first_not_of(" \t", colon + 1);
+    return start == std::string::npos ? "unknown processor" : line.substr(start);
+  }
+  return "unknown processor";
 }
 
 }  // namespace roterr::cli

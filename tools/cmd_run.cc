@@ -136,7 +136,7 @@ void Run(const RunOptions& o) {
 
   // Everything is written once the run has succeeded, each file through a
   // temporary and a rename; run.json last, so its presence means complete.
-  EnsureDirectory(o.out);
+  OutputFolder folder(o.out, "roterr run " + o.diagram.file);
   nlohmann::ordered_json outputs = nlohmann::ordered_json::object();
   std::vector<std::string> written;
   if (built.log != nullptr) {
@@ -169,6 +169,7 @@ void Run(const RunOptions& o) {
   for (char c : diagram) indented += c == '\n' ? std::string("\n  ") : std::string(1, c);
   text.insert(text.size() - 2, ",\n  \"diagram\": " + indented);
   WriteFileAtomically(o.out + "/run.json", text + "\n");
+  folder.MarkComplete();
   written.push_back("run.json");
   spdlog::info("simulated {} s in {} steps ({:.3f} s wall)", t_end, sim.num_steps(), wall);
   spdlog::info("wrote {} in {}", JoinNames(written), o.out);

@@ -1,6 +1,9 @@
 // roterr: the command-line tool. Exit codes: 0 success, 2 bad input (file,
 // value, usage), 1 internal failure.
 
+#include <signal.h>
+
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -9,11 +12,32 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include "roterr/framework/csv_writer.h"
 #include "roterr/framework/errors.h"
 #include "roterr/version.h"
 #include "roterr/tools/commands.h"
 
+namespace {
+
+// Ctrl-C or a kill: remove the temporary files of writes under way (an
+// output folder then still holds INCOMPLETE and no run.json), and die of
+// the same signal, so the shell sees how the program ended.
+extern "C" void OnTerminate(int sig) {
+  roterr::RemoveTemporaryFiles();
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction action = {};
+    action.sa_handler = OnTerminate;
+    sigemptyset(&action.sa_mask);
+    sigaction(sig, &action, nullptr);
+  }
+
   // Messages go to standard error so standard output stays for data.
   auto logger = spdlog::stderr_color_mt("roterr");
   spdlog::set_default_logger(logger);

@@ -38,6 +38,7 @@ void BM_Chain(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   auto diagram = BuildChain(n);
   SimulatorOptions opt;
+  opt.max_steps = 0;  // one simulator for every iteration: no step budget
   opt.step_s = 1e-3;
   Simulator sim(*diagram, nullptr, opt);
   sim.AdvanceTo(0.001);
@@ -66,6 +67,7 @@ void BM_MassSpringDamper(benchmark::State& state) {
   p.log_period_s = 1e9;  // measure stepping, not logging
   MassSpringDamper msd = BuildMassSpringDamper(p);
   SimulatorOptions opt;
+  opt.max_steps = 0;  // one simulator for every iteration: no step budget
   opt.step_s = 1e-3;
   Simulator sim(*msd.diagram, nullptr, opt);
   sim.AdvanceTo(0.001);

@@ -32,7 +32,9 @@ void RunDiagram(benchmark::State& state, std::unique_ptr<QuadrotorPlant> plant) 
                          Eigen::VectorXd::Constant(4, p.mass_kg * p.gravity_mps2 / 4)));
   b.Connect("cmd.y", "plant.rotor_thrust_cmd_N");
   auto d = b.Build();
-  Simulator sim(*d);
+  SimulatorOptions opt;
+  opt.max_steps = 0;  // one simulator for every iteration: no step budget
+  Simulator sim(*d, nullptr, opt);
   sim.AdvanceTo(0.001);
   double t = 0.001;
   const int64_t before = sim.num_steps();
