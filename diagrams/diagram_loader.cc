@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -95,12 +96,20 @@ class StrictSax {
     stack_.pop_back();
     return true;
   }
-  bool parse_error(std::size_t, const std::string&, const json::exception& e) {
+  bool parse_error(std::size_t position, const std::string& token, const json::exception& e) {
     syntax_error_ = e.what();
+    number_overflow_ = e.id == 406;
+    error_position_ = position;
+    error_token_ = token;
     return false;
   }
 
   const std::string& syntax_error() const { return syntax_error_; }
+  /// The error is a number out of the range of a double (1e999).
+  bool number_overflow() const { return number_overflow_; }
+  /// Byte offset where the parser stopped, and the last token it read.
+  std::size_t error_position() const { return error_position_; }
+  const std::string& error_token() const { return error_token_; }
   const std::string& error() const { return error_; }
   const std::string& error_path() const { return error_path_; }
 
@@ -167,7 +176,24 @@ class StrictSax {
   std::string key_;
   size_t values_ = 0;
   std::string syntax_error_, error_, error_path_;
+  bool number_overflow_ = false;
+  std::size_t error_position_ = 0;
+  std::string error_token_;
 };
+
+// 1-based line and column of byte `offset` of `text`.
+std::pair<int, int> LineColumn(const std::string& text, size_t offset) {
+  int line = 1, column = 1;
+  for (size_t i = 0; i < offset && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return {line, column};
+}
 
 json ParseStrict(const std::string& text, const std::string& file,
                  const std::string& where) {
@@ -175,6 +201,17 @@ json ParseStrict(const std::string& text, const std::string& file,
   StrictSax sax(&root);
   const bool ok = json::sax_parse(text, &sax, json::input_format_t::json, true, false);
   if (ok) return root;
+  if (sax.number_overflow()) {
+    // nlohmann reports where the number ends, without line or column.
+    const std::string& token = sax.error_token();
+    const size_t end = sax.error_position();
+    const auto [line, column] =
+        LineColumn(text, end >= token.size() ? end - token.size() : 0);
+    const std::string detail = "the number " + token +
+                               " is out of the range of a double (about +-1.8e308)";
+    if (!where.empty()) throw DiagramError(file, where, detail);
+    throw DiagramError(file, "", detail, line, column);
+  }
   if (!sax.syntax_error().empty()) {
     // nlohmann's message: "[json.exception.parse_error.101] parse error at
     // line 3, column 14: syntax error while parsing ...".
@@ -239,6 +276,12 @@ class Loader {
     }
   }
 
+  SimulationSettings LoadSimulationOnly() {
+    spec_.file = file_;
+    ReadSimulation(nullptr);
+    return spec_.simulation;
+  }
+
   DiagramSpec Load(const json& root) {
     spec_.file = file_;
     if (!root.is_object()) Fail("/", "a diagram file holds one JSON object, not " + JsonKind(root));
@@ -283,12 +326,27 @@ class Loader {
   }
 
   json OverrideValue(const DiagramOverride& o) const {
-    // JSON if it parses, else the text itself as a string (`metric.type=G`).
+    // JSON if it parses, else the text itself as a string (`metric.type=G`)
+    // unless it reads as a number JSON cannot hold: a number is checked
+    // like a number of a file, whatever its source.
     json root;
     StrictSax sax(&root);
     if (json::sax_parse(o.value, &sax, json::input_format_t::json, true, false))
       return root;
+    if (sax.number_overflow())
+      Fail(o.origin(), "the number " + o.value +
+                           " is out of the range of a double (about +-1.8e308)");
     if (sax.syntax_error().empty()) Fail(o.origin(), sax.error());
+    const char* begin = o.value.c_str();
+    char* end = nullptr;
+    errno = 0;
+    const double d = std::strtod(begin, &end);
+    if (end != begin && *end == '\0') {
+      if (std::isnan(d) || std::isinf(d))
+        Fail(o.origin(), "'" + o.value + "' is not a finite number");
+      Fail(o.origin(), "'" + o.value + "' is not a JSON number: write it in decimal "
+                       "(e.g. 16, 0.5, 1e-3)");
+    }
     return json(o.value);
   }
 
@@ -667,7 +725,8 @@ class Loader {
   }
 
   void ReadSimulation(const json* s) {
-    ReadSettings(s, "/simulation", kSimulationName, &spec_.simulation, {});
+    ReadSettings(s, "/simulation", kSimulationName, &spec_.simulation, {},
+                 &spec_.simulation_given);
   }
 
   void ReadLog(const json* l) {
@@ -814,7 +873,7 @@ DiagramOverride DiagramOverride::Parse(const std::string& assignment) {
 }
 
 std::string DiagramOverride::origin() const {
-  return "--set " + block + "." + key + "=" + value;
+  return source.empty() ? "--set " + block + "." + key + "=" + value : source;
 }
 
 DiagramSpec LoadDiagramString(const std::string& text, const std::string& file_name,
@@ -848,6 +907,17 @@ DiagramSpec LoadDiagramFile(const std::string& path, const LoadOptions& options)
   in.read(text.data(), size);
   if (!in) throw DiagramError(path, "", "cannot read the file");
   return LoadDiagramString(text, path, options);
+}
+
+SimulationSettings SimulationSettingsFrom(const std::vector<DiagramOverride>& overrides,
+                                         const std::string& what) {
+  for (const DiagramOverride& o : overrides)
+    if (o.block != kSimulationName)
+      throw InputError("SimulationSettingsFrom: '" + o.origin() + "' is not a simulation key");
+  LoadOptions options;
+  options.overrides = overrides;
+  Loader loader(what, options);
+  return loader.LoadSimulationOnly();
 }
 
 std::string SaveDiagramJson(const DiagramSpec& spec) {

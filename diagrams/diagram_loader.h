@@ -32,6 +32,9 @@ struct DiagramOverride {
   std::string block;  ///< block name, "simulation" or "log"
   std::string key;    ///< parameter name or "type"
   std::string value;  ///< the value's text
+  /// How messages name it; "" for "--set block.key=value" (e.g. "--t-end 2"
+  /// for the option that sets simulation.duration_s).
+  std::string source = {};
   /// Parses "block.key=value"; throws InputError when it is not of that
   /// form.
   static DiagramOverride Parse(const std::string& assignment);
@@ -56,9 +59,18 @@ DiagramSpec LoadDiagramFile(const std::string& path, const LoadOptions& options 
 DiagramSpec LoadDiagramString(const std::string& text, const std::string& file_name,
                               const LoadOptions& options = {});
 
+/// The "simulation" settings a program takes from its own options rather
+/// than a file: each override (block "simulation") is read and checked
+/// exactly as the same key of a file or a --set is, and errors name it by
+/// its source (e.g. "--t-end 1e999") with `what` as the file name. Throws
+/// DiagramError.
+SimulationSettings SimulationSettingsFrom(const std::vector<DiagramOverride>& overrides,
+                                         const std::string& what);
+
 /// The spec as a diagram file: every parameter written out (defaults
 /// included) at full precision, so that loading it gives the same spec and
-/// the same trajectories bit for bit. Ends with a newline.
+/// the same trajectories bit for bit; what a block takes from the vehicle
+/// is written once, in the "vehicle" section. Ends with a newline.
 std::string SaveDiagramJson(const DiagramSpec& spec);
 /// Writes SaveDiagramJson(spec) to `path` atomically.
 void SaveDiagramFile(const DiagramSpec& spec, const std::string& path);

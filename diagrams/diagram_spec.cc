@@ -301,11 +301,17 @@ BuiltDiagram BuildDiagram(const DiagramSpec& spec, const BuildOptions& options) 
   return out;
 }
 
+std::string DiagramSpec::SimulationWhere(const std::string& key) const {
+  for (auto it = simulation_given.rbegin(); it != simulation_given.rend(); ++it)
+    if (it->first == key) return it->second;
+  return "/simulation";
+}
+
 void CheckRunSize(const DiagramSpec& spec, const Diagram& diagram, double duration_s) {
   auto fmt = [](double v) { return FormatParamValue(v); };
   const double steps = duration_s / spec.simulation.step_s;
   if (!(steps <= kMaxRunSteps))
-    spec.Fail("/simulation",
+    spec.Fail(spec.SimulationWhere("duration_s"),
               "duration_s (" + fmt(duration_s) + ") / step_s (" +
                   fmt(spec.simulation.step_s) + ") = " + fmt(steps) +
                   " steps; a run may take at most " + fmt(kMaxRunSteps));

@@ -121,8 +121,14 @@ struct DiagramSpec {
   /// The vehicle fields the file (or a --set vehicle.KEY) gave, with where.
   std::vector<std::pair<std::string, std::string>> vehicle_given;
   SimulationSettings simulation;
+  /// The simulation keys the file (or an option) gave, with where.
+  std::vector<std::pair<std::string, std::string>> simulation_given;
   LogSettings log;
   std::vector<LogSignalSpec> log_signals;
+
+  /// Where simulation setting `key` was given: the --set or option, its
+  /// JSON path, or "/simulation" when it has its default.
+  std::string SimulationWhere(const std::string& key) const;
 
   /// The block called `name`; nullptr if none.
   const BlockSpec* FindBlock(const std::string& name) const;

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include "roterr/diagrams/diagram_loader.h"
 #include "roterr/diagrams/mass_spring_damper.h"
 #include "roterr/framework/csv_writer.h"
 #include "roterr/framework/dot_export.h"
@@ -20,17 +21,27 @@ void AddExampleCommand(CLI::App& app) {
       "Simulate a mass-spring-damper built from primitive blocks and write "
       "its log (CSV) and diagram (DOT)");
   static std::string out = "out/example";
-  static double t_end = 10.0;
+  static std::string t_end_text = "10";
   cmd->add_option("--out", out, "output folder")->capture_default_str();
-  cmd->add_option("--t-end", t_end, "simulated time [s]")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+  cmd->add_option("--t-end", t_end_text, "simulated time [s]")->capture_default_str();
   cmd->callback([]() {
+    // --t-end is checked like a file's simulation.duration_s, and the run
+    // within the limits of `roterr run` (steps, logged numbers).
+    const SimulationSettings settings = SimulationSettingsFrom(
+        {{kSimulationName, "duration_s", t_end_text, "--t-end " + t_end_text},
+         {kSimulationName, "step_s", "0.001", "the example's step"}},
+        "roterr example");
+    const double t_end = settings.duration_s;
     MassSpringDamperParams p;
+    const double steps = t_end / settings.step_s;
+    const double logged = t_end / p.log_period_s * 3;
+    if (!(steps <= kMaxRunSteps) || !(logged <= kMaxLogValues))
+      throw InputError("--t-end " + t_end_text + ": the run would take " +
+                       FormatParamValue(steps) + " steps and log " + FormatParamValue(logged) +
+                       " numbers; at most " + FormatParamValue(kMaxRunSteps) + " and " +
+                       FormatParamValue(kMaxLogValues));
     MassSpringDamper msd = BuildMassSpringDamper(p);
-    SimulatorOptions opt;
-    opt.step_s = 1e-3;
-    Simulator sim(*msd.diagram, nullptr, opt);
+    Simulator sim(*msd.diagram, nullptr, settings.options());
     const auto t0 = std::chrono::steady_clock::now();
     sim.AdvanceTo(t_end);
     const double wall =

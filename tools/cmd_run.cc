@@ -43,9 +43,12 @@ void AddDiagramOptions(CLI::App* cmd, DiagramOptions* o) {
       ->type_name("BLOCK.PARAM=VALUE");
 }
 
-DiagramSpec Load(const DiagramOptions& o) {
+// `extra`: overrides of options such as --t-end, applied after the --sets
+// and checked like them.
+DiagramSpec Load(const DiagramOptions& o, const std::vector<DiagramOverride>& extra = {}) {
   LoadOptions options;
   for (const auto& s : o.sets) options.overrides.push_back(DiagramOverride::Parse(s));
+  for (const auto& e : extra) options.overrides.push_back(e);
   return LoadDiagramFile(o.file, options);
 }
 
@@ -89,13 +92,17 @@ class ProgressBar {
 struct RunOptions {
   DiagramOptions diagram;
   std::string out;
-  double t_end = 0;
+  std::string t_end;  // "": the file's duration_s
   std::string progress = "auto";
 };
 
 void Run(const RunOptions& o) {
-  DiagramSpec spec = Load(o.diagram);
-  if (o.t_end > 0) spec.simulation.duration_s = o.t_end;
+  // --t-end is simulation.duration_s, checked (and named in errors) like
+  // any --set of it.
+  std::vector<DiagramOverride> extra;
+  if (!o.t_end.empty())
+    extra.push_back({kSimulationName, "duration_s", o.t_end, "--t-end " + o.t_end});
+  DiagramSpec spec = Load(o.diagram, extra);
   const double t_end = spec.simulation.duration_s;
   if (o.progress != "auto" && o.progress != "always" && o.progress != "never")
     throw InputError("--progress: '" + o.progress + "' is not one of: auto, always, never");
@@ -259,8 +266,10 @@ void AddDiagramCommands(CLI::App& app) {
       "resolved diagram, versions, wall time) into --out");
   AddDiagramOptions(r, &run.diagram);
   r->add_option("--out", run.out, "output folder")->required();
-  r->add_option("--t-end", run.t_end, "simulated time [s] (default: simulation.duration_s)")
-      ->check(CLI::PositiveNumber);
+  r->add_option("--t-end", run.t_end,
+                "simulated time [s], the same as --set simulation.duration_s=T "
+                "(default: the file's)")
+      ->type_name("T");
   r->add_option("--progress", run.progress,
                 "progress bar on standard error: auto (on a terminal, runs over 1 s), "
                 "always, never")

@@ -271,7 +271,7 @@ TEST(DiagramLoaderTest, DeepNestingAndHugeSizesAreRefused) {
     CheckRunSize(steps, *BuildDiagram(steps).diagram, steps.simulation.duration_s);
     ADD_FAILURE() << "no error";
   } catch (const DiagramError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("/simulation: duration_s (1e+06) / step_s (0.001) = 1e+09 steps"));
+    EXPECT_THAT(e.what(), HasSubstr("/simulation/duration_s: duration_s (1e+06) / step_s (0.001) = 1e+09 steps"));
   }
 }
 

@@ -195,4 +195,56 @@ TEST(CmdRunTest, BlocksListsTypesPortsAndParameters) {
   EXPECT_EQ(plant[0]["inputs"][1]["optional"], true);
 }
 
+// Every number is checked the same way whatever its source: a file, a
+// --set or an option such as --t-end (which is simulation.duration_s).
+// Before, --t-end nan was ignored, 1e999 from --set was taken for a string,
+// a too-long --t-end was blamed on the file, `example --t-end 1e9` died of
+// std::bad_alloc, and an overflow in a file was reported at 1:1.
+TEST(CmdRunTest, NumbersFromOptionsAreCheckedLikeNumbersFromFiles) {
+  const fs::path dir = WorkDir();
+  struct Case {
+    std::string args, message;
+  };
+  const Case cases[] = {
+      {"--t-end nan", ": --t-end nan: 'nan' is not a finite number"},
+      {"--t-end inf", ": --t-end inf: 'inf' is not a finite number"},
+      {"--t-end -1", ": --t-end -1: simulation: duration_s (-1) must be finite and > 0"},
+      {"--t-end 1e999", ": --t-end 1e999: the number 1e999 is out of the range of a double"},
+      {"--t-end 1e9", ": --t-end 1e9: duration_s (1e+09) / step_s (0.001) = 1e+12 steps; a "
+                      "run may take at most 1e+08"},
+      {"--t-end 0x10", ": --t-end 0x10: '0x10' is not a JSON number: write it in decimal"},
+      {"--set simulation.duration_s=1e999",
+       ": --set simulation.duration_s=1e999: the number 1e999 is out of the range of a double"},
+      {"--set vehicle.mass_kg=-inf", ": --set vehicle.mass_kg=-inf: '-inf' is not a finite number"},
+  };
+  for (const Case& c : cases) {
+    const Result r = Roterr(dir, "run '" + kHover + "' --out out " + c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args;
+    EXPECT_THAT(r.err, HasSubstr(c.message)) << c.args;
+    EXPECT_FALSE(fs::exists(dir / "out")) << c.args;
+  }
+  // A good --t-end still sets the duration.
+  Result r = Roterr(dir, "run '" + kHover + "' --out out --t-end 0.5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("simulated 0.5 s in 500 steps"));
+
+  for (const std::string bad : {"nan", "1e9", "1e999", "-2"}) {
+    r = Roterr(dir, "example --out ex --t-end " + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_THAT(r.err, HasSubstr("--t-end " + bad + ":")) << bad;
+  }
+  r = Roterr(dir, "example --out ex --t-end 1");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+
+  // An overflowing number in a file: its line and column.
+  WriteFile(dir / "big.json",
+            "{\"format\": \"roterr-diagram\", \"version\": 1,\n"
+            "  \"blocks\": [{\"name\": \"c\", \"type\": \"constant\", "
+            "\"params\": {\"value\": [1e999]}}]}\n");
+  r = Roterr(dir, "validate big.json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("error: big.json:2:69: the number 1e999 is out of the range of "
+                               "a double"));
+}
+
 }  // namespace
