@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <map>
 #include <set>
@@ -390,9 +391,8 @@ class Loader {
       const json& b = Object(blocks[i], path, "a block");
       const std::string name = String(Required(b, "name", path, "the block's name"),
                                       path + "/name");
-      if (name.empty() || name.find_first_of("./ ") != std::string::npos)
-        Fail(path + "/name", "block name '" + name +
-                                 "' must be non-empty without '.', '/' or spaces");
+      if (const std::string problem = NameProblem(name); !problem.empty())
+        Fail(path + "/name", "block name '" + Printable(name) + "' " + problem);
       if (name == kLogBlockName || name == kSimulationName || name == kVehicleName)
         Fail(path + "/name", "block name '" + name +
                                  "' is reserved (the \"log\" section's logger, "
@@ -765,10 +765,9 @@ class Loader {
                    "got " + JsonKind(s));
       }
       if (sig.name.empty()) sig.name = sig.from.substr(sig.from.find('.') + 1);
-      if (sig.name.find_first_of("./ ") != std::string::npos)
+      if (const std::string problem = NameProblem(sig.name); !problem.empty())
         Fail(s.is_object() ? path + "/name" : path,
-             "log channel name '" + sig.name + "' must be non-empty without '.', '/' or "
-             "spaces");
+             "log channel name '" + Printable(sig.name) + "' " + problem);
       spec_.log_signals.push_back(std::move(sig));
     }
   }
@@ -889,24 +888,31 @@ DiagramSpec LoadDiagramString(const std::string& text, const std::string& file_n
 }
 
 DiagramSpec LoadDiagramFile(const std::string& path, const LoadOptions& options) {
+  // "-" is standard input; pipes and /dev/stdin are read as streams (no
+  // size known up front), so the size limit is checked while reading.
+  const bool stdin_input = path == "-";
+  const std::string name = stdin_input ? "<stdin>" : path;
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw DiagramError(path, "", "is a folder, not a diagram file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw DiagramError(path, "", std::string("cannot open: ") + std::strerror(errno));
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw DiagramError(path, "", "cannot read the file (is it a folder?)");
-  if (static_cast<size_t>(size) > kMaxDiagramFileBytes)
-    throw DiagramError(path, "",
-                       "the file has " + std::to_string(size) +
-                           " bytes; a diagram file may have at most " +
-                           std::to_string(kMaxDiagramFileBytes));
-  in.seekg(0, std::ios::beg);
-  std::string text(static_cast<size_t>(size), '\0');
-  in.read(text.data(), size);
-  if (!in) throw DiagramError(path, "", "cannot read the file");
-  return LoadDiagramString(text, path, options);
+  if (!stdin_input && std::filesystem::is_directory(path, ec))
+    throw DiagramError(name, "", "is a folder, not a diagram file");
+  std::ifstream file;
+  if (!stdin_input) {
+    file.open(path, std::ios::binary);
+    if (!file) throw DiagramError(name, "", std::string("cannot open: ") + std::strerror(errno));
+  }
+  std::istream& in = stdin_input ? std::cin : file;
+  std::string text;
+  char buffer[65536];
+  while (in.read(buffer, sizeof(buffer)) || in.gcount() > 0) {
+    text.append(buffer, static_cast<size_t>(in.gcount()));
+    if (text.size() > kMaxDiagramFileBytes)
+      throw DiagramError(name, "",
+                         "the file has more than " + std::to_string(kMaxDiagramFileBytes) +
+                             " bytes; a diagram file may have at most that");
+  }
+  if (in.bad())
+    throw DiagramError(name, "", std::string("cannot read the file: ") + std::strerror(errno));
+  return LoadDiagramString(text, name, options);
 }
 
 SimulationSettings SimulationSettingsFrom(const std::vector<DiagramOverride>& overrides,

@@ -53,7 +53,8 @@ struct LoadOptions {
 /// errors. Every error is a DiagramError naming the file and the JSON path
 /// (line and column for syntax errors). Overrides are applied before any
 /// value is checked. Wiring is checked when the spec is built
-/// (BuildDiagram), which `roterr validate` also does.
+/// (BuildDiagram), which `roterr validate` also does. `path` "-" reads
+/// standard input; pipes and devices are read like files.
 DiagramSpec LoadDiagramFile(const std::string& path, const LoadOptions& options = {});
 /// The same for text; `file_name` is used in messages.
 DiagramSpec LoadDiagramString(const std::string& text, const std::string& file_name,

@@ -1,5 +1,7 @@
 #include "roterr/diagrams/diagram_spec.h"
 
+#include <stdexcept>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -151,9 +153,19 @@ std::string FieldNamedIn(const std::string& message, const ParamSchema& schema) 
   return field;
 }
 
+namespace {
+int64_t PortNumbers(const System& s) {
+  int64_t n = 0;
+  for (int i = 0; i < s.num_input_ports(); ++i) n += s.get_input_port(i).size();
+  for (int i = 0; i < s.num_output_ports(); ++i) n += s.get_output_port(i).size();
+  return n;
+}
+}  // namespace
+
 BuiltDiagram BuildDiagram(const DiagramSpec& spec, const BuildOptions& options) {
   DiagramBuilder b;
   BuiltDiagram out;
+  int64_t port_numbers = 0;
   for (const BlockSpec& block : spec.blocks) {
     if (block.type == nullptr) spec.Fail(block.path, "block has no type");
     std::unique_ptr<LeafSystem> system;
@@ -163,7 +175,19 @@ BuiltDiagram BuildDiagram(const DiagramSpec& spec, const BuildOptions& options) 
       const std::string field = FieldNamedIn(e.what(), block.type->schema());
       spec.Fail(field.empty() ? block.path : block.WhereIs(field),
                 "block '" + block.name + "' (" + block.type->name + "): " + e.what());
+    } catch (const std::exception& e) {
+      // Not the file's fault (e.g. Simbody refusing a model): an internal
+      // failure, but located.
+      throw std::runtime_error(spec.file + ": " + block.path + ": block '" + block.name +
+                               "' (" + block.type->name + ") could not be made: " + e.what());
     }
+    // Bound what the ports carry, before anything allocates per number
+    // (component names, contexts): see kMaxDiagramPortNumbers.
+    port_numbers += PortNumbers(*system);
+    if (port_numbers > kMaxDiagramPortNumbers)
+      spec.Fail(block.path, "with block '" + block.name + "' the diagram's ports carry " +
+                                std::to_string(port_numbers) + " numbers; at most " +
+                                std::to_string(kMaxDiagramPortNumbers));
     const auto* logger = dynamic_cast<const Logger*>(system.get());
     try {
       b.AddSystem(block.name, std::move(system));
@@ -253,6 +277,13 @@ BuiltDiagram BuildDiagram(const DiagramSpec& spec, const BuildOptions& options) 
       channels.push_back(std::move(c));
       sources.push_back(&port);
     }
+    int64_t logged = 0;
+    for (const OutputPort* port : sources) logged += port->size();
+    if (port_numbers + logged > kMaxDiagramPortNumbers)
+      spec.Fail("/log/signals", "with the logged signals the diagram's ports carry " +
+                                    std::to_string(port_numbers + logged) +
+                                    " numbers; at most " +
+                                    std::to_string(kMaxDiagramPortNumbers));
     const Logger* logger = nullptr;
     try {
       logger = b.AddSystem(kLogBlockName,

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -177,6 +178,10 @@ std::string FieldNamedIn(const std::string& message, const ParamSchema& schema);
 /// end: at most kMaxRunSteps integration steps (duration / step_s) and
 /// events of any periodic block, and at most kMaxLogValues logged numbers.
 inline constexpr double kMaxRunSteps = 1e8;
+/// At most this many numbers in all the ports of a diagram (inputs and
+/// outputs, the "log" section's logger included): 1e6, some 8 MB of
+/// values, so that a file cannot make the loader allocate gigabytes.
+inline constexpr int64_t kMaxDiagramPortNumbers = 1000000;
 inline constexpr double kMaxLogValues = 1e8;
 /// Throws DiagramError naming the setting and the count when a run of
 /// `diagram` for `duration_s` would exceed the limits.

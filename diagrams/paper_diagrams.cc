@@ -151,7 +151,18 @@ CascadeRun RunCascadeDiagram(const DiagramSpec& spec) {
   run.columns = built.log->column_names();
   const auto t0 = std::chrono::steady_clock::now();
   Simulator sim(*built.diagram, nullptr, spec.simulation.options());
-  sim.AdvanceTo(spec.simulation.duration_s);
+  try {
+    sim.AdvanceTo(spec.simulation.duration_s);
+  } catch (const SimulationError& e) {
+    // Among many runs in parallel, say which one: the file and the types
+    // of its metric and plant (what reproduce and sweeps switch).
+    std::string which = spec.file;
+    for (const char* name : {"metric", "plant"})
+      if (const BlockSpec* b = spec.FindBlock(name))
+        which += std::string(which == spec.file ? " (" : ", ") + name + " " + b->type->name;
+    if (which != spec.file) which += ")";
+    throw SimulationError(which + ": " + e.what());
+  }
   run.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   run.steps = sim.num_steps();

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <string>
 
@@ -42,10 +43,26 @@ struct TempSlot {
   char path[4096];
 };
 TempSlot g_temp_slots[64];
+// Writes under way, and whether the program is being terminated: a write
+// that starts after that never creates its file (see RemoveTemporaryFiles).
+std::atomic<int> g_writes_in_flight{0};
+std::atomic<bool> g_terminating{false};
+thread_local TempSlot* t_own_slot = nullptr;
+thread_local bool t_writing = false;
 
-class TempRegistration {
+// One WriteFileAtomically call's part in the above.
+class WriteInFlight {
  public:
-  explicit TempRegistration(const std::string& tmp) {
+  explicit WriteInFlight(const std::string& tmp) {
+    g_writes_in_flight.fetch_add(1);
+    t_writing = true;
+    if (g_terminating.load()) {
+      // The program is being terminated: never create the file, and wait
+      // for the signal handler to end the process.
+      g_writes_in_flight.fetch_sub(1);
+      t_writing = false;
+      for (;;) ::pause();
+    }
     if (tmp.size() >= sizeof(TempSlot::path)) return;
     for (TempSlot& s : g_temp_slots) {
       bool expected = false;
@@ -53,16 +70,21 @@ class TempRegistration {
       std::memcpy(s.path, tmp.c_str(), tmp.size() + 1);
       s.ready.store(true);
       slot_ = &s;
+      t_own_slot = &s;
       return;
     }
   }
-  ~TempRegistration() {
-    if (slot_ == nullptr) return;
-    slot_->ready.store(false);
-    slot_->used.store(false);
+  ~WriteInFlight() {
+    if (slot_ != nullptr) {
+      slot_->ready.store(false);
+      slot_->used.store(false);
+    }
+    t_own_slot = nullptr;
+    t_writing = false;
+    g_writes_in_flight.fetch_sub(1);
   }
-  TempRegistration(const TempRegistration&) = delete;
-  TempRegistration& operator=(const TempRegistration&) = delete;
+  WriteInFlight(const WriteInFlight&) = delete;
+  WriteInFlight& operator=(const WriteInFlight&) = delete;
 
  private:
   TempSlot* slot_ = nullptr;
@@ -71,13 +93,23 @@ class TempRegistration {
 }  // namespace
 
 void RemoveTemporaryFiles() noexcept {
+  g_terminating.store(true);
+  // A write interrupted in this very thread cannot finish: drop its file.
+  const bool self = t_writing;
+  if (self && t_own_slot != nullptr && t_own_slot->ready.load()) ::unlink(t_own_slot->path);
+  // Let the writes of other threads finish (each then renames its file, so
+  // nothing half-written stays), for at most 5 s.
+  const timespec pause_1ms = {0, 1000000};
+  for (int i = 0; i < 5000 && g_writes_in_flight.load() > (self ? 1 : 0); ++i)
+    ::nanosleep(&pause_1ms, nullptr);
+  // Whatever is still being written is removed.
   for (TempSlot& s : g_temp_slots)
     if (s.ready.load()) ::unlink(s.path);
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  const TempRegistration registration(tmp);
+  const WriteInFlight in_flight(tmp);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out)

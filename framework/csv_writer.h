@@ -12,10 +12,14 @@ namespace roterr {
 /// naming the path and the system's reason when it cannot.
 void WriteFileAtomically(const std::string& path, const std::string& content);
 
-/// Removes the temporary files of every WriteFileAtomically still under
-/// way, in any thread. Async-signal-safe (it only calls unlink): a
-/// program's SIGINT/SIGTERM handler calls it so that an interrupted run
-/// leaves no half-written `*.tmp.<pid>` file behind.
+/// For a program's SIGINT/SIGTERM handler, so that an interrupted run
+/// leaves no half-written `*.tmp.<pid>` file behind: from now on no
+/// WriteFileAtomically creates a file (a call that starts waits to be
+/// ended with the process); the writes of other threads under way may
+/// finish and rename their files (for at most 5 s); then every temporary
+/// file still registered, and the one of a write this thread was in, is
+/// removed. Async-signal-safe (atomics, nanosleep, unlink); the caller
+/// must end the process afterwards.
 void RemoveTemporaryFiles() noexcept;
 
 /// A number with 17 significant digits, as printf's "%.17g" writes it

@@ -23,9 +23,8 @@ void DiagramBuilder::AddSystemImpl(std::string name,
   CheckNotBuilt("AddSystem");
   if (!system) throw InputError("DiagramBuilder: AddSystem('" + name +
                                 "') was given no system");
-  if (name.empty() || name.find_first_of("./ ") != std::string::npos)
-    throw InputError("DiagramBuilder: block name '" + name +
-                     "' must be non-empty without '.', '/' or spaces");
+  if (const std::string problem = NameProblem(name); !problem.empty())
+    throw InputError("DiagramBuilder: block name '" + Printable(name) + "' " + problem);
   if (HasSystem(name))
     throw InputError("DiagramBuilder: a block named '" + name +
                      "' already exists");
@@ -158,9 +157,8 @@ void DiagramBuilder::ExportInput(const InputPort& input, std::string name) {
       return;
     }
   }
-  if (name.empty() || name.find_first_of("./ ") != std::string::npos)
-    throw InputError("DiagramBuilder: exported port name '" + name +
-                     "' must be non-empty without '.', '/' or spaces");
+  if (const std::string problem = NameProblem(name); !problem.empty())
+    throw InputError("DiagramBuilder: exported port name '" + Printable(name) + "' " + problem);
   diagram_->exported_inputs_.push_back({name, {&input}});
   diagram_->inputs_.push_back(std::make_unique<InputPort>(
       diagram_.get(), diagram_->num_input_ports(), name, input.type(),
@@ -170,9 +168,8 @@ void DiagramBuilder::ExportInput(const InputPort& input, std::string name) {
 void DiagramBuilder::ExportOutput(const OutputPort& output, std::string name) {
   CheckNotBuilt("ExportOutput");
   CheckOwned(output.system(), "cannot export '" + output.FullName() + "'");
-  if (name.empty() || name.find_first_of("./ ") != std::string::npos)
-    throw InputError("DiagramBuilder: exported port name '" + name +
-                     "' must be non-empty without '.', '/' or spaces");
+  if (const std::string problem = NameProblem(name); !problem.empty())
+    throw InputError("DiagramBuilder: exported port name '" + Printable(name) + "' " + problem);
   for (const auto& e : diagram_->exported_outputs_)
     if (e.name == name)
       throw InputError("DiagramBuilder: diagram output '" + name +

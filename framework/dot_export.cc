@@ -10,21 +10,19 @@
 namespace roterr {
 namespace {
 
-// A node id from the block's path ("outer/inner/k" -> "n_inner__k"), so the
-// same diagram always gives the same DOT text.
-std::string Id(const System& s) {
-  std::string id = "n_";
-  for (char c : s.PathName()) {
-    if (std::isalnum(static_cast<unsigned char>(c))) {
-      id += c;
-    } else if (c == '/') {
-      id += "__";
-    } else {
-      id += '_';
-    }
+// A node id: the block's path as a quoted DOT string ("outer/inner/k"),
+// so that different blocks always get different ids ("a-b" and "a_b"
+// used to meet in n_a_b) and the same diagram always gives the same text.
+std::string Quoted(const std::string& text) {
+  std::string id = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') id += '\\';
+    id += c;
   }
-  return id;
+  return id + "\"";
 }
+
+std::string Id(const System& s) { return Quoted(s.PathName()); }
 
 std::string Escape(const std::string& in) {
   std::string out;
@@ -40,7 +38,7 @@ std::string Escape(const std::string& in) {
 void EmitNode(const System& s, std::ostringstream& os, const std::string& in) {
   if (s.is_diagram()) {
     const auto& d = static_cast<const Diagram&>(s);
-    os << in << "subgraph cluster_" << Id(s) << " {\n";
+    os << in << "subgraph " << Quoted("cluster_" + s.PathName()) << " {\n";
     os << in << "  label=\"" << Escape(s.name().empty() ? "diagram" : s.name())
        << "\";\n  " << in << "style=rounded;\n";
     for (int i = 0; i < d.num_subsystems(); ++i)

@@ -224,11 +224,13 @@ void ParamSchema::Set(void* params, const std::string& name,
       break;
     }
     case ParamKind::kVector: {
-      if (auto* m = std::get_if<Eigen::MatrixXd>(&v)) {
-        if (m->cols() != 1) throw InputError(expected());
-        v = Eigen::VectorXd(*m);
-      }
-      if (auto* d = std::get_if<double>(&v); d && f.rows == 1)
+      // A vector is a flat list; a list of one-element rows is a matrix
+      // and almost always a slip, so it is refused with the right form.
+      if (std::holds_alternative<Eigen::MatrixXd>(v))
+        throw InputError(expected() + "; write a vector as a flat list [a, b, c]");
+      // A single number is a vector of one, where one number may do.
+      if (auto* n = std::get_if<int>(&v)) v = static_cast<double>(*n);
+      if (auto* d = std::get_if<double>(&v); d && (f.rows == 1 || f.rows < 0))
         v = Eigen::VectorXd(Eigen::VectorXd::Constant(1, *d));
       auto* vec = std::get_if<Eigen::VectorXd>(&v);
       if (!vec || (f.rows >= 0 && vec->size() != f.rows))

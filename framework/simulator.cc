@@ -4,6 +4,7 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <limits>
 #include <string>
 
@@ -81,13 +82,55 @@ Simulator::Simulator(const System& system, std::unique_ptr<Context> context,
 
 Simulator::~Simulator() = default;
 
+namespace {
+
+// An exception from inside a block that is not one of ours (Simbody's,
+// the standard library's) gets the time and the block it came through;
+// ours already say where they are from.
+[[noreturn]] void Relocate(const std::exception& e, const Context& c, int leaf,
+                           const char* doing) {
+  throw SimulationError("Simulator: at t = " + FormatTime(c.time()) + " s, " + doing +
+                        " of block '" + c.flat().leaves[leaf].path + "' failed: " + e.what() +
+                        "; the run was stopped");
+}
+
+// Runs f(); a foreign exception from it is relocated to the block.
+template <typename F>
+void Located(const Context& c, int leaf, const char* doing, F&& f) {
+  try {
+    f();
+  } catch (const InputError&) {
+    throw;
+  } catch (const SimulationError&) {
+    throw;
+  } catch (const std::exception& e) {
+    Relocate(e, c, leaf, doing);
+  }
+}
+
+}  // namespace
+
 void Simulator::EvalDerivativesAtContext(Eigen::VectorXd* xdot) {
   ++num_derivatives_;
   double* out = xdot->data();
-  for (const LeafContext* lc : stateful_)
-    lc->system().CalcTimeDerivatives(
-        *lc, VectorOut(out + lc->continuous_state_start(),
-                       lc->num_continuous_states()));
+  const LeafContext* current = nullptr;
+  try {
+    for (const LeafContext* lc : stateful_) {
+      current = lc;
+      lc->system().CalcTimeDerivatives(
+          *lc, VectorOut(out + lc->continuous_state_start(),
+                         lc->num_continuous_states()));
+    }
+  } catch (const InputError&) {
+    throw;
+  } catch (const SimulationError&) {
+    throw;
+  } catch (const std::exception& e) {
+    int leaf = 0;
+    for (int i = 0; i < context_->num_leaves(); ++i)
+      if (&context_->leaf_at(i) == current) leaf = i;
+    Relocate(e, *context_, leaf, "computing the time derivatives");
+  }
 }
 
 void Simulator::EvalDerivatives(double t, const Eigen::VectorXd& x,
@@ -129,8 +172,10 @@ void Simulator::FireEvents(double t) {
       any_update = true;
     }
     const LeafContext& lc = context_->leaf_at(ev.leaf);
-    ev.event->update(lc, VectorOut(xd_next_.data() + lc.discrete_state_start(),
-                                   lc.num_discrete_states()));
+    Located(*context_, ev.leaf, "the periodic update", [&] {
+      ev.event->update(lc, VectorOut(xd_next_.data() + lc.discrete_state_start(),
+                                     lc.num_discrete_states()));
+    });
   }
   if (any_update) {
     context_->SetDiscreteState(xd_next_);
@@ -139,7 +184,8 @@ void Simulator::FireEvents(double t) {
   for (const Event& ev : events_) {
     if (ev.event->kind != PeriodicEvent::Kind::kPublish) continue;
     if (!due(*ev.event)) continue;
-    ev.event->publish(context_->leaf_at(ev.leaf));
+    Located(*context_, ev.leaf, "the periodic publish",
+            [&] { ev.event->publish(context_->leaf_at(ev.leaf)); });
   }
   if (options_.check_finite) CheckFinite();
 }

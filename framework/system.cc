@@ -1,5 +1,8 @@
 #include "roterr/framework/system.h"
 
+#include <cctype>
+#include <cstdio>
+
 #include "roterr/framework/context.h"
 #include "roterr/framework/errors.h"
 #include "roterr/framework/flat_system.h"
@@ -7,6 +10,28 @@
 namespace roterr {
 
 System::~System() = default;
+
+std::string NameProblem(const std::string& name) {
+  constexpr size_t kMaxNameLength = 64;
+  bool ok = !name.empty() && name.size() <= kMaxNameLength;
+  for (char c : name)
+    ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-');
+  return ok ? std::string() : "must be 1 to 64 characters, each a letter, a digit, '_' or '-'";
+}
+
+std::string Printable(const std::string& text) {
+  std::string out;
+  for (unsigned char c : text) {
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof(buf), "\\x%02X", c);
+      out += buf;
+    }
+  }
+  return out;
+}
 
 std::string System::PathName() const {
   std::string path = name_.empty() ? "<" + type_name() + ">" : name_;
@@ -68,9 +93,8 @@ const OutputPort& System::GetOutputPort(std::string_view name) const {
 }
 
 void System::CheckNewPortName(const std::string& name, bool input) const {
-  if (name.empty() || name.find_first_of("./ ") != std::string::npos)
-    throw InputError(Describe(*this) + ": port name '" + name +
-                     "' must be non-empty without '.', '/' or spaces");
+  if (const std::string problem = NameProblem(name); !problem.empty())
+    throw InputError(Describe(*this) + ": port name '" + Printable(name) + "' " + problem);
   if (input ? HasInputPort(name) : HasOutputPort(name))
     throw InputError(Describe(*this) + ": duplicate " +
                      (input ? "input" : "output") + " port '" + name + "'");

@@ -13,6 +13,14 @@ class Context;
 class LeafSystem;
 struct FlatSystem;
 
+/// The rule for the names of blocks, ports, exported ports and log
+/// channels: 1 to 64 characters, each a letter, a digit, '_' or '-'.
+/// Returns "" for a good name, else what is wrong ("must be 1 to 64 ...").
+std::string NameProblem(const std::string& name);
+/// `text` with every character outside printable ASCII written as \xNN,
+/// for error messages that quote user input.
+std::string Printable(const std::string& text);
+
 /// A block with named, typed input and output ports. Either a LeafSystem
 /// (computes things) or a Diagram (connects other systems).
 class System {

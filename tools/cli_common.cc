@@ -2,8 +2,12 @@
 
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 #include <thread>
@@ -24,6 +28,23 @@ void EnsureDirectory(const std::string& dir) {
 int CoreCount() {
   const unsigned n = std::thread::hardware_concurrency();
   return n == 0 ? 1 : static_cast<int>(n);
+}
+
+void CheckWritableFolder(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path p = fs::absolute(dir, ec);
+  if (ec) throw InputError("--out '" + dir + "': " + ec.message());
+  while (!p.empty() && !fs::exists(p, ec)) {
+    if (p == p.parent_path()) break;
+    p = p.parent_path();
+  }
+  if (!fs::is_directory(p, ec))
+    throw InputError("cannot write output folder '" + dir + "': '" + p.string() +
+                     "' is not a folder");
+  if (::access(p.c_str(), W_OK | X_OK) != 0)
+    throw InputError("cannot write output folder '" + dir + "': '" + p.string() +
+                     "': " + std::strerror(errno));
 }
 
 OutputFolder::OutputFolder(const std::string& dir, const std::string& command) : dir_(dir) {
@@ -58,6 +79,25 @@ OutputFolder::OutputFolder(const std::string& dir, const std::string& command) :
 void OutputFolder::MarkComplete() {
   std::error_code ec;
   std::filesystem::remove(dir_ + "/INCOMPLETE", ec);
+}
+
+namespace {
+[[noreturn]] void StdoutFailed(int error) {
+  if (error == EPIPE) throw OutputClosed{};
+  throw std::runtime_error(std::string("cannot write standard output: ") + std::strerror(error));
+}
+}  // namespace
+
+void WriteStdout(const std::string& text) {
+  errno = 0;
+  if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() ||
+      std::fflush(stdout) != 0)
+    StdoutFailed(errno);
+}
+
+void FinishStdout() {
+  errno = 0;
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) StdoutFailed(errno ? errno : EIO);
 }
 
 std::string CpuModelName() {

@@ -10,6 +10,11 @@ void EnsureDirectory(const std::string& dir);
 /// The number of hardware threads (at least 1).
 int CoreCount();
 
+/// Throws InputError naming `dir` unless it is a folder this process can
+/// write in, or can be made (its nearest existing parent is writable).
+/// Creates nothing: for commands that write only after a long run.
+void CheckWritableFolder(const std::string& dir);
+
 /// An output folder while a command writes it. The constructor removes the
 /// folder's run.json (whose presence means "complete") and writes a file
 /// INCOMPLETE that says which command is writing it; MarkComplete(), called
@@ -26,6 +31,20 @@ class OutputFolder {
  private:
   std::string dir_;
 };
+
+/// Thrown when standard output's reader has gone (EPIPE, e.g. `| head -1`):
+/// main() then ends quietly with exit 0, as the reader wanted no more.
+struct OutputClosed {};
+
+/// Writes `text` to standard output and flushes it. Throws OutputClosed on
+/// EPIPE and std::runtime_error naming the system's reason on any other
+/// failure (a full disk), so that no command reports success for output it
+/// lost.
+void WriteStdout(const std::string& text);
+
+/// Flushes standard output and checks that everything written to it
+/// (printf and friends) arrived; throws like WriteStdout.
+void FinishStdout();
 
 /// The processor's model name as the kernel reports it (`lscpu`'s "Model
 /// name", from /proc/cpuinfo), or "unknown processor".

@@ -144,6 +144,29 @@ std::string EvalHeader() {
   return h + "\n";
 }
 
+// Limits of `metrics eval` input (docs/metrics.md): a line of 18 numbers
+// needs well under 4096 characters, and the output is kept whole until the
+// input has been checked, so the rows are bounded too.
+constexpr size_t kMaxEvalLineChars = 4096;
+constexpr int kMaxEvalRows = 1000000;
+
+// std::getline with a length limit: a stream without newlines cannot grow
+// the line without bound.
+bool ReadLine(std::istream& in, std::string* line, const std::string& source, int number) {
+  line->clear();
+  int c;
+  bool any = false;
+  while ((c = in.get()) != EOF) {
+    any = true;
+    if (c == '\n') return true;
+    if (line->size() >= kMaxEvalLineChars)
+      throw InputError(source + " line " + std::to_string(number) + ": longer than " +
+                       std::to_string(kMaxEvalLineChars) + " characters");
+    line->push_back(static_cast<char>(c));
+  }
+  return any;
+}
+
 // Reads the whole input and returns the CSV; throws InputError naming the
 // first bad line, before anything is written.
 std::string EvalStream(std::istream& in, const std::string& source,
@@ -151,8 +174,12 @@ std::string EvalStream(std::istream& in, const std::string& source,
   std::string out = EvalHeader();
   std::string line;
   int line_number = 0;
-  while (std::getline(in, line)) {
+  int rows = 0;
+  while (ReadLine(in, &line, source, line_number + 1)) {
     ++line_number;
+    if (++rows > kMaxEvalRows)
+      throw InputError(source + ": more than " + std::to_string(kMaxEvalRows) +
+                       " lines; split the input");
     if (Trim(line).empty()) continue;  // blank lines are skipped
     const std::string where = source + " line " + std::to_string(line_number);
     const std::vector<std::string> fields = SplitCommas(line);
@@ -203,10 +230,7 @@ void RunEval(const std::string& input, const MetricCliOptions& cli) {
                        "': " + std::strerror(errno));
     csv = EvalStream(file, "'" + input + "'", options);
   }
-  if (std::fwrite(csv.data(), 1, csv.size(), stdout) != csv.size() ||
-      std::fflush(stdout) != 0)
-    throw std::runtime_error(std::string("cannot write to stdout: ") +
-                             std::strerror(errno));
+  WriteStdout(csv);
 }
 
 // ------------------------------------------------------------------ curve

@@ -1,5 +1,6 @@
 // `roterr reproduce`: the paper's three experiments for every metric.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -126,7 +127,7 @@ void Reproduce(const ReproduceOptions& o) {
   } else {
     throw InputError("--plant: '" + o.plant + "' is not one of: simbody, rigid_body");
   }
-  const int jobs = o.jobs > 0 ? o.jobs : CoreCount();
+  int jobs = o.jobs > 0 ? o.jobs : CoreCount();
   EnsureDirectory(o.out);
   EnsureDirectory(o.out + "/runs");
 
@@ -164,6 +165,8 @@ void Reproduce(const ReproduceOptions& o) {
     which.push_back(&e);
     labels.push_back("F_ayaw0");
   }
+  // No more threads than runs: the count reported is the count used.
+  jobs = std::min<int>(jobs, static_cast<int>(specs.size()));
   spdlog::info("running {} simulations ({} experiments x {} metrics, {} plant) on {} thread{}",
                specs.size(), experiments.size(), metrics.size(), o.plant, jobs,
                jobs > 1 ? "s" : "");
@@ -310,9 +313,10 @@ void AddReproduceCommand(CLI::App& app) {
   cmd->add_option("--diagrams", o.diagrams,
                   "folder of the experiment files (default: the installed "
                   "share/roterr/paper, else diagrams/paper of the source tree)");
-  cmd->add_option("--jobs", o.jobs, "parallel runs (0: one per core)")
+  cmd->add_option("--jobs", o.jobs,
+                  "parallel runs (0: one per core; never more than the runs)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 1024));
   cmd->add_flag("!--no-plot", o.plot, "skip the figures");
   cmd->add_option("--report", o.report,
                   "also write the tables of docs/results.md to this Markdown file "

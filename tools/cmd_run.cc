@@ -89,6 +89,22 @@ class ProgressBar {
   bool drawn_ = false;
 };
 
+// Everything `run` refuses before simulating, which `validate` checks too.
+void CheckRunnable(const DiagramSpec& spec, const BuiltDiagram& built, double t_end) {
+  if (built.diagram->num_input_ports() > 0)
+    spec.Fail("/exports/inputs",
+              "a diagram with exported inputs cannot run on its own: feed them "
+              "from a block (exports are for nesting the diagram in C++)");
+  CheckRunSize(spec, *built.diagram, t_end);
+}
+
+// Non-finite numbers in a log (possible only with check_finite off).
+int64_t NonFiniteValues(const LogData& log) {
+  int64_t n = 0;
+  for (double v : log.values) n += !std::isfinite(v);
+  return n;
+}
+
 struct RunOptions {
   DiagramOptions diagram;
   std::string out;
@@ -111,11 +127,9 @@ void Run(const RunOptions& o) {
                      spdlog::get_level() <= spdlog::level::info);
   ProgressBar bar(t_end);
   BuiltDiagram built = BuildDiagram(spec);
-  if (built.diagram->num_input_ports() > 0)
-    spec.Fail("/exports/inputs",
-              "a diagram with exported inputs cannot run on its own: feed them "
-              "from a block (exports are for nesting the diagram in C++)");
-  CheckRunSize(spec, *built.diagram, t_end);
+  CheckRunnable(spec, built, t_end);
+  // The folder is written after the run: find out now that it can be.
+  CheckWritableFolder(o.out);
 
   const auto t0 = std::chrono::steady_clock::now();
   Simulator sim(*built.diagram, nullptr, spec.simulation.options());
@@ -157,6 +171,14 @@ void Run(const RunOptions& o) {
     outputs[name] = name + ".csv";
     written.push_back(name + ".csv");
   }
+  int64_t non_finite = 0;
+  if (built.log != nullptr) non_finite += NonFiniteValues(built.log->log(sim.context()));
+  for (const auto& [name, logger] : built.logger_blocks)
+    non_finite += NonFiniteValues(logger->log(sim.context()));
+  if (non_finite > 0)
+    spdlog::warn("the logs hold {} NaN or infinite values: simulation.check_finite is off, "
+                 "so the run went on after a value stopped being finite",
+                 non_finite);
   nlohmann::ordered_json j;
   j["roterr_version"] = ROTERR_VERSION;
   j["git_revision"] = ROTERR_GIT_REVISION;
@@ -167,6 +189,7 @@ void Run(const RunOptions& o) {
   j["rejected_steps"] = sim.num_rejected_steps();
   j["derivative_evaluations"] = sim.num_derivative_evaluations();
   j["wall_time_s"] = wall;
+  j["non_finite_values"] = non_finite;
   j["outputs"] = outputs;
   // The resolved diagram last, as SaveDiagramJson lays it out.
   std::string text = j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
@@ -185,7 +208,7 @@ void Run(const RunOptions& o) {
 void Validate(const DiagramOptions& o) {
   const DiagramSpec spec = Load(o);
   BuiltDiagram built = BuildDiagram(spec);
-  CheckRunSize(spec, *built.diagram, spec.simulation.duration_s);
+  CheckRunnable(spec, built, spec.simulation.duration_s);
   spdlog::info("{}: valid ({} blocks, {} connections, {} logged signals)", o.file,
                spec.blocks.size(), spec.connections.size(), spec.log_signals.size());
 }
@@ -224,7 +247,7 @@ void Graph(const GraphOptions& o) {
           "package graphviz (scripts/install-deps.sh does), or drop --svg for DOT");
   }
   if (o.out.empty() && !o.svg) {
-    std::fputs(dot_text.c_str(), stdout);
+    WriteStdout(dot_text);
     return;
   }
   std::string dot_file = o.out;

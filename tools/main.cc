@@ -15,6 +15,7 @@
 #include "roterr/framework/csv_writer.h"
 #include "roterr/framework/errors.h"
 #include "roterr/version.h"
+#include "roterr/tools/cli_common.h"
 #include "roterr/tools/commands.h"
 
 namespace {
@@ -31,6 +32,9 @@ extern "C" void OnTerminate(int sig) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A closed pipe is an error of a write (EPIPE), handled where written,
+  // not a signal that kills the program with exit 141.
+  std::signal(SIGPIPE, SIG_IGN);
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
     struct sigaction action = {};
     action.sa_handler = OnTerminate;
@@ -63,6 +67,9 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+    roterr::cli::FinishStdout();
+  } catch (const roterr::cli::OutputClosed&) {
+    return 0;
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;

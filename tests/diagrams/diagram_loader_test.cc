@@ -190,7 +190,9 @@ TEST(DiagramLoaderTest, DuplicateBlockName) {
   ExpectError(Edit("{\"name\": \"x\"", "{\"name\": \"log\""), "/blocks/2/name",
               {"block name 'log' is reserved"});
   ExpectError(Edit("{\"name\": \"x\"", "{\"name\": \"a.b\""), "/blocks/2/name",
-              {"must be non-empty without '.'"});
+              {"block name 'a.b' must be 1 to 64 characters, each a letter, a digit"});
+  ExpectError(Edit("{\"name\": \"x\"", "{\"name\": \"a\\u0007b\""), "/blocks/2/name",
+              {"block name 'a\\x07b' must be 1 to 64 characters"});
 }
 
 TEST(DiagramLoaderTest, UnknownBlockOrPortInAConnectionListsValidOnes) {

@@ -99,8 +99,16 @@ TEST(DiagramBuilderTest, DuplicateAndBadNamesAreRejected) {
   EXPECT_EQ(ErrorOf([&] { b.AddSystem("gain", std::make_unique<Gain>(1, 1.0)); }),
             "DiagramBuilder: a block named 'gain' already exists");
   EXPECT_EQ(ErrorOf([&] { b.AddSystem("a.b", std::make_unique<Gain>(1, 1.0)); }),
-            "DiagramBuilder: block name 'a.b' must be non-empty without '.', "
-            "'/' or spaces");
+            "DiagramBuilder: block name 'a.b' must be 1 to 64 characters, each a letter, "
+            "a digit, '_' or '-'");
+  // Control characters are refused and shown escaped.
+  EXPECT_EQ(ErrorOf([&] { b.AddSystem("a\x01" "b", std::make_unique<Gain>(1, 1.0)); }),
+            "DiagramBuilder: block name 'a\\x01b' must be 1 to 64 characters, each a "
+            "letter, a digit, '_' or '-'");
+  EXPECT_EQ(ErrorOf([&] { b.AddSystem(std::string(65, 'n'), std::make_unique<Gain>(1, 1.0)); }),
+            "DiagramBuilder: block name '" + std::string(65, 'n') +
+                "' must be 1 to 64 characters, each a letter, a digit, '_' or '-'");
+  b.AddSystem("rotor-2_b", std::make_unique<Gain>(1, 1.0));  // '-' and '_' are fine
 }
 
 TEST(DiagramBuilderTest, UnconnectedInputsAreListedAtBuild) {

@@ -280,6 +280,23 @@ TEST(SimulatorTest, MaxStepsBoundsRk4Too) {
   }
 }
 
+// A foreign exception from a block (Simbody's, say) reaches the user with
+// the time and the block; before, it came through raw.
+TEST(SimulatorTest, ForeignExceptionsGetTheTimeAndTheBlock) {
+  DiagramBuilder b;
+  b.AddSystem("engine", std::make_unique<test::ThrowsAfter>(0.25));
+  auto d = b.Build();
+  Simulator sim(*d);
+  try {
+    sim.AdvanceTo(1.0);
+    FAIL() << "no error";
+  } catch (const SimulationError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("Simulator: at t = 0.25"));
+    EXPECT_THAT(e.what(), HasSubstr(" s, computing the time derivatives of block 'engine' "
+                                    "failed: the engine gave up; the run was stopped"));
+  }
+}
+
 TEST(SimulatorTest, BadOptionsAndTimesAreRejected) {
   test::Oscillator osc(1, 1, 0);
   SimulatorOptions opt;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "roterr/framework/leaf_system.h"
 
@@ -215,6 +216,27 @@ class CountingClock final : public LeafSystem {
     ++calls;
     y[0] = c.time();
   }
+};
+
+}  // namespace roterr::test
+
+namespace roterr::test {
+
+/// x' = -x until t > t_bad, then its derivative throws a foreign exception
+/// (std::runtime_error, as a library like Simbody would).
+class ThrowsAfter final : public LeafSystem {
+ public:
+  explicit ThrowsAfter(double t_bad) : t_bad_(t_bad) {
+    DeclareContinuousState(Eigen::VectorXd::Ones(1), {"x"});
+  }
+  std::string type_name() const override { return "ThrowsAfter"; }
+
+ private:
+  void DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot) const override {
+    if (c.time() > t_bad_) throw std::runtime_error("the engine gave up");
+    xdot[0] = -c.continuous_state()[0];
+  }
+  double t_bad_;
 };
 
 }  // namespace roterr::test

@@ -355,4 +355,13 @@ TEST(MetricsCurveTest, BadOutputFolderIsAnError) {
   EXPECT_THAT(no_out.err, HasSubstr("--out is required"));
 }
 
+// Input without newlines cannot grow a line without bound.
+TEST(MetricsEvalTest, OverlongLinesAreRefused) {
+  const fs::path dir = WorkDir();
+  const Result r = RunRoterr(dir, "metrics eval", std::string(100000, '1'));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("stdin line 1: longer than 4096 characters"));
+  EXPECT_EQ(r.out, "");
+}
+
 }  // namespace

@@ -182,6 +182,29 @@ TEST_F(ReproduceTest, RunJsonRecordsTheFilesAsRun) {
     }
 }
 
+// A run that fails says which one: the experiment file and the metric
+// and plant it was switched to (28 run in parallel).
+TEST(ReproduceErrorTest, AFailedRunIsNamed) {
+  const fs::path dir = WorkDir();
+  fs::create_directories(dir / "paper");
+  for (const ExperimentSpec& e : PaperExperiments()) {
+    std::string text = ReadFile(PaperDiagramPath(kPaperDir, e));
+    if (e.number == 2) {
+      const std::string from = "\"simulation\": {";
+      const size_t at = text.find(from);
+      ASSERT_NE(at, std::string::npos);
+      text.insert(at + from.size(), "\"max_steps\": 100, ");
+    }
+    testing::WriteFile(dir / "paper" / (e.key + ".json"), text);
+  }
+  const Result r = Roterr(dir, "reproduce --plant rigid_body --no-plot --diagrams paper --out out");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, ::testing::HasSubstr("paper/exp2_yaw_step.json (metric metric_"));
+  EXPECT_THAT(r.err, ::testing::HasSubstr(", plant rigid_body_quadrotor_plant): Simulator: at "
+                                          "t = 0.1 s, the run reached max_steps (100 steps"));
+  EXPECT_FALSE(fs::exists(dir / "out/run.json"));
+}
+
 TEST(ReproduceFiguresTest, DrawsEveryFigure) {
   const fs::path dir = WorkDir();
   const Result r = Roterr(dir, "reproduce --plant rigid_body --jobs 2 --out out");

@@ -247,4 +247,113 @@ TEST(CmdRunTest, NumbersFromOptionsAreCheckedLikeNumbersFromFiles) {
                                "a double"));
 }
 
+// Output that is lost is an error, and a closed pipe is not one: writing
+// `blocks` to a full device used to exit 0, and `metrics eval | head -1`
+// died of SIGPIPE (exit 141).
+TEST(CmdRunTest, LostOutputIsAnErrorAndAClosedPipeIsNot) {
+  const fs::path dir = WorkDir();
+  for (const std::string& cmd :
+       std::vector<std::string>{"blocks", "blocks mixer", "graph '" + kHover + "'"}) {
+    const int status = std::system(("cd '" + dir.string() + "' && '" + std::string(ROTERR_EXE) +
+                                    "' " + cmd + " > /dev/full 2> err.txt")
+                                       .c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << cmd << ": " << status;
+    EXPECT_THAT(ReadFile(dir / "err.txt"),
+                HasSubstr("cannot write standard output: No space left on device"))
+        << cmd;
+  }
+  std::string rows;
+  for (int i = 0; i < 20000; ++i) rows += "1,0,0,0,1,0,0,0,1, 0,-1,0,1,0,0,0,0,1\n";
+  WriteFile(dir / "pairs.csv", rows);
+  const std::string pipeline = "set -o pipefail; '" + std::string(ROTERR_EXE) +
+                               "' metrics eval --input pairs.csv | head -1 > head.txt";
+  const int status = std::system(("cd '" + dir.string() + "' && bash -c \"" + pipeline + "\"").c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  EXPECT_THAT(ReadFile(dir / "head.txt"), StartsWith("A_x,A_y,A_z,"));
+}
+
+// Diagram files from pipes and standard input, like files.
+TEST(CmdRunTest, DiagramsFromPipesAndStandardInput) {
+  const fs::path dir = WorkDir();
+  for (const std::string& cmd : std::vector<std::string>{"cat '" + kHover + "' | '" + std::string(ROTERR_EXE) + "' validate -",
+                                "'" + std::string(ROTERR_EXE) + "' validate /dev/stdin < '" + kHover + "'"}) {
+    const int status = std::system(("cd '" + dir.string() + "' && " + cmd + " 2> err.txt").c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd << ": " << ReadFile(dir / "err.txt");
+    EXPECT_THAT(ReadFile(dir / "err.txt"), HasSubstr(": valid (")) << cmd;
+  }
+}
+
+// What `run` refuses, `validate` refuses too; and limits that keep a file
+// from taking gigabytes.
+TEST(CmdRunTest, ValidateRefusesWhatRunRefuses) {
+  const fs::path dir = WorkDir();
+  std::string text = ReadFile(kHover);
+  const std::string from = "\"connections\": [";
+  text.replace(text.find(from), from.size(),
+               "\"exports\": {\"inputs\": {\"f\": \"plant.external_force_N_W\"}},\n  " + from);
+  WriteFile(dir / "exported.json", text);
+  for (const char* cmd : {"validate exported.json", "run exported.json --out out"}) {
+    const Result r = Roterr(dir, cmd);
+    EXPECT_EQ(r.exit_code, 2) << cmd;
+    EXPECT_THAT(r.err, HasSubstr("/exports/inputs: a diagram with exported inputs cannot run on "
+                                 "its own")) << cmd;
+  }
+  // 200 gains of size 10,000: 4e6 numbers in their ports.
+  std::string big = "{\"format\": \"roterr-diagram\", \"version\": 1, \"blocks\": [";
+  for (int i = 0; i < 200; ++i)
+    big += std::string(i ? "," : "") + "{\"name\": \"g" + std::to_string(i) +
+           "\", \"type\": \"gain\", \"params\": {\"size\": 10000}}";
+  WriteFile(dir / "big.json", big + "]}");
+  const Result r = Roterr(dir, "validate big.json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("big.json: /blocks/50: with block 'g50' the diagram's ports "
+                               "carry 1020000 numbers; at most 1000000"));
+}
+
+TEST(CmdRunTest, CheckFiniteOffSaysSoWhenTheLogHoldsNan) {
+  const fs::path dir = WorkDir();
+  const std::string file = R"({"format": "roterr-diagram", "version": 1,
+    "blocks": [{"name": "c", "type": "constant", "params": {"value": [-1000]}},
+               {"name": "x", "type": "integrator"},
+               {"name": "k", "type": "gain", "params": {"k": 1e308}}],
+    "connections": [["c.y", "x.u"], ["x.y", "k.u"]],
+    "simulation": {"duration_s": 0.1, "check_finite": false},
+    "log": {"period_s": 0.01, "signals": ["k.y"]}})";
+  WriteFile(dir / "nan.json", file);
+  const Result r = Roterr(dir, "run nan.json --out out");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("warning: the logs hold 10 NaN or infinite values: "
+                               "simulation.check_finite is off"));
+  const auto j = nlohmann::json::parse(ReadFile(dir / "out/run.json"));
+  EXPECT_EQ(j["non_finite_values"], 10);
+}
+
+// A vector is a flat list, or a single number where one number may do.
+TEST(CmdRunTest, VectorsAreFlatListsOrSingleNumbers) {
+  const fs::path dir = WorkDir();
+  Result r = Roterr(dir, "validate '" + kHover + "' --set 'reference.p_after_W=[[0],[3],[0]]'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("p_after_W expects vector(3), got a 3x1 matrix ([[0], [3], "
+                               "[0]]); write a vector as a flat list [a, b, c]"));
+  const std::string file = R"({"format": "roterr-diagram", "version": 1,
+    "blocks": [{"name": "c", "type": "constant", "params": {"value": 2}},
+               {"name": "k", "type": "gain", "params": {"k": 3}},
+               {"name": "x", "type": "integrator"}],
+    "connections": [["c.y", "k.u"], ["k.y", "x.u"]],
+    "simulation": {"duration_s": 1}})";
+  WriteFile(dir / "single.json", file);
+  r = Roterr(dir, "validate single.json");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST(CmdRunTest, JobsReportsTheThreadsItUses) {
+  const fs::path dir = WorkDir();
+  Result r = Roterr(dir, "reproduce --plant rigid_body --no-plot --jobs 1000 --out out");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("on 28 threads"));
+  r = Roterr(dir, "reproduce --jobs -1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--jobs: Value -1 not in range 0 to 1024"));
+}
+
 }  // namespace
