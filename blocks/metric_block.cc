@@ -1,22 +1,8 @@
 #include "roterr/blocks/metric_block.h"
 
-#include <cctype>
 #include <string>
 
 namespace roterr {
-namespace {
-
-bool EqualsIgnoreCase(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (std::tolower(static_cast<unsigned char>(a[i])) !=
-        std::tolower(static_cast<unsigned char>(b[i])))
-      return false;
-  }
-  return true;
-}
-
-}  // namespace
 
 const ParamSchema& MetricParams::Schema() {
   static const ParamSchema schema =
@@ -75,21 +61,19 @@ std::vector<std::string> MetricBlockTypeNames() {
 
 std::unique_ptr<RotationErrorMetric> MakeMetricBlock(
     std::string_view name_or_letter, const MetricParams& params) {
-  for (MetricId id : kAllMetricIds) {
-    if (EqualsIgnoreCase(name_or_letter, MetricLetter(id)) ||
-        EqualsIgnoreCase(name_or_letter, MetricName(id)) ||
-        EqualsIgnoreCase(name_or_letter, MetricBlockTypeName(id)))
-      return std::make_unique<RotationErrorMetric>(id, params);
+  MetricId id;
+  try {
+    id = MetricFromName(name_or_letter);
+  } catch (const InputError&) {
+    std::vector<std::string> valid;
+    for (MetricId m : kAllMetricIds)
+      valid.push_back(std::string(MetricLetter(m)) + " (" + std::string(MetricName(m)) + ")");
+    throw InputError("MakeMetricBlock: unknown metric '" + std::string(name_or_letter) +
+                     "'; valid names (case-insensitive, also as block type "
+                     "metric_<name>) are: " +
+                     JoinNames(valid));
   }
-  std::vector<std::string> valid;
-  for (MetricId id : kAllMetricIds)
-    valid.push_back(std::string(MetricLetter(id)) + " (" +
-                    std::string(MetricName(id)) + ")");
-  throw InputError("MakeMetricBlock: unknown metric '" +
-                   std::string(name_or_letter) +
-                   "'; valid names (case-insensitive, also as block type "
-                   "metric_<name>) are: " +
-                   JoinNames(valid));
+  return std::make_unique<RotationErrorMetric>(id, params);
 }
 
 }  // namespace roterr

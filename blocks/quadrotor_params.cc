@@ -97,6 +97,15 @@ void QuadrotorParams::SetArmGeometry(double arm_length, double arm_angle) {
   rotor_positions_m_B = RotorPositionsFromArms(arm_length, arm_angle);
 }
 
+void QuadrotorParams::ResolveGivenArms(const std::vector<std::string>& given) {
+  auto has = [&](const char* n) { return std::find(given.begin(), given.end(), n) != given.end(); };
+  if ((has("arm_length_m") || has("arm_angle_rad")) && !has("rotor_positions_m_B")) {
+    const Eigen::RowVector4d z = rotor_positions_m_B.row(2);
+    SetArmGeometry(arm_length_m, arm_angle_rad);
+    rotor_positions_m_B.row(2) = z;
+  }
+}
+
 void QuadrotorParams::Validate() const {
   CheckPositive("mass_kg", mass_kg);
   ValidateInertia(inertia_kgm2);

@@ -45,6 +45,12 @@ struct QuadrotorParams {
   /// Does not validate; call Validate() afterwards.
   void SetArmGeometry(double arm_length_m, double arm_angle_rad);
 
+  /// What a parameter set that gives `given` (field names) means for the
+  /// rotors: arms given without rotor_positions_m_B move the rotors' x and
+  /// y with the arms (their z stays), so that a new arm length alone is
+  /// consistent. Diagram files' vehicle sections and blocks use it.
+  void ResolveGivenArms(const std::vector<std::string>& given);
+
   /// Throws InputError naming the first bad field and its value:
   /// non-finite values; mass_kg <= 0; inertia_kgm2 not symmetric, not
   /// positive definite or principal moments violating the triangle

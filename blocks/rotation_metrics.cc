@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -347,10 +348,34 @@ Eigen::Vector3d EvalMetric(MetricId id, const Eigen::Matrix3d& R_WB,
   return Eigen::Vector3d::Zero();
 }
 
+std::string RotationProblem(const Eigen::Matrix3d& R, std::string_view symbol) {
+  char buf[200];
+  if (!R.allFinite()) return "not finite";
+  const double off = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (!(off <= kRotationTolerance)) {
+    const std::string m(symbol);
+    std::snprintf(buf, sizeof(buf),
+                  "not orthonormal: the largest |entry| of %s^T %s - I is %.3g (tolerance 1e-6)",
+                  m.c_str(), m.c_str(), off);
+    return buf;
+  }
+  const double det = R.determinant();
+  if (!(det > 0.0)) {
+    std::snprintf(buf, sizeof(buf), "determinant is %.9g (a reflection), must be +1", det);
+    return buf;
+  }
+  return "";
+}
+
 MetricId MetricFromName(std::string_view name) {
+  // "metric_<name>", the block type's name, is accepted too.
+  constexpr std::string_view kPrefix = "metric_";
+  const bool type_name =
+      name.size() > kPrefix.size() && EqualsIgnoreCase(name.substr(0, kPrefix.size()), kPrefix);
+  const std::string_view rest = type_name ? name.substr(kPrefix.size()) : name;
   for (const MetricNames& entry : kMetricNames) {
-    if (EqualsIgnoreCase(name, entry.letter) ||
-        EqualsIgnoreCase(name, entry.name)) {
+    if ((!type_name && EqualsIgnoreCase(rest, entry.letter)) ||
+        EqualsIgnoreCase(rest, entry.name)) {
       return entry.id;
     }
   }

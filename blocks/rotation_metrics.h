@@ -210,13 +210,25 @@ Eigen::Vector3d EvalMetric(MetricId id, const Eigen::Matrix3d& R_WB,
                            const Eigen::Matrix3d& R_WD,
                            const MetricOptions& options = MetricOptions{});
 
-/// Looks a metric up by its Table I letter ("A".."G", "ZYX") or its
-/// descriptive name, case-insensitively:
+/// Looks a metric up by its Table I letter ("A".."G", "ZYX"), its
+/// descriptive name or its block type name (metric_<name>),
+/// case-insensitively:
 ///   A so3_sin, B quat_half_angle, C rotation_vector, D tilt_prioritized_sin,
 ///   E decomposed_half_angle, F mixed_angle, G decomposed_angle,
 ///   ZYX euler_zyx.
 /// Throws InputError listing the valid names for an unknown name.
 MetricId MetricFromName(std::string_view name);
+
+/// How far from a rotation a matrix may be: every entry of R^T R - I
+/// within this (1e-6).
+inline constexpr double kRotationTolerance = 1e-6;
+
+/// "" when R is a rotation matrix (finite, orthonormal to
+/// kRotationTolerance, determinant > 0), else what is wrong, for messages:
+/// "not orthonormal: the largest |entry| of R^T R - I is 0.2 (tolerance
+/// 1e-6)". The one check of the project for rotations given by users.
+/// `symbol` names the matrix in the message (R_des^T R_des - I).
+std::string RotationProblem(const Eigen::Matrix3d& R, std::string_view symbol = "R");
 
 /// Table I letter of `id`: "A".."G" or "ZYX". Throws InputError
 /// for an out-of-range id.

@@ -89,20 +89,10 @@ ParamSchema WithVehicle(const ParamSchema& own) {
   });
 }
 
-// Setting the arms without the rotor positions moves the rotors with them
-// (the positions' default is the default arms'; QuadrotorParams::Validate
-// would otherwise reject every new arm length).
+// Setting the arms without the rotor positions moves the rotors with them.
 template <typename Outer>
 void ResolveArms(BlockParams* params, const std::vector<std::string>& given) {
-  auto has = [&](const char* n) {
-    return std::find(given.begin(), given.end(), n) != given.end();
-  };
-  if ((has("arm_length_m") || has("arm_angle_rad")) && !has("rotor_positions_m_B")) {
-    QuadrotorParams& q = static_cast<Outer*>(params->mutable_data())->vehicle;
-    const Eigen::RowVector4d z = q.rotor_positions_m_B.row(2);
-    q.SetArmGeometry(q.arm_length_m, q.arm_angle_rad);
-    q.rotor_positions_m_B.row(2) = z;
-  }
+  static_cast<Outer*>(params->mutable_data())->vehicle.ResolveGivenArms(given);
 }
 
 }  // namespace
@@ -283,11 +273,10 @@ const ParamSchema& QuadrotorPlantBlockParams::Schema() {
                   "initial actual rotor thrusts (motor state); negative: hover")
           .Rule([](const P& p) {
             const Eigen::Matrix3d& R = p.initial_R_WB;
-            const double err = (R.transpose() * R - Eigen::Matrix3d::Identity()).norm();
-            if (!(err <= 1e-6) || !(R.determinant() > 0))
+            if (const std::string problem = RotationProblem(R); !problem.empty())
               throw InputError(ParamErrorMessage(
                   "QuadrotorPlantBlockParams", "initial_R_WB", Eigen::MatrixXd(R),
-                  "must be a rotation (orthonormal, det +1)"));
+                  "must be a rotation (" + problem + ")"));
           })
           .Build();
   static const ParamSchema s = WithVehicle<P>(own);

@@ -551,16 +551,9 @@ class Loader {
     ApplyEntries(entries, &params, nullptr, "\"" + name + "\"", &given);
     if constexpr (std::is_same_v<Settings, QuadrotorParams>) {
       // As for a block: new arms without rotor positions move the rotors.
-      auto has = [&](const char* n) {
-        for (const auto& g : given) if (g.first == n) return true;
-        return false;
-      };
-      if ((has("arm_length_m") || has("arm_angle_rad")) && !has("rotor_positions_m_B")) {
-        QuadrotorParams& q = *static_cast<QuadrotorParams*>(params.mutable_data());
-        const Eigen::RowVector4d z = q.rotor_positions_m_B.row(2);
-        q.SetArmGeometry(q.arm_length_m, q.arm_angle_rad);
-        q.rotor_positions_m_B.row(2) = z;
-      }
+      std::vector<std::string> names;
+      for (const auto& g : given) names.push_back(g.first);
+      static_cast<QuadrotorParams*>(params.mutable_data())->ResolveGivenArms(names);
     }
     try {
       params.Validate();

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 
+#include "roterr/blocks/rotation_metrics.h"
 #include "roterr/plants/rigid_body_dynamics.h"
 #include "roterr/plants/simbody_quadrotor.h"
 
@@ -56,12 +57,8 @@ Eigen::VectorXd QuadrotorPlant::InitialVector(const PlantInitialState& s) const 
   if (!s.p_W.allFinite() || !s.v_W.allFinite() || !s.w_B.allFinite() ||
       !s.R_WB.allFinite() || !s.rotor_thrust_N.allFinite())
     throw InputError("block '" + PathName() + "': initial state must be finite");
-  const double err = (s.R_WB.transpose() * s.R_WB - Eigen::Matrix3d::Identity()).norm();
-  if (err > 1e-6 || s.R_WB.determinant() < 0)
-    throw InputError("block '" + PathName() +
-                     "': initial R_WB is not a rotation (orthonormality error " +
-                     FormatParamValue(err) + ", det " +
-                     FormatParamValue(s.R_WB.determinant()) + ")");
+  if (const std::string problem = RotationProblem(s.R_WB); !problem.empty())
+    throw InputError("block '" + PathName() + "': initial R_WB is not a rotation: " + problem);
   Eigen::Vector4d thrust = s.rotor_thrust_N;
   if ((thrust.array() < 0).any())
     thrust.setConstant(params_.mass_kg * params_.gravity_mps2 / 4.0);

@@ -1,6 +1,8 @@
 #include "roterr/framework/errors.h"
 #include "roterr/plants/rigid_body_dynamics.h"
 
+#include "roterr/blocks/rotation_metrics.h"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -66,17 +68,13 @@ Eigen::Matrix3d RigidBodyRotationWB(const double* x) {
 }
 
 void CheckRotationMatrix(const char* who, const Eigen::Matrix3d& R) {
-  const double orthonormality =
-      (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-  if (!R.allFinite() || !(orthonormality <= 1e-6) || !(R.determinant() > 0)) {
-    std::ostringstream out;
-    Eigen::IOFormat inline_format(Eigen::StreamPrecision, Eigen::DontAlignCols,
-                                  " ", "; ", "", "", "(", ")");
-    out << who << ": R_WB " << R.format(inline_format)
-        << " must be a rotation matrix (|R^T R - I| = " << orthonormality
-        << ", det = " << R.determinant() << ")";
-    throw InputError(out.str());
-  }
+  const std::string problem = RotationProblem(R);
+  if (problem.empty()) return;
+  std::ostringstream out;
+  Eigen::IOFormat inline_format(Eigen::StreamPrecision, Eigen::DontAlignCols, " ", "; ", "", "",
+                                "(", ")");
+  out << who << ": R_WB " << R.format(inline_format) << " must be a rotation matrix: " << problem;
+  throw InputError(out.str());
 }
 
 void SetRigidBodyState(const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W,

@@ -36,7 +36,6 @@ namespace {
 
 // Entries of R^T R - I may differ from 0 by this much (the messages say
 // 1e-6); matrices printed with 9 digits are well inside it.
-constexpr double kOrthonormalTolerance = 1e-6;
 
 
 struct MetricCliOptions {
@@ -110,28 +109,6 @@ double ParseNumber(const std::string& token, int index,
   if (!std::isfinite(x))
     throw InputError(what + "'" + token + "' is not a finite number");
   return x;
-}
-
-// "" for a proper rotation (to kOrthonormalTolerance), else what is wrong.
-std::string RotationProblem(const Eigen::Matrix3d& M, const char* symbol) {
-  const double off =
-      (M.transpose() * M - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-  if (off > kOrthonormalTolerance) {
-    char buf[200];
-    std::snprintf(buf, sizeof(buf),
-                  "not orthonormal: the largest |entry| of %s^T %s - I is "
-                  "%.3g (tolerance 1e-6)",
-                  symbol, symbol, off);
-    return buf;
-  }
-  const double det = M.determinant();
-  if (det < 0.0) {
-    char buf[120];
-    std::snprintf(buf, sizeof(buf),
-                  "determinant is %.9g (a reflection), must be +1", det);
-    return buf;
-  }
-  return "";
 }
 
 std::string EvalHeader() {
