@@ -18,7 +18,8 @@ configure_file("${PROJECT_SOURCE_DIR}/cmake/paper_files.cc.in"
 
 roterr_add_library(diagrams
   SOURCES mass_spring_damper.cc cascade.cc paper_experiments.cc
-    block_types.cc diagram_spec.cc diagram_loader.cc paper_diagrams.cc
+    block_types.cc diagram_spec.cc strict_json.cc diagram_loader.cc diagram_saver.cc
+    paper_diagrams.cc
     ${CMAKE_CURRENT_BINARY_DIR}/paper_files.cc
   HEADERS mass_spring_damper.h cascade.h paper_experiments.h
     block_types.h diagram_spec.h diagram_loader.h paper_diagrams.h

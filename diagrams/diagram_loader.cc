@@ -1,3 +1,7 @@
+// Reading diagram files: the strict loader (every key, type, size and value
+// checked, overrides applied first), files and streams, and the simulation
+// settings programs take from their own options. JSON syntax is
+// strict_json's; writing is diagram_saver.cc's.
 #include "roterr/diagrams/diagram_loader.h"
 
 #include <algorithm>
@@ -18,240 +22,22 @@
 #include <nlohmann/json.hpp>
 
 #include "roterr/diagrams/block_types.h"
+#include "roterr/diagrams/strict_json.h"
 #include "roterr/framework/csv_writer.h"
 #include "roterr/plants/quadrotor_plant.h"
 
 namespace roterr {
 namespace {
 
+using internal::Join;
+using internal::JsonKind;
+using internal::ParseStrict;
+using internal::PointerToken;
+using internal::Show;
+using internal::StrictSax;
 using json = nlohmann::json;
-using ordered_json = nlohmann::ordered_json;
 
-constexpr size_t kMaxJsonValues = 2000000;
 constexpr size_t kMaxLogSignals = 10000;
-
-// ---------------------------------------------------------------- parsing
-
-std::string PointerToken(const std::string& key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
-std::string Join(const std::string& path, const std::string& key) {
-  return path + "/" + PointerToken(key);
-}
-std::string Join(const std::string& path, size_t index) {
-  return path + "/" + std::to_string(index);
-}
-
-// Builds the DOM like nlohmann's own parser, but refuses duplicate keys
-// (nlohmann keeps the last one silently), nesting deeper than
-// kMaxJsonDepth and more than kMaxJsonValues values, so that no input can
-// exhaust the stack or the memory of the code that walks the result.
-class StrictSax {
- public:
-  explicit StrictSax(json* root) : root_(root) {}
-
-  bool null() { return Put(json(nullptr)); }
-  bool boolean(bool v) { return Put(json(v)); }
-  bool number_integer(json::number_integer_t v) { return Put(json(v)); }
-  bool number_unsigned(json::number_unsigned_t v) { return Put(json(v)); }
-  bool number_float(json::number_float_t v, const json::string_t&) {
-    return Put(json(v));
-  }
-  bool string(json::string_t& v) { return Put(json(std::move(v))); }
-  bool binary(json::binary_t&) {
-    error_ = "binary values are not JSON";
-    return false;
-  }
-  bool start_object(std::size_t) {
-    if (!Open(json::object())) return false;
-    keys_.emplace_back();
-    return true;
-  }
-  bool key(json::string_t& k) {
-    if (!keys_.back().insert(k).second) {
-      error_ = "duplicate key '" + k + "'";
-      error_path_ = Path() + "/" + PointerToken(k);
-      return false;
-    }
-    key_ = k;
-    return true;
-  }
-  bool end_object() {
-    keys_.pop_back();
-    stack_.pop_back();
-    return true;
-  }
-  bool start_array(std::size_t) { return Open(json::array()); }
-  bool end_array() {
-    stack_.pop_back();
-    return true;
-  }
-  bool parse_error(std::size_t position, const std::string& token, const json::exception& e) {
-    syntax_error_ = e.what();
-    number_overflow_ = e.id == 406;
-    error_position_ = position;
-    error_token_ = token;
-    return false;
-  }
-
-  const std::string& syntax_error() const { return syntax_error_; }
-  /// The error is a number out of the range of a double (1e999).
-  bool number_overflow() const { return number_overflow_; }
-  /// Byte offset where the parser stopped, and the last token it read.
-  std::size_t error_position() const { return error_position_; }
-  const std::string& error_token() const { return error_token_; }
-  const std::string& error() const { return error_; }
-  const std::string& error_path() const { return error_path_; }
-
- private:
-  bool Count() {
-    if (++values_ > kMaxJsonValues) {
-      error_ = "more than " + std::to_string(kMaxJsonValues) + " values";
-      error_path_ = Path();
-      return false;
-    }
-    return true;
-  }
-  // Stores v where the parser is: the root, the next array element or the
-  // value of the current key. Returns where it went.
-  json* Place(json&& v) {
-    if (stack_.empty()) {
-      *root_ = std::move(v);
-      return root_;
-    }
-    json* top = stack_.back();
-    if (top->is_array()) {
-      top->push_back(std::move(v));
-      return &top->back();
-    }
-    json& slot = (*top)[key_];
-    slot = std::move(v);
-    return &slot;
-  }
-  bool Put(json&& v) {
-    if (!Count()) return false;
-    Place(std::move(v));
-    return true;
-  }
-  bool Open(json&& container) {
-    if (!Count()) return false;
-    if (stack_.size() >= static_cast<size_t>(kMaxJsonDepth)) {
-      error_ = "nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels";
-      error_path_ = Path();
-      return false;
-    }
-    stack_.push_back(Place(std::move(container)));
-    return true;
-  }
-  // The JSON path of the innermost open container's current element.
-  std::string Path() const {
-    std::string p;
-    // Walk from the root: each open container contributes the key or
-    // index under which the next one sits.
-    for (size_t i = 0; i + 1 < stack_.size(); ++i) {
-      const json* c = stack_[i];
-      if (c->is_array()) {
-        p += "/" + std::to_string(c->size() - 1);
-      } else {
-        for (auto it = c->begin(); it != c->end(); ++it)
-          if (&it.value() == stack_[i + 1]) p += "/" + PointerToken(it.key());
-      }
-    }
-    return p;
-  }
-
-  json* root_;
-  std::vector<json*> stack_;
-  std::vector<std::set<std::string>> keys_;
-  std::string key_;
-  size_t values_ = 0;
-  std::string syntax_error_, error_, error_path_;
-  bool number_overflow_ = false;
-  std::size_t error_position_ = 0;
-  std::string error_token_;
-};
-
-// 1-based line and column of byte `offset` of `text`.
-std::pair<int, int> LineColumn(const std::string& text, size_t offset) {
-  int line = 1, column = 1;
-  for (size_t i = 0; i < offset && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  return {line, column};
-}
-
-json ParseStrict(const std::string& text, const std::string& file,
-                 const std::string& where) {
-  json root;
-  StrictSax sax(&root);
-  const bool ok = json::sax_parse(text, &sax, json::input_format_t::json, true, false);
-  if (ok) return root;
-  if (sax.number_overflow()) {
-    // nlohmann reports where the number ends, without line or column.
-    const std::string& token = sax.error_token();
-    const size_t end = sax.error_position();
-    const auto [line, column] =
-        LineColumn(text, end >= token.size() ? end - token.size() : 0);
-    const std::string detail = "the number " + token +
-                               " is out of the range of a double (about +-1.8e308)";
-    if (!where.empty()) throw DiagramError(file, where, detail);
-    throw DiagramError(file, "", detail, line, column);
-  }
-  if (!sax.syntax_error().empty()) {
-    // nlohmann's message: "[json.exception.parse_error.101] parse error at
-    // line 3, column 14: syntax error while parsing ...".
-    const std::string& m = sax.syntax_error();
-    int line = 0, column = 0;
-    const size_t at = m.find("at line ");
-    if (at != std::string::npos)
-      std::sscanf(m.c_str() + at, "at line %d, column %d", &line, &column);
-    std::string detail = m;
-    const size_t colon = m.find(": ", at == std::string::npos ? 0 : at);
-    if (colon != std::string::npos) detail = m.substr(colon + 2);
-    if (!where.empty()) throw DiagramError(file, where, "invalid JSON: " + detail);
-    throw DiagramError(file, "", detail, line > 0 ? line : 1, column > 0 ? column : 1);
-  }
-  std::string w = where.empty() ? (sax.error_path().empty() ? "/" : sax.error_path())
-                                : where;
-  throw DiagramError(file, w, sax.error());
-}
-
-std::string JsonKind(const json& j) {
-  switch (j.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::boolean: return "a boolean";
-    case json::value_t::string: return "a string";
-    case json::value_t::number_integer:
-    case json::value_t::number_unsigned: return "an integer";
-    case json::value_t::number_float: return "a number";
-    case json::value_t::object: return "an object";
-    case json::value_t::array: return "an array";
-    default: return "a value";
-  }
-}
-
-// A short rendering of a value for messages (long arrays are cut).
-std::string Show(const json& j) {
-  std::string s = j.dump(-1, ' ', false, json::error_handler_t::replace);
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
-  return s;
-}
 
 // ------------------------------------------------------------ the loader
 
@@ -773,81 +559,6 @@ class Loader {
   DiagramSpec spec_;
 };
 
-// ---------------------------------------------------------------- saving
-
-ordered_json ToJson(const ParamValue& v) {
-  switch (v.index()) {
-    case 0: return std::get<double>(v);
-    case 1: return std::get<int>(v);
-    case 2: return std::get<bool>(v);
-    case 3: return std::get<std::string>(v);
-    case 4: {
-      ordered_json a = ordered_json::array();
-      const auto& x = std::get<Eigen::VectorXd>(v);
-      for (int i = 0; i < x.size(); ++i) a.push_back(x[i]);
-      return a;
-    }
-    case 5: {
-      ordered_json a = ordered_json::array();
-      const auto& m = std::get<Eigen::MatrixXd>(v);
-      for (int r = 0; r < m.rows(); ++r) {
-        ordered_json row = ordered_json::array();
-        for (int c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
-        a.push_back(row);
-      }
-      return a;
-    }
-  }
-  return nullptr;
-}
-
-// Like the shipped files: a container on one line when it fits in 100
-// columns, else one element per line.
-std::string Inline(const ordered_json& j) {
-  if (j.is_array()) {
-    std::string out = "[";
-    for (size_t i = 0; i < j.size(); ++i) out += (i ? ", " : "") + Inline(j[i]);
-    return out + "]";
-  }
-  if (j.is_object()) {
-    std::string out = "{";
-    bool first = true;
-    for (auto it = j.begin(); it != j.end(); ++it) {
-      out += (first ? "" : ", ") + ordered_json(it.key()).dump() + ": " + Inline(it.value());
-      first = false;
-    }
-    return out + "}";
-  }
-  return j.dump(-1, ' ', false, ordered_json::error_handler_t::replace);
-}
-
-void Pretty(const ordered_json& j, size_t indent, std::string* out) {
-  const std::string in(indent, ' ');
-  const std::string flat = Inline(j);
-  if (!j.is_structured() || j.empty() || indent + flat.size() <= 100) {
-    *out += flat;
-    return;
-  }
-  const bool array = j.is_array();
-  *out += array ? "[\n" : "{\n";
-  size_t i = 0;
-  for (auto it = j.begin(); it != j.end(); ++it, ++i) {
-    *out += in + "  ";
-    if (!array) *out += ordered_json(it.key()).dump() + ": ";
-    Pretty(it.value(), indent + 2, out);
-    *out += i + 1 < j.size() ? ",\n" : "\n";
-  }
-  *out += in + (array ? "]" : "}");
-}
-
-ordered_json ParamsJson(const BlockParams& p, const std::vector<std::string>& skip = {}) {
-  ordered_json o = ordered_json::object();
-  for (const ParamField& f : p.schema().fields())
-    if (std::find(skip.begin(), skip.end(), f.name) == skip.end())
-      o[f.name] = ToJson(p.Get(f.name));
-  return o;
-}
-
 }  // namespace
 
 DiagramOverride DiagramOverride::Parse(const std::string& assignment) {
@@ -918,76 +629,5 @@ SimulationSettings SimulationSettingsFrom(const std::vector<DiagramOverride>& ov
   Loader loader(what, options);
   return loader.LoadSimulationOnly();
 }
-
-std::string SaveDiagramJson(const DiagramSpec& spec) {
-  ordered_json j;
-  if (!spec.schema_ref.empty()) j["$schema"] = spec.schema_ref;
-  j["format"] = kDiagramFormat;
-  j["version"] = kDiagramFormatVersion;
-  if (!spec.description.empty()) j["description"] = spec.description;
-  j["vehicle"] = ParamsJson(BlockParams::Of(spec.vehicle));
-  ordered_json blocks = ordered_json::array();
-  for (const BlockSpec& b : spec.blocks) {
-    ordered_json o;
-    o["name"] = b.name;
-    o["type"] = b.type->name;
-    if (!b.description.empty()) o["description"] = b.description;
-    // What the block takes from the vehicle stays with the vehicle, so that
-    // the saved file, loaded again, still follows --set vehicle.KEY.
-    o["params"] = ParamsJson(b.params, b.from_vehicle);
-    blocks.push_back(std::move(o));
-  }
-  j["blocks"] = std::move(blocks);
-  ordered_json connections = ordered_json::array();
-  for (const ConnectionSpec& c : spec.connections)
-    connections.push_back(ordered_json::array({c.from, c.to}));
-  j["connections"] = std::move(connections);
-  if (!spec.exported_inputs.empty() || !spec.exported_outputs.empty()) {
-    ordered_json e = ordered_json::object();
-    if (!spec.exported_inputs.empty()) {
-      ordered_json in = ordered_json::object();
-      for (const ExportSpec& x : spec.exported_inputs) {
-        if (x.ports.size() == 1) {
-          in[x.name] = x.ports[0];
-        } else {
-          in[x.name] = x.ports;
-        }
-      }
-      e["inputs"] = std::move(in);
-    }
-    if (!spec.exported_outputs.empty()) {
-      ordered_json out = ordered_json::object();
-      for (const ExportSpec& x : spec.exported_outputs) out[x.name] = x.ports.at(0);
-      e["outputs"] = std::move(out);
-    }
-    j["exports"] = std::move(e);
-  }
-  j["simulation"] = ParamsJson(BlockParams::Of(spec.simulation));
-  ordered_json log = ParamsJson(BlockParams::Of(spec.log));
-  ordered_json signals = ordered_json::array();
-  for (const LogSignalSpec& s : spec.log_signals) {
-    const std::string port = s.from.substr(s.from.find('.') + 1);
-    if (s.name == port && s.components.empty()) {
-      signals.push_back(s.from);
-    } else {
-      ordered_json o;
-      o["from"] = s.from;
-      o["name"] = s.name;
-      if (!s.components.empty()) o["components"] = s.components;
-      signals.push_back(std::move(o));
-    }
-  }
-  log["signals"] = std::move(signals);
-  j["log"] = std::move(log);
-  std::string out;
-  Pretty(j, 0, &out);
-  return out + "\n";
-}
-
-void SaveDiagramFile(const DiagramSpec& spec, const std::string& path) {
-  WriteFileAtomically(path, SaveDiagramJson(spec));
-}
-
-std::string ParamValueJson(const ParamValue& value) { return ToJson(value).dump(); }
 
 }  // namespace roterr
