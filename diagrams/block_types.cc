@@ -246,39 +246,47 @@ const ParamSchema& MixerBlockParams::Schema() {
   return s;
 }
 
-PlantInitialState QuadrotorPlantBlockParams::initial() const {
-  PlantInitialState s;
-  s.p_W = initial_p_W;
-  s.v_W = initial_v_W;
-  s.R_WB = initial_R_WB;
-  s.w_B = initial_w_B;
-  s.rotor_thrust_N = initial_rotor_thrust_N;
+namespace {
+// The plant's initial state as "initial_*" parameters.
+const ParamSchema& InitialStateSchema() {
+  using S = PlantInitialState;
+  static const ParamSchema s =
+      ParamSchemaBuilder<S>("PlantInitialState")
+          .Vector("initial_p_W", &S::p_W, "m", "initial position")
+          .Vector("initial_v_W", &S::v_W, "m/s", "initial velocity")
+          .Matrix("initial_R_WB", &S::R_WB, "-", "initial attitude, body to world (a rotation)")
+          .Vector("initial_w_B", &S::w_B, "rad/s", "initial body rate")
+          .Vector("initial_rotor_thrust_N", &S::rotor_thrust_N, "N",
+                  "initial actual rotor thrusts (motor state); negative: hover")
+          .Build();
   return s;
 }
+}  // namespace
 
 const ParamSchema& QuadrotorPlantBlockParams::Schema() {
   using P = QuadrotorPlantBlockParams;
-  static const ParamSchema own =
+  static const ParamSchema rotor =
       ParamSchemaBuilder<P>("QuadrotorPlantBlockParams")
           .Choice("rotor_model", &P::rotor_model,
                   {{"forces", RotorModel::kForces}, {"bodies", RotorModel::kBodies}},
                   "Simbody plant only: rotors as forces, or as four bodies on pin "
                   "joints (gyroscopic effects); the rigid-body plant ignores it")
-          .Vector("initial_p_W", &P::initial_p_W, "m", "initial position")
-          .Vector("initial_v_W", &P::initial_v_W, "m/s", "initial velocity")
-          .Matrix("initial_R_WB", &P::initial_R_WB, "-",
-                  "initial attitude, body to world (a rotation)")
-          .Vector("initial_w_B", &P::initial_w_B, "rad/s", "initial body rate")
-          .Vector("initial_rotor_thrust_N", &P::initial_rotor_thrust_N, "N",
-                  "initial actual rotor thrusts (motor state); negative: hover")
           .Rule([](const P& p) {
-            const Eigen::Matrix3d& R = p.initial_R_WB;
+            const Eigen::Matrix3d& R = p.initial.R_WB;
             if (const std::string problem = RotationProblem(R); !problem.empty())
               throw InputError(ParamErrorMessage(
                   "QuadrotorPlantBlockParams", "initial_R_WB", Eigen::MatrixXd(R),
                   "must be a rotation (" + problem + ")"));
           })
           .Build();
+  static const ParamSchema own = [] {
+    std::vector<ParamField> fields = rotor.fields();
+    for (ParamField& f : LiftFields<P, PlantInitialState>(InitialStateSchema(), &P::initial))
+      fields.push_back(std::move(f));
+    const ParamSchema* rules = &rotor;
+    return ParamSchema(rotor.struct_name(), fields,
+                       [rules](const void* p) { rules->Validate(p); });
+  }();
   static const ParamSchema s = WithVehicle<P>(own);
   return s;
 }
@@ -419,7 +427,7 @@ void AddPlants(BlockRegistry& r) {
       "Newton-Euler quadrotor (unit quaternion) with first-order motors; fast, and "
       "the cross-check of the Simbody plant. state = (p_W, v_W, q_WB wxyz, w_B).",
       [](const QuadrotorPlantBlockParams& p) {
-        return std::make_unique<RigidBodyQuadrotorPlant>(p.vehicle, p.initial());
+        return std::make_unique<RigidBodyQuadrotorPlant>(p.vehicle, p.initial);
       });
   rigid.rotation_params = {"initial_R_WB"};
   rigid.resolve = &ResolveArms<QuadrotorPlantBlockParams>;
@@ -430,7 +438,7 @@ void AddPlants(BlockRegistry& r) {
       "first-order motors. state = (p_W, v_W, q_WB wxyz, w_B).",
       [](const QuadrotorPlantBlockParams& p) {
         return std::make_unique<SimbodyQuadrotorPlant>(p.vehicle, p.rotor_model,
-                                                       p.initial());
+                                                       p.initial);
       });
   simbody.rotation_params = {"initial_R_WB"};
   simbody.resolve = &ResolveArms<QuadrotorPlantBlockParams>;

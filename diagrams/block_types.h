@@ -124,14 +124,9 @@ struct MixerBlockParams {
 struct QuadrotorPlantBlockParams {
   QuadrotorParams vehicle;
   RotorModel rotor_model = RotorModel::kForces;
-  Eigen::Vector3d initial_p_W = Eigen::Vector3d::Zero();
-  Eigen::Vector3d initial_v_W = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d initial_R_WB = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d initial_w_B = Eigen::Vector3d::Zero();
-  /// Negative: hover thrust m g / 4 on every rotor.
-  Eigen::Vector4d initial_rotor_thrust_N = Eigen::Vector4d::Constant(-1.0);
-
-  PlantInitialState initial() const;
+  /// In files: initial_p_W, initial_v_W, initial_R_WB, initial_w_B and
+  /// initial_rotor_thrust_N (negative: hover thrust m g / 4 on every rotor).
+  PlantInitialState initial;
   static const ParamSchema& Schema();
 };
 

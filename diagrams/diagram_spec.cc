@@ -44,24 +44,12 @@ DiagramError::DiagramError(std::string file, std::string where, std::string deta
       line_(line),
       column_(column) {}
 
-SimulatorOptions SimulationSettings::options() const {
-  SimulatorOptions o;
-  o.integrator = integrator;
-  o.step_s = step_s;
-  o.rtol = rtol;
-  o.atol = atol;
-  o.initial_step_s = initial_step_s;
-  o.check_finite = check_finite;
-  o.max_steps = max_steps;
-  return o;
-}
-
 const ParamSchema& SimulationSettings::Schema() {
   using S = SimulationSettings;
   static const ParamSchema s =
       ParamSchemaBuilder<S>("simulation")
           .Real("duration_s", &S::duration_s, "s", "simulated time", Positive())
-          .Choice("integrator", &S::integrator,
+          .Choice("integrator", static_cast<IntegratorType S::*>(&S::integrator),
                   {{"rk4", IntegratorType::kRk4},
                    {"dormand_prince", IntegratorType::kDormandPrince}},
                   "rk4: fixed step step_s; dormand_prince: adaptive 5(4) with rtol, "
@@ -74,7 +62,7 @@ const ParamSchema& SimulationSettings::Schema() {
                 "first adaptive step; 0: chosen from the dynamics", NonNegative())
           .Bool("check_finite", &S::check_finite,
                 "stop when a state or output becomes NaN or infinite")
-          .Int("max_steps", &S::max_steps, "-",
+          .Int64("max_steps", &S::max_steps, "-",
                "integration steps (accepted and rejected) before the run is stopped "
                "with an error naming the time and the step; 0: no limit",
                NonNegative())

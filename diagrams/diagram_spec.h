@@ -37,21 +37,13 @@ class DiagramError : public InputError {
   int line_, column_;
 };
 
-/// The simulation settings of a diagram file ("simulation").
-struct SimulationSettings {
+/// The simulation settings of a diagram file ("simulation"): the
+/// simulator's own options (the same fields, not a copy of them) and the
+/// duration.
+struct SimulationSettings : SimulatorOptions {
   double duration_s = 10.0;
-  IntegratorType integrator = IntegratorType::kRk4;
-  /// RK4: the step. Dormand-Prince: the largest step.
-  double step_s = 1e-3;
-  double rtol = 1e-6;  ///< Dormand-Prince only
-  double atol = 1e-9;  ///< Dormand-Prince only
-  double initial_step_s = 0.0;  ///< Dormand-Prince only; 0: automatic
-  bool check_finite = true;
-  /// Integration steps (accepted and rejected) before the run is stopped;
-  /// 0: no limit.
-  int max_steps = 10'000'000;
 
-  SimulatorOptions options() const;
+  const SimulatorOptions& options() const { return *this; }
   static const ParamSchema& Schema();
 };
 

@@ -108,7 +108,7 @@ CascadeConfig CascadeConfigOf(const DiagramSpec& spec) {
   c.plant = plant.type->name == "simbody_quadrotor_plant" ? PlantType::kSimbody
                                                            : PlantType::kRigidBody;
   c.rotor_model = pp.rotor_model;
-  c.initial = pp.initial();
+  c.initial = pp.initial;
   c.mixer_mode = Block(spec, "mixer", {"mixer"}).params.get<MixerBlockParams>().mode;
   c.control_rate_hz =
       1.0 / Block(spec, "thrust_hold", {"zero_order_hold"})

@@ -1,6 +1,9 @@
 #pragma once
 
+#include <algorithm>
+#include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <utility>
 #include <variant>
@@ -118,6 +121,27 @@ class ParamSchemaBuilder {
     f.default_value = P{}.*m;
     f.get = [m](const void* p) -> ParamValue {
       return static_cast<const P*>(p)->*m;
+    };
+    f.set = [m](void* p, const ParamValue& v) {
+      static_cast<P*>(p)->*m = std::get<int>(v);
+    };
+    f.check = std::move(check);
+    fields_.push_back(std::move(f));
+    return *this;
+  }
+
+  /// A 64-bit count, read and written as an integer (files hold values up
+  /// to 2e9; a larger value set in C++ reads back as INT_MAX).
+  ParamSchemaBuilder& Int64(const char* name, int64_t P::*m, const char* units,
+                            const char* doc, ParamCheck check = nullptr) {
+    ParamField f = Base(name, units, doc, ParamKind::kInt, 1, 1);
+    auto narrow = [](int64_t v) {
+      return static_cast<int>(std::clamp<int64_t>(v, std::numeric_limits<int>::min(),
+                                                 std::numeric_limits<int>::max()));
+    };
+    f.default_value = narrow(P{}.*m);
+    f.get = [m, narrow](const void* p) -> ParamValue {
+      return narrow(static_cast<const P*>(p)->*m);
     };
     f.set = [m](void* p, const ParamValue& v) {
       static_cast<P*>(p)->*m = std::get<int>(v);

@@ -331,7 +331,7 @@ Eigen::Matrix3d InitialR(const std::string& value) {
                                      R"({"name": "x", "type": "integrator"},
     {"name": "p", "type": "simbody_quadrotor_plant", "params": {"initial_R_WB": )" +
                                          value + "}}"));
-  return spec.GetBlock("p").params.get<QuadrotorPlantBlockParams>().initial_R_WB;
+  return spec.GetBlock("p").params.get<QuadrotorPlantBlockParams>().initial.R_WB;
 }
 
 TEST(DiagramLoaderTest, RotationsAsMatrixRollPitchYawOrQuaternion) {
