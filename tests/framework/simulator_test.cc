@@ -297,6 +297,22 @@ TEST(SimulatorTest, ForeignExceptionsGetTheTimeAndTheBlock) {
   }
 }
 
+// The step monitor sees the run between steps, every N steps, without
+// changing it (progress reports of long runs).
+TEST(SimulatorTest, MonitorIsCalledEveryNStepsAndDoesNotChangeTheRun) {
+  test::Oscillator osc(2.0, 1.0, 0.0);
+  Simulator plain(osc);
+  plain.AdvanceTo(1.0);
+  Simulator watched(osc);
+  std::vector<double> times;
+  watched.set_monitor([&](const Simulator& s) { times.push_back(s.context().time()); }, 100);
+  watched.AdvanceTo(1.0);
+  ASSERT_EQ(times.size(), 10u);  // 1000 steps, every 100th
+  EXPECT_NEAR(times[0], 0.099, 1e-12);  // before step 100, after 99 of 1 ms
+  EXPECT_EQ(watched.context().continuous_state(), plain.context().continuous_state());
+  EXPECT_THROW(watched.set_monitor(nullptr, 0), InputError);
+}
+
 TEST(SimulatorTest, BadOptionsAndTimesAreRejected) {
   test::Oscillator osc(1, 1, 0);
   SimulatorOptions opt;

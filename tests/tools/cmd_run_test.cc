@@ -356,4 +356,16 @@ TEST(CmdRunTest, JobsReportsTheThreadsItUses) {
   EXPECT_THAT(r.err, HasSubstr("--jobs: Value -1 not in range 0 to 1024"));
 }
 
+// An output folder that cannot be written is found before the run, not
+// after it.
+TEST(CmdRunTest, AnUnwritableOutputFolderIsRefusedBeforeRunning) {
+  const fs::path dir = WorkDir();
+  WriteFile(dir / "file", "not a folder");
+  const Result r = Roterr(dir, "run '" + kHover + "' --out file/sub");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("cannot write output folder 'file/sub': "));
+  EXPECT_THAT(r.err, HasSubstr("is not a folder"));
+  EXPECT_THAT(r.err, Not(HasSubstr("simulated")));
+}
+
 }  // namespace
