@@ -121,7 +121,7 @@ class Loader {
     if (json::sax_parse(o.value, &sax, json::input_format_t::json, true, false))
       return root;
     if (sax.number_overflow())
-      Fail(o.origin(), "the number " + o.value +
+      Fail(o.origin(), "the number " + sax.error_token() +
                            " is out of the range of a double (about +-1.8e308)");
     if (sax.syntax_error().empty()) Fail(o.origin(), sax.error());
     const char* begin = o.value.c_str();
@@ -367,13 +367,17 @@ class Loader {
       bool own = false;
       for (const Entry& e : block_entries) own = own || e.key == f.name;
       if (own) continue;
+      std::string where = "/vehicle";
+      for (const auto& g : spec_.vehicle_given)
+        if (g.first == f.name) where = g.second;
       try {
         block->params.Set(f.name, vehicle.Get(f.name));
       } catch (const InputError& e) {
-        Fail(block->path + "/params", "the vehicle's " + f.name + " does not fit block '" +
-                                          block->name + "': " + e.what());
+        Fail(where, "the vehicle's " + f.name + " does not fit block '" + block->name +
+                        "': " + e.what());
       }
       block->from_vehicle.push_back(f.name);
+      block->from_vehicle_where.push_back(where);
     }
   }
 

@@ -81,6 +81,8 @@ const ParamSchema& LogSettings::Schema() {
 std::string BlockSpec::WhereIs(const std::string& param) const {
   for (auto it = given.rbegin(); it != given.rend(); ++it)
     if (it->first == param) return it->second;
+  for (size_t i = 0; i < from_vehicle.size() && i < from_vehicle_where.size(); ++i)
+    if (from_vehicle[i] == param) return from_vehicle_where[i];
   return path + "/params";
 }
 
@@ -326,14 +328,37 @@ std::string DiagramSpec::SimulationWhere(const std::string& key) const {
   return "/simulation";
 }
 
+namespace {
+// Of several simulation keys behind one limit: the last one an option or
+// --set gave, else the first of `keys` the file gave, else "/simulation".
+std::string LastGiven(const DiagramSpec& spec, std::initializer_list<const char*> keys) {
+  for (auto it = spec.simulation_given.rbegin(); it != spec.simulation_given.rend(); ++it)
+    for (const char* k : keys)
+      if (it->first == k && it->second.rfind("--", 0) == 0) return it->second;
+  for (const char* k : keys)
+    for (const auto& g : spec.simulation_given)
+      if (g.first == k) return g.second;
+  return "/simulation";
+}
+}  // namespace
+
 void CheckRunSize(const DiagramSpec& spec, const Diagram& diagram, double duration_s) {
   auto fmt = [](double v) { return FormatParamValue(v); };
   const double steps = duration_s / spec.simulation.step_s;
   if (!(steps <= kMaxRunSteps))
-    spec.Fail(spec.SimulationWhere("duration_s"),
+    spec.Fail(LastGiven(spec, {"duration_s", "step_s"}),
               "duration_s (" + fmt(duration_s) + ") / step_s (" +
                   fmt(spec.simulation.step_s) + ") = " + fmt(steps) +
                   " steps; a run may take at most " + fmt(kMaxRunSteps));
+  // A fixed-step run's step count is known now: one over max_steps would
+  // fail only at its end.
+  if (spec.simulation.integrator == IntegratorType::kRk4 && spec.simulation.max_steps > 0 &&
+      steps > static_cast<double>(spec.simulation.max_steps) * (1 + 1e-12))
+    spec.Fail(LastGiven(spec, {"max_steps", "duration_s", "step_s"}),
+              "duration_s (" + fmt(duration_s) + ") / step_s (" +
+                  fmt(spec.simulation.step_s) + ") = " + fmt(steps) +
+                  " steps, more than max_steps (" +
+                  std::to_string(spec.simulation.max_steps) + ")");
   const FlatSystem& flat = diagram.flat();
   for (int i = 0; i < static_cast<int>(flat.leaves.size()); ++i) {
     const LeafSystem& leaf = *flat.leaves[i].system;

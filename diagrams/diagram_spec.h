@@ -65,8 +65,12 @@ struct BlockSpec {
   /// The parameters taken from the diagram's "vehicle" section (those of
   /// its fields that the block has and does not give itself).
   std::vector<std::string> from_vehicle;
-  /// Where parameter `param` was given; the block's "/params" path when
-  /// it has its default.
+  /// Where each of them was given: the vehicle section's key, its --set,
+  /// or "/vehicle" for a default (parallel to from_vehicle).
+  std::vector<std::string> from_vehicle_where;
+  /// Where parameter `param` was given: the block's own key or --set, the
+  /// vehicle's for a parameter taken from there, else the block's
+  /// "/params" path (a default).
   std::string WhereIs(const std::string& param) const;
   std::vector<std::string> given_names() const;
   std::string description;

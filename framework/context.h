@@ -207,6 +207,8 @@ class Context {
   const std::vector<double>& output_buffer() const { return out_values_; }
   int output_offset(int g) const { return out_offset_[g]; }
   void Invalidate() { ++epoch_; }
+  /// Changes whenever the cache is invalidated (for the simulator).
+  uint64_t epoch() const { return epoch_; }
 
  private:
   friend class LeafContext;

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <charconv>
 #include <cstdio>
 #include <cstring>
@@ -48,19 +49,21 @@ TempSlot g_temp_slots[64];
 std::atomic<int> g_writes_in_flight{0};
 std::atomic<bool> g_terminating{false};
 thread_local TempSlot* t_own_slot = nullptr;
-thread_local bool t_writing = false;
+thread_local volatile std::sig_atomic_t t_writing = 0;
 
 // One WriteFileAtomically call's part in the above.
 class WriteInFlight {
  public:
   explicit WriteInFlight(const std::string& tmp) {
+    // t_writing brackets the count, so a handler in this thread always
+    // knows whether the count includes this thread's write.
+    t_writing = 1;
     g_writes_in_flight.fetch_add(1);
-    t_writing = true;
     if (g_terminating.load()) {
       // The program is being terminated: never create the file, and wait
       // for the signal handler to end the process.
       g_writes_in_flight.fetch_sub(1);
-      t_writing = false;
+      t_writing = 0;
       for (;;) ::pause();
     }
     if (tmp.size() >= sizeof(TempSlot::path)) return;
@@ -80,8 +83,8 @@ class WriteInFlight {
       slot_->used.store(false);
     }
     t_own_slot = nullptr;
-    t_writing = false;
     g_writes_in_flight.fetch_sub(1);
+    t_writing = 0;
   }
   WriteInFlight(const WriteInFlight&) = delete;
   WriteInFlight& operator=(const WriteInFlight&) = delete;
@@ -95,7 +98,7 @@ class WriteInFlight {
 void RemoveTemporaryFiles() noexcept {
   g_terminating.store(true);
   // A write interrupted in this very thread cannot finish: drop its file.
-  const bool self = t_writing;
+  const bool self = t_writing != 0;
   if (self && t_own_slot != nullptr && t_own_slot->ready.load()) ::unlink(t_own_slot->path);
   // Let the writes of other threads finish (each then renames its file, so
   // nothing half-written stays), for at most 5 s.

@@ -89,8 +89,11 @@ namespace {
 // ours already say where they are from.
 [[noreturn]] void Relocate(const std::exception& e, const Context& c, int leaf,
                            const char* doing) {
+  // Outputs are computed lazily, inside the call of the block that reads
+  // them: the failure is in this block or in an output it read.
   throw SimulationError("Simulator: at t = " + FormatTime(c.time()) + " s, " + doing +
-                        " of block '" + c.flat().leaves[leaf].path + "' failed: " + e.what() +
+                        " of block '" + c.flat().leaves[leaf].path +
+                        "' (or of an output it reads) failed: " + e.what() +
                         "; the run was stopped");
 }
 
@@ -181,12 +184,16 @@ void Simulator::FireEvents(double t) {
     context_->SetDiscreteState(xd_next_);
     fsal_valid_ = false;
   }
+  // A publish that changes what outputs read (abstract state of a block
+  // with outputs) invalidates the cache: the FSAL derivative is stale then.
+  const uint64_t epoch_before = context_->epoch();
   for (const Event& ev : events_) {
     if (ev.event->kind != PeriodicEvent::Kind::kPublish) continue;
     if (!due(*ev.event)) continue;
     Located(*context_, ev.leaf, "the periodic publish",
             [&] { ev.event->publish(context_->leaf_at(ev.leaf)); });
   }
+  if (context_->epoch() != epoch_before) fsal_valid_ = false;
   if (options_.check_finite) CheckFinite();
 }
 
@@ -352,7 +359,10 @@ void Simulator::BeforeStep() {
       (options_.integrator == IntegratorType::kDormandPrince && err_.size() > 0
            ? "; the largest error estimate is in " + StateName(LargestErrorIndex())
            : std::string()) +
-      "; the run was stopped (raise max_steps, or loosen the tolerances)");
+      (options_.integrator == IntegratorType::kRk4
+           ? "; the run was stopped (raise max_steps, or make step_s larger)"
+           : "; the run was stopped (raise max_steps, or loosen rtol and atol; a step "
+             "capped by step_s needs a larger step_s)"));
 }
 
 void Simulator::StepRk4(double h) {

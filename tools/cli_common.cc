@@ -1,5 +1,6 @@
 #include "roterr/tools/cli_common.h"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -54,11 +55,16 @@ OutputFolder::OutputFolder(const std::string& dir, const std::string& command) :
   fs::remove(fs::path(dir) / "run.json", ec);
   // Leftovers of a killed run: "<name>.tmp.<pid>" in the folder and its
   // subfolders (one level: runs/).
+  // Only files of processes that are gone: another roterr writing into
+  // the same folder keeps its temporaries.
   auto is_leftover = [](const fs::path& p) {
     const std::string name = p.filename().string();
     const size_t at = name.rfind(".tmp.");
-    return at != std::string::npos && at + 5 < name.size() &&
-           name.find_first_not_of("0123456789", at + 5) == std::string::npos;
+    if (at == std::string::npos || at + 5 >= name.size() || name.size() - at > 15 ||
+        name.find_first_not_of("0123456789", at + 5) != std::string::npos)
+      return false;
+    const long pid = std::stol(name.substr(at + 5));
+    return pid <= 0 || (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH);
   };
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     if (entry.is_directory(ec)) {
@@ -92,13 +98,14 @@ void WriteStdout(const std::string& text) {
   errno = 0;
   if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() ||
       std::fflush(stdout) != 0)
-    StdoutFailed(errno);
+    StdoutFailed(errno ? errno : EIO);
 }
 
 void FinishStdout() {
   errno = 0;
   if (std::fflush(stdout) != 0 || std::ferror(stdout)) StdoutFailed(errno ? errno : EIO);
 }
+
 
 std::string CpuModelName() {
   std::ifstream in("/proc/cpuinfo");

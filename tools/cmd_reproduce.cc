@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <thread>
 
@@ -128,6 +129,12 @@ void Reproduce(const ReproduceOptions& o) {
     throw InputError("--plant: '" + o.plant + "' is not one of: simbody, rigid_body");
   }
   int jobs = o.jobs > 0 ? o.jobs : CoreCount();
+  // Everything is written after the runs: find out now that it can be.
+  CheckWritableFolder(o.out);
+  if (!o.report.empty()) {
+    const std::string parent = std::filesystem::path(o.report).parent_path().string();
+    CheckWritableFolder(parent.empty() ? "." : parent);
+  }
   EnsureDirectory(o.out);
   EnsureDirectory(o.out + "/runs");
 

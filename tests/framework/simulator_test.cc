@@ -259,7 +259,7 @@ TEST(SimulatorTest, MaxStepsStopsAStiffRunAndNamesTheState) {
     EXPECT_THAT(e.what(), HasSubstr("the run reached max_steps (20000 steps, "));
     EXPECT_THAT(e.what(), HasSubstr("the largest error estimate is in continuous state "
                                     "'tracked' (index 0) of block '<StiffTracker>'"));
-    EXPECT_THAT(e.what(), HasSubstr("raise max_steps, or loosen the tolerances"));
+    EXPECT_THAT(e.what(), HasSubstr("raise max_steps, or loosen rtol and atol"));
   }
   EXPECT_EQ(sim.num_steps() + sim.num_rejected_steps(), 20000);
   EXPECT_LT(sim.context().time(), 0.01);
@@ -276,7 +276,8 @@ TEST(SimulatorTest, MaxStepsBoundsRk4Too) {
     FAIL() << "no error";
   } catch (const SimulationError& e) {
     EXPECT_THAT(e.what(), HasSubstr("the run reached max_steps (100 steps, 0 of them "
-                                    "rejected) with the step at 0.001 s"));
+                                    "rejected) with the step at 0.001 s; the run was stopped "
+                                    "(raise max_steps, or make step_s larger)"));
   }
 }
 
@@ -293,7 +294,8 @@ TEST(SimulatorTest, ForeignExceptionsGetTheTimeAndTheBlock) {
   } catch (const SimulationError& e) {
     EXPECT_THAT(e.what(), HasSubstr("Simulator: at t = 0.25"));
     EXPECT_THAT(e.what(), HasSubstr(" s, computing the time derivatives of block 'engine' "
-                                    "failed: the engine gave up; the run was stopped"));
+                                    "(or of an output it reads) failed: the engine gave up; "
+                                    "the run was stopped"));
   }
 }
 

@@ -190,10 +190,12 @@ TEST(ReproduceErrorTest, AFailedRunIsNamed) {
   for (const ExperimentSpec& e : PaperExperiments()) {
     std::string text = ReadFile(PaperDiagramPath(kPaperDir, e));
     if (e.number == 2) {
-      const std::string from = "\"simulation\": {";
+      // Adaptive, so the step budget is met during the run, not refused
+      // up front as a fixed-step run's is.
+      const std::string from = "\"integrator\": \"rk4\"";
       const size_t at = text.find(from);
       ASSERT_NE(at, std::string::npos);
-      text.insert(at + from.size(), "\"max_steps\": 100, ");
+      text.replace(at, from.size(), "\"integrator\": \"dormand_prince\", \"max_steps\": 100");
     }
     testing::WriteFile(dir / "paper" / (e.key + ".json"), text);
   }
@@ -201,7 +203,8 @@ TEST(ReproduceErrorTest, AFailedRunIsNamed) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.err, ::testing::HasSubstr("paper/exp2_yaw_step.json (metric metric_"));
   EXPECT_THAT(r.err, ::testing::HasSubstr(", plant rigid_body_quadrotor_plant): Simulator: at "
-                                          "t = 0.1 s, the run reached max_steps (100 steps"));
+                                          "t = "));
+  EXPECT_THAT(r.err, ::testing::HasSubstr(" s, the run reached max_steps (100 steps"));
   EXPECT_FALSE(fs::exists(dir / "out/run.json"));
 }
 

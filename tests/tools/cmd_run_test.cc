@@ -223,6 +223,14 @@ TEST(CmdRunTest, NumbersFromOptionsAreCheckedLikeNumbersFromFiles) {
     EXPECT_THAT(r.err, HasSubstr(c.message)) << c.args;
     EXPECT_FALSE(fs::exists(dir / "out")) << c.args;
   }
+  // A fixed-step run over max_steps is refused before it starts, at the
+  // setting given last.
+  Result over = Roterr(dir, "validate '" + kHover + "' --set simulation.max_steps=100");
+  EXPECT_EQ(over.exit_code, 2);
+  EXPECT_THAT(over.err, HasSubstr(": --set simulation.max_steps=100: duration_s (4) / step_s "
+                                  "(0.001) = 4000 steps, more than max_steps (100)"));
+  over = Roterr(dir, "validate '" + kHover + "' --set simulation.step_s=1e-9");
+  EXPECT_THAT(over.err, HasSubstr(": --set simulation.step_s=1e-9: duration_s (4) / step_s"));
   // A good --t-end still sets the duration.
   Result r = Roterr(dir, "run '" + kHover + "' --out out --t-end 0.5");
   ASSERT_EQ(r.exit_code, 0) << r.err;
