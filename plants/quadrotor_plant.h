@@ -117,9 +117,9 @@ enum class RotorModel {
 /// The Simbody multibody plant. Simbody computes the derivatives of
 /// x = [q; u] (set q and u, realize Acceleration, read qdot and udot); the
 /// framework's integrator advances them. Simbody's System and State are
-/// per-context scratch: every context of a diagram builds its own (about
-/// 70 us and 50 KB), since a Simbody System must not be shared between
-/// threads even with separate States (docs/simbody.md). Contexts of one
+/// per-context scratch: every context of a diagram builds its own, since
+/// a Simbody System must not be shared between threads even with separate
+/// States (docs/simbody.md). Contexts of one
 /// diagram can therefore run in parallel threads.
 class SimbodyQuadrotorPlant final : public QuadrotorPlant {
  public:

@@ -11,6 +11,8 @@ import json
 import pathlib
 import subprocess
 import sys
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
+from checks import check, finish  # noqa: E402  (tests/checks.py)
 
 try:
     import jsonschema
@@ -26,16 +28,6 @@ schema = json.loads((source / "docs/diagram.schema.json").read_text())
 jsonschema.Draft7Validator.check_schema(schema)
 validator = jsonschema.Draft7Validator(schema)
 
-passed = failed = 0
-
-
-def check(ok, what):
-    global passed, failed
-    if ok:
-        passed += 1
-    else:
-        failed += 1
-        print("FAILED:", what)
 
 
 files = sorted((source / "diagrams").rglob("*.json"))
@@ -94,5 +86,4 @@ vehicle_keys = set(schema["properties"]["vehicle"]["properties"])
 check(len(vehicle_keys) >= 10 and vehicle_keys <= plant_params,
       f"the schema's vehicle keys are plant parameters: {sorted(vehicle_keys - plant_params)}")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()

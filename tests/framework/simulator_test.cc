@@ -16,6 +16,17 @@ namespace {
 
 using ::testing::HasSubstr;
 
+// The SimulationError that stops sim.AdvanceTo(t), or a test failure.
+std::string StopMessage(Simulator* sim, double t) {
+  try {
+    sim->AdvanceTo(t);
+  } catch (const SimulationError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "AdvanceTo(" << t << ") did not stop with a SimulationError";
+  return "";
+}
+
 // x' = -lambda x as a gain feeding an integrator: x(t) = x0 exp(-lambda t).
 std::unique_ptr<Diagram> Decay(double lambda, double x0) {
   DiagramBuilder b;
@@ -179,14 +190,12 @@ TEST(SimulatorTest, StateBecomingInfiniteStopsTheRun) {
   SimulatorOptions opt;
   opt.step_s = 0.01;
   Simulator sim(blow, nullptr, opt);
-  try {
-    sim.AdvanceTo(2.0);
-    FAIL() << "no error";
-  } catch (const SimulationError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("Simulator: at t = "));
-    EXPECT_THAT(e.what(), HasSubstr("continuous state 'height' (index 0) of "
+  {
+    const std::string e = StopMessage(&sim, 2.0);
+    EXPECT_THAT(e, HasSubstr("Simulator: at t = "));
+    EXPECT_THAT(e, HasSubstr("continuous state 'height' (index 0) of "
                                     "block '<BlowUp>' became "));
-    EXPECT_THAT(e.what(), HasSubstr("; the run was stopped"));
+    EXPECT_THAT(e, HasSubstr("; the run was stopped"));
   }
   EXPECT_GT(sim.context().time(), 0.9);
   EXPECT_LT(sim.context().time(), 1.2);
@@ -201,11 +210,9 @@ TEST(SimulatorTest, OutputBecomingNanStopsTheRun) {
   b.Connect("source.signal", "log.s");
   auto d = b.Build();
   Simulator sim(*d);
-  try {
-    sim.AdvanceTo(1.0);
-    FAIL() << "no error";
-  } catch (const SimulationError& e) {
-    EXPECT_STREQ(e.what(),
+  {
+    const std::string e = StopMessage(&sim, 1.0);
+    EXPECT_EQ(e,
                  "Simulator: at t = 0.6 s, output 'source.signal' component b "
                  "became nan; the run was stopped");
   }
@@ -232,15 +239,13 @@ TEST(SimulatorTest, DormandPrinceReportsADomainItCannotStayIn) {
   opt.integrator = IntegratorType::kDormandPrince;
   opt.step_s = 0.1;
   Simulator sim(block, nullptr, opt);
-  try {
-    sim.AdvanceTo(1.0);
-    FAIL() << "no error";
-  } catch (const SimulationError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("Simulator: at t = 0.5"));
-    EXPECT_THAT(e.what(), HasSubstr("every Dormand-Prince trial step down to "));
-    EXPECT_THAT(e.what(), HasSubstr("gives a time derivative of nan for continuous "
+  {
+    const std::string e = StopMessage(&sim, 1.0);
+    EXPECT_THAT(e, HasSubstr("Simulator: at t = 0.5"));
+    EXPECT_THAT(e, HasSubstr("every Dormand-Prince trial step down to "));
+    EXPECT_THAT(e, HasSubstr("gives a time derivative of nan for continuous "
                                     "state 'x' (index 0) of block '<NanDerivativeAfter>'"));
-    EXPECT_THAT(e.what(), HasSubstr("the dynamics leave their domain there; the run "
+    EXPECT_THAT(e, HasSubstr("the dynamics leave their domain there; the run "
                                     "was stopped"));
   }
   EXPECT_NEAR(sim.context().time(), 0.5, 1e-9);
@@ -252,14 +257,12 @@ TEST(SimulatorTest, MaxStepsStopsAStiffRunAndNamesTheState) {
   opt.integrator = IntegratorType::kDormandPrince;
   opt.max_steps = 20000;
   Simulator sim(stiff, nullptr, opt);
-  try {
-    sim.AdvanceTo(10.0);
-    FAIL() << "no error";
-  } catch (const SimulationError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("the run reached max_steps (20000 steps, "));
-    EXPECT_THAT(e.what(), HasSubstr("the largest error estimate is in continuous state "
+  {
+    const std::string e = StopMessage(&sim, 10.0);
+    EXPECT_THAT(e, HasSubstr("the run reached max_steps (20000 steps, "));
+    EXPECT_THAT(e, HasSubstr("the largest error estimate is in continuous state "
                                     "'tracked' (index 0) of block '<StiffTracker>'"));
-    EXPECT_THAT(e.what(), HasSubstr("raise max_steps, or loosen rtol and atol"));
+    EXPECT_THAT(e, HasSubstr("raise max_steps, or loosen rtol and atol"));
   }
   EXPECT_EQ(sim.num_steps() + sim.num_rejected_steps(), 20000);
   EXPECT_LT(sim.context().time(), 0.01);
@@ -271,11 +274,9 @@ TEST(SimulatorTest, MaxStepsBoundsRk4Too) {
   opt.max_steps = 100;
   Simulator sim(osc, nullptr, opt);
   sim.AdvanceTo(0.0995);  // 100 steps: allowed
-  try {
-    sim.AdvanceTo(0.2);
-    FAIL() << "no error";
-  } catch (const SimulationError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("the run reached max_steps (100 steps, 0 of them "
+  {
+    const std::string e = StopMessage(&sim, 0.2);
+    EXPECT_THAT(e, HasSubstr("the run reached max_steps (100 steps, 0 of them "
                                     "rejected) with the step at 0.001 s; the run was stopped "
                                     "(raise max_steps, or make step_s larger)"));
   }
@@ -288,12 +289,10 @@ TEST(SimulatorTest, ForeignExceptionsGetTheTimeAndTheBlock) {
   b.AddSystem("engine", std::make_unique<test::ThrowsAfter>(0.25));
   auto d = b.Build();
   Simulator sim(*d);
-  try {
-    sim.AdvanceTo(1.0);
-    FAIL() << "no error";
-  } catch (const SimulationError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("Simulator: at t = 0.25"));
-    EXPECT_THAT(e.what(), HasSubstr(" s, computing the time derivatives of block 'engine' "
+  {
+    const std::string e = StopMessage(&sim, 1.0);
+    EXPECT_THAT(e, HasSubstr("Simulator: at t = 0.25"));
+    EXPECT_THAT(e, HasSubstr(" s, computing the time derivatives of block 'engine' "
                                     "(or of an output it reads) failed: the engine gave up; "
                                     "the run was stopped"));
   }
@@ -313,6 +312,20 @@ TEST(SimulatorTest, MonitorIsCalledEveryNStepsAndDoesNotChangeTheRun) {
   EXPECT_NEAR(times[0], 0.099, 1e-12);  // before step 100, after 99 of 1 ms
   EXPECT_EQ(watched.context().continuous_state(), plain.context().continuous_state());
   EXPECT_THROW(watched.set_monitor(nullptr, 0), InputError);
+  try {
+    watched.set_monitor(nullptr, -3);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "Simulator::set_monitor: every_steps (-3) must be >= 1");
+  }
+  SimulatorOptions negative;
+  negative.max_steps = -1;
+  try {
+    Simulator bad(osc, nullptr, negative);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "SimulatorOptions: max_steps (-1) must be >= 0 (0: no limit)");
+  }
 }
 
 TEST(SimulatorTest, BadOptionsAndTimesAreRejected) {

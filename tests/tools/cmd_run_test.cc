@@ -231,6 +231,13 @@ TEST(CmdRunTest, NumbersFromOptionsAreCheckedLikeNumbersFromFiles) {
                                   "(0.001) = 4000 steps, more than max_steps (100)"));
   over = Roterr(dir, "validate '" + kHover + "' --set simulation.step_s=1e-9");
   EXPECT_THAT(over.err, HasSubstr(": --set simulation.step_s=1e-9: duration_s (4) / step_s"));
+  over = Roterr(dir, "validate '" + kHover + "' --set simulation.max_steps=-1");
+  EXPECT_EQ(over.exit_code, 2);
+  EXPECT_THAT(over.err, HasSubstr(": --set simulation.max_steps=-1: simulation: max_steps (-1) "
+                                  "must be finite and >= 0"));
+  over = Roterr(dir, "validate '" + kHover + "' --set simulation.max_steps=2.5");
+  EXPECT_EQ(over.exit_code, 2);
+  EXPECT_THAT(over.err, HasSubstr("max_steps expects integer, got a real number (2.5)"));
   // A good --t-end still sets the duration.
   Result r = Roterr(dir, "run '" + kHover + "' --out out --t-end 0.5");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -366,6 +373,18 @@ TEST(CmdRunTest, JobsReportsTheThreadsItUses) {
 
 // An output folder that cannot be written is found before the run, not
 // after it.
+TEST(CmdRunTest, ReproduceChecksItsFoldersBeforeRunning) {
+  const fs::path dir = WorkDir();
+  WriteFile(dir / "file", "not a folder");
+  Result r = Roterr(dir, "reproduce --plant rigid_body --no-plot --out out --report file/t.md");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("cannot write output folder 'file': "));
+  EXPECT_THAT(r.err, Not(HasSubstr("running 28 simulations")));
+  r = Roterr(dir, "reproduce --plant rigid_body --no-plot --out file/out");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("cannot write output folder 'file/out': "));
+}
+
 TEST(CmdRunTest, AnUnwritableOutputFolderIsRefusedBeforeRunning) {
   const fs::path dir = WorkDir();
   WriteFile(dir / "file", "not a folder");

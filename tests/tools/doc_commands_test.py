@@ -13,21 +13,11 @@ import re
 import shutil
 import subprocess
 import sys
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
+from checks import check, finish  # noqa: E402  (tests/checks.py)
 
 source, tool_dir, work = (pathlib.Path(a).resolve() for a in sys.argv[1:4])
 doc = (source / "docs/diagrams.md").read_text()
-passed = failed = 0
-
-
-def check(ok, what, detail=""):
-    global passed, failed
-    if ok:
-        passed += 1
-    else:
-        failed += 1
-        print("FAILED:", what)
-        if detail:
-            print(detail)
 
 
 blocks = re.findall(r"^```(\w+)\n(.*?)^```", doc, re.S | re.M)
@@ -65,5 +55,4 @@ for c in commands:
 check((work / "out/hover_step/log.csv").is_file(), "run wrote out/hover_step/log.csv")
 check((work / "out/hover_step.svg").is_file(), "graph --svg wrote out/hover_step.svg")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()

@@ -14,18 +14,10 @@ import signal
 import subprocess
 import sys
 import time
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
+from checks import check, finish  # noqa: E402  (tests/checks.py)
 
 roterr, work = sys.argv[1], pathlib.Path(sys.argv[2])
-passed = failed = 0
-
-
-def check(ok, what):
-    global passed, failed
-    if ok:
-        passed += 1
-    else:
-        failed += 1
-        print("FAILED:", what)
 
 
 def temporaries(out):
@@ -52,6 +44,11 @@ for attempt in range(5):
     if proc.poll() is None:
         proc.send_signal(signal.SIGINT)
     code = proc.wait(timeout=120)
+    if caught and code == 0:
+        # The temporary file seen was the last one (run.json's) and the run
+        # finished before the signal came: the window was missed, try again.
+        caught = False
+        continue
     if caught:
         break
 check(caught, "a temporary file was seen while the run wrote its folder")
@@ -70,5 +67,4 @@ check((out / "run.json").exists(), "the completed folder has run.json")
 check(not (out / "INCOMPLETE").exists(), "the completed folder is not marked INCOMPLETE")
 check(not temporaries(out), f"the killed run's leftover is gone: {temporaries(out)}")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()

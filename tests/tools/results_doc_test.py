@@ -14,20 +14,10 @@ import sys
 source, roterr, work = sys.argv[1:4]
 sys.path.insert(0, str(pathlib.Path(source) / "scripts"))
 import update_results  # noqa: E402  (the same block parser and run)
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
+from checks import check, finish  # noqa: E402  (tests/checks.py)
 
 doc = (pathlib.Path(source) / "docs/results.md").read_text()
-passed = failed = 0
-
-
-def check(ok, what, detail=""):
-    global passed, failed
-    if ok:
-        passed += 1
-    else:
-        failed += 1
-        print("FAILED:", what)
-        if detail:
-            print(detail)
 
 
 in_doc = update_results.blocks(doc)
@@ -45,5 +35,4 @@ for name, block in sorted(in_doc.items()):
                                         "docs/results.md", "fresh run"))
     check(block == fresh.get(name), f"block '{name}' of docs/results.md is a fresh {plant} "
           "run's (run scripts/update_results.py)", diff)
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()
