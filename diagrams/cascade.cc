@@ -32,7 +32,9 @@ void CascadeConfig::Validate() const {
   };
   positive("control_rate_hz", control_rate_hz);
   positive("duration_s", duration_s);
-  positive("log_period_s", log_period_s);
+  if (!(std::isfinite(log_period_s) && log_period_s >= 0))
+    throw InputError(ParamErrorMessage("CascadeConfig", "log_period_s", log_period_s,
+                                       "must be finite and >= 0 (0: no logger)"));
 }
 
 Cascade BuildCascade(const CascadeConfig& cfg) {
@@ -119,6 +121,14 @@ Cascade BuildCascade(const CascadeConfig& cfg) {
   b.Connect(torque_hold->y(), mixer->torque_input());
   b.Connect(mixer->rotor_thrust_output(), plant->rotor_thrust_cmd_input());
 
+  Cascade out;
+  out.plant = plant;
+  out.metric = metric;
+  out.metric_block = metric_block;
+  if (cfg.log_period_s == 0) {
+    out.diagram = b.Build("cascade");
+    return out;
+  }
   std::vector<LogChannel> channels = {
       LogChannel::Like(plant->state_output(), "state"),
       LogChannel::Like(e_R, "e_R"),
@@ -138,10 +148,6 @@ Cascade BuildCascade(const CascadeConfig& cfg) {
   b.Connect(torque_hold->y(), logger->GetInputPort("torque_Nm_B"));
   b.Connect(plant->rotor_thrust_output(), logger->GetInputPort("rotor_thrust_N"));
 
-  Cascade out;
-  out.plant = plant;
-  out.metric = metric;
-  out.metric_block = metric_block;
   out.logger = logger;
   out.diagram = b.Build("cascade");
   return out;
@@ -151,14 +157,14 @@ CascadeRun RunCascade(const CascadeConfig& config) {
   Cascade c = BuildCascade(config);
   CascadeRun run;
   run.config = config;
-  run.columns = c.logger->column_names();
+  if (c.logger != nullptr) run.columns = c.logger->column_names();
   const auto t0 = std::chrono::steady_clock::now();
   Simulator sim(*c.diagram, nullptr, config.simulator);
   sim.AdvanceTo(config.duration_s);
   run.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   run.steps = sim.num_steps();
-  run.log = c.logger->log(sim.context());
+  if (c.logger != nullptr) run.log = c.logger->log(sim.context());
   return run;
 }
 

@@ -70,6 +70,9 @@ struct CascadeConfig {
   PlantInitialState initial;
   ReferenceConfig reference;
   double duration_s = 5.0;
+  /// Logger period; 0 builds the cascade without a logger (runs that only
+  /// need a monitor, such as sweeps and benchmarks: CascadeRun::log is
+  /// then empty).
   double log_period_s = 0.001;
 
   /// Throws InputError naming the field and value.
@@ -84,7 +87,7 @@ struct Cascade {
   const RotationErrorMetric* metric = nullptr;
   /// The metric block, catalogue or custom.
   const System* metric_block = nullptr;
-  const Logger* logger = nullptr;
+  const Logger* logger = nullptr;  ///< nullptr when log_period_s is 0
 };
 
 /// Builds the cascade (docs/architecture.md) from one config. The logger records

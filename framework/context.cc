@@ -321,7 +321,7 @@ const AbstractValue& Context::EvalAbstractSlot(int slot) const {
   ThrowNoValue(slot);
 }
 
-const double* Context::EvalOutput(const OutputPort& port) const {
+int Context::OutputIndex(const OutputPort& port) const {
   auto it = flat_->output_index.find(&port);
   if (it == flat_->output_index.end())
     throw InputError("output port '" + port.FullName() +
@@ -329,7 +329,11 @@ const double* Context::EvalOutput(const OutputPort& port) const {
   if (port.type() == PortType::kAbstract)
     throw InputError("output port '" + port.FullName() +
                      "' is abstract; use EvalAbstractOutput");
-  return EvalGlobalOutput(it->second);
+  return it->second;
+}
+
+const double* Context::EvalOutput(const OutputPort& port) const {
+  return EvalGlobalOutput(OutputIndex(port));
 }
 
 const AbstractValue& Context::EvalAbstractOutput(const OutputPort& port) const {

@@ -176,6 +176,10 @@ class Context {
 
   /// Evaluates any output port below this context's system.
   const double* EvalOutput(const OutputPort& port) const;
+  /// The index of a numeric output port below this context's system, for
+  /// EvalGlobalOutput: code that reads an output every step (a monitor)
+  /// looks it up once. Throws InputError like EvalOutput.
+  int OutputIndex(const OutputPort& port) const;
   const AbstractValue& EvalAbstractOutput(const OutputPort& port) const;
 
   /// Internal (used by LeafContext and the simulator).

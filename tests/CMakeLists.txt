@@ -119,6 +119,11 @@ add_test(NAME interrupt_reproduce
 set_tests_properties(diagram_schema diagrams_doc_commands results_doc interrupt_reproduce
                      PROPERTIES TIMEOUT 600)
 
+# plant_bench's hand-written baselines fly the framework's trajectories.
+add_library(roterr_hand_written STATIC benchmarks/hand_written.cc)
+target_link_libraries(roterr_hand_written PUBLIC roterr::diagrams PRIVATE roterr_warnings)
+roterr_add_test(hand_written_test benchmarks/hand_written_test.cc LIBS roterr_hand_written)
+
 if(ROTERR_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()

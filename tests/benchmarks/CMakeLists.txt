@@ -6,6 +6,6 @@ target_link_libraries(framework_bench PRIVATE roterr::diagrams
                       benchmark::benchmark roterr_warnings)
 
 add_executable(plant_bench plant_bench.cc)
-target_link_libraries(plant_bench PRIVATE roterr::diagrams SimTKsimbody
+target_link_libraries(plant_bench PRIVATE roterr::diagrams roterr_hand_written SimTKsimbody
                       benchmark::benchmark roterr_warnings)
 roterr_simbody_sources(plant_bench.cc)

@@ -1,13 +1,21 @@
-// Plant speed: steps per second of each plant inside a diagram (hover
-// thrust from a constant block) at 1 kHz with RK4, and of a raw Simbody
-// loop written here with Simbody's API (set q and u, realize Acceleration,
-// read qdot and udot, hand-written RK4), the baseline the framework's
-// overhead is measured against. Counter "steps_per_s".
+// Plant and cascade speed, each against a baseline measured in the same
+// run, so that the ratios hold on any machine:
+// - each plant inside a diagram (hover thrust from a constant block) at
+//   1 kHz with RK4, and a raw Simbody loop written here with Simbody's API
+//   (set q and u, realize Acceleration, read qdot and udot, hand-written
+//   RK4). Counter "steps_per_s".
+// - the paper's cascade in the framework against the same math written as
+//   one plain loop (hand_written.h), and against a much simpler hover loop.
+//   Each iteration runs the baseline and the framework back to back, so
+//   the ratio counters compare runs made under the same load.
+#include <chrono>
+#include <cmath>
 #include <memory>
 
 #include <Simbody.h>
 #include <benchmark/benchmark.h>
 
+#include "hand_written.h"
 #include "roterr/diagrams/cascade.h"
 #include "roterr/diagrams/paper_experiments.h"
 #include "roterr/framework/diagram_builder.h"
@@ -125,6 +133,134 @@ void BM_Cascade(benchmark::State& state) {
   state.SetLabel(state.range(0) ? "simbody" : "rigid_body");
 }
 BENCHMARK(BM_Cascade)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// ------------------------------------------------------------------------
+// The cascade against hand-written code.
+
+double Seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Experiment 3 (diagonal step, metric E) on the rigid-body plant for 5 s:
+// the paper's longest travel, and the hand-written loop's configuration.
+CascadeConfig LongRun(bool log) {
+  CascadeConfig c = PaperConfig(PaperExperiments()[2], MetricId::kE, PlantType::kRigidBody);
+  c.duration_s = 5.0;
+  c.log_period_s = log ? 0.001 : 0.0;
+  return c;
+}
+
+// What a sweep keeps of a run instead of its trajectory, updated every step
+// by a simulator monitor: largest tilt, lowest altitude, largest distance
+// from the start-to-goal line, final distance to the goal.
+struct SweepMeasures {
+  double max_tilt_rad = 0;
+  double min_z_m = INFINITY;
+  double max_line_distance_m = 0;
+  double final_error_m = 0;
+};
+
+// Runs the built cascade once for config.duration_s in a fresh context
+// with the measures' monitor; returns the steps taken.
+int64_t RunBuilt(const Cascade& cascade, const CascadeConfig& config, SweepMeasures* m) {
+  Simulator sim(*cascade.diagram, nullptr, config.simulator);
+  const Context& context = sim.context();
+  const int p_index = context.OutputIndex(cascade.plant->position_output());
+  const int R_index = context.OutputIndex(cascade.plant->attitude_output());
+  const Eigen::Vector3d start_W = config.initial.p_W;
+  const Eigen::Vector3d goal_W = config.reference.p_W;
+  const Eigen::Vector3d line_W = (goal_W - start_W).normalized();
+  sim.set_monitor(
+      [&](const Simulator& s) {
+        const Eigen::Map<const Eigen::Vector3d> p_W(s.context().EvalGlobalOutput(p_index));
+        const Eigen::Map<const Eigen::Matrix3d> R_WB(s.context().EvalGlobalOutput(R_index));
+        m->max_tilt_rad = std::max(
+            m->max_tilt_rad, std::atan2(std::hypot(R_WB(0, 2), R_WB(1, 2)), R_WB(2, 2)));
+        m->min_z_m = std::min(m->min_z_m, p_W.z());
+        const Eigen::Vector3d d_W = p_W - start_W;
+        m->max_line_distance_m =
+            std::max(m->max_line_distance_m, (d_W - d_W.dot(line_W) * line_W).norm());
+        m->final_error_m = (p_W - goal_W).norm();
+      },
+      1);
+  sim.AdvanceTo(config.duration_s);
+  return sim.num_steps();
+}
+
+// Building the diagram and its first context: paid once per sweep, not per
+// run.
+void BM_CascadeBuild(benchmark::State& state) {
+  const CascadeConfig c = LongRun(false);
+  for (auto _ : state) {
+    Cascade cascade = BuildCascade(c);
+    benchmark::DoNotOptimize(cascade.diagram->CreateDefaultContext());
+  }
+}
+BENCHMARK(BM_CascadeBuild)->Unit(benchmark::kMicrosecond);
+
+// Framework / hand-written time for the same 5 s run (diagram built once,
+// outside the timing). Arg 0: no logger, the sweep measures' monitor every
+// step (goal: ratio <= 1.5). Arg 1: the logger recording every 1 ms
+// (goal: ratio <= 2.5). Counters: steps per second of both, and the ratio.
+void BM_CascadeVsHandWritten(benchmark::State& state) {
+  const bool log = state.range(0) != 0;
+  const CascadeConfig c = LongRun(log);
+  const Cascade cascade = BuildCascade(c);
+  double t_framework = 0, t_hand = 0;
+  int64_t steps = 0;
+  SweepMeasures m;
+  for (auto _ : state) {
+    auto t0 = std::chrono::steady_clock::now();
+    const bench::HandWrittenRun hand = bench::HandWrittenCascade(c);
+    t_hand += Seconds(t0);
+    benchmark::DoNotOptimize(hand.x_final.data());
+    t0 = std::chrono::steady_clock::now();
+    if (log) {
+      Simulator sim(*cascade.diagram, nullptr, c.simulator);
+      sim.AdvanceTo(c.duration_s);
+      benchmark::DoNotOptimize(cascade.logger->log(sim.context()).values.data());
+      steps += sim.num_steps();
+    } else {
+      steps += RunBuilt(cascade, c, &m);
+    }
+    t_framework += Seconds(t0);
+  }
+  state.counters["framework_steps_per_s"] = static_cast<double>(steps) / t_framework;
+  state.counters["hand_steps_per_s"] = static_cast<double>(steps) / t_hand;
+  state.counters["ratio"] = t_framework / t_hand;
+  state.SetLabel(log ? "logger every 1 ms" : "no logger, monitor every step");
+}
+BENCHMARK(BM_CascadeVsHandWritten)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The speed of the full cascade (framework, no logger, monitor) and of the
+// hand-written cascade as fractions of the simple hover loop's speed
+// (goal: cascade_vs_hover >= 0.4).
+void BM_CascadeVsHover(benchmark::State& state) {
+  const CascadeConfig c = LongRun(false);
+  const Cascade cascade = BuildCascade(c);
+  double t_framework = 0, t_hand = 0, t_hover = 0;
+  int64_t steps = 0, hover_steps = 0;
+  SweepMeasures m;
+  for (auto _ : state) {
+    auto t0 = std::chrono::steady_clock::now();
+    const bench::HandWrittenRun hover = bench::HoverLoop(c.vehicle, c.duration_s, 1e-3);
+    t_hover += Seconds(t0);
+    hover_steps += hover.steps;
+    benchmark::DoNotOptimize(hover.x_final.data());
+    t0 = std::chrono::steady_clock::now();
+    const bench::HandWrittenRun hand = bench::HandWrittenCascade(c);
+    t_hand += Seconds(t0);
+    benchmark::DoNotOptimize(hand.x_final.data());
+    t0 = std::chrono::steady_clock::now();
+    steps += RunBuilt(cascade, c, &m);
+    t_framework += Seconds(t0);
+  }
+  const double hover_rate = static_cast<double>(hover_steps) / t_hover;
+  state.counters["hover_steps_per_s"] = hover_rate;
+  state.counters["cascade_vs_hover"] = static_cast<double>(steps) / t_framework / hover_rate;
+  state.counters["hand_vs_hover"] = static_cast<double>(steps) / t_hand / hover_rate;
+}
+BENCHMARK(BM_CascadeVsHover)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace roterr
