@@ -34,6 +34,7 @@ const ParamSchema& AttitudeCommandParams::Schema() {
 }
 
 AttitudeCommand::AttitudeCommand(const AttitudeCommandParams& params) {
+  DeclareTimeIndependent();
   DeclareParameters(params);
   const std::vector<std::string> xyz = {"x", "y", "z"};
   a_des_ = &DeclareVectorInputPort("a_des_W", 3, xyz);
@@ -45,6 +46,7 @@ AttitudeCommand::AttitudeCommand(const AttitudeCommandParams& params) {
   SetInputDefault(*j_, Eigen::Vector3d::Zero());
   SetInputDefault(*s_, Eigen::Vector3d::Zero());
   SetInputDefault(*a_ref_, Eigen::Vector3d::Zero());
+  command_ = DeclareCacheEntry(15, &AttitudeCommand::CalcCommand);
   DeclareRotationOutputPort("R_WD", &AttitudeCommand::CalcAttitude);
   DeclareScalarOutputPort("thrust_N", &AttitudeCommand::CalcThrust);
   DeclareVectorOutputPort("w_des_B", 3, &AttitudeCommand::CalcRate,
@@ -53,18 +55,32 @@ AttitudeCommand::AttitudeCommand(const AttitudeCommandParams& params) {
                           PortDeps::All(), xyz);
 }
 
-Eigen::Matrix3d AttitudeCommand::DesiredAttitude(const LeafContext& c) const {
+void AttitudeCommand::CalcCommand(const LeafContext& c, VectorOut command) const {
   const auto& p = c.params<AttitudeCommandParams>();
-  const Eigen::Vector3d f_W =
-      Eigen::Vector3d(a_des_->Eval(c)) + p.gravity_mps2 * Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d z_B_W = R_WB_->EvalRotation(c).col(2);
-  return DesiredAttitudeFromThrustAndYaw(ThrustDirection(f_W, z_B_W),
-                                         yaw_->Eval(c)[0]);
+  const Eigen::Vector3d g_W = p.gravity_mps2 * Eigen::Vector3d::UnitZ();
+  const Eigen::Map<const Eigen::Matrix3d> R_WB = R_WB_->EvalRotation(c);
+  const auto yaw = yaw_->Eval(c);
+  const Eigen::Vector3d f_W = Eigen::Vector3d(a_des_->Eval(c)) + g_W;
+  const Eigen::Matrix3d R_WD =
+      DesiredAttitudeFromThrustAndYaw(ThrustDirection(f_W, R_WB.col(2)), yaw[0]);
+  Eigen::Map<Eigen::Matrix3d>(command.data()) = R_WD;
+  if (!p.tracking_feedforward) {
+    command.tail<6>().setZero();
+    return;
+  }
+  // The rates of the reference's own attitude (built from a_ref, not from
+  // the feedback-corrected a_des: feedback has no known derivatives),
+  // expressed in the current body frame.
+  const DesiredRates r = DesiredRatesFromFlatOutputs(
+      Eigen::Vector3d(a_ref_->Eval(c)) + g_W, j_->Eval(c), s_->Eval(c), yaw[0], yaw[1], yaw[2]);
+  const Eigen::Matrix3d R_BD = R_WB.transpose() * R_WD;
+  command.segment<3>(9) = R_BD * r.w_D;
+  command.segment<3>(12) = R_BD * r.alpha_D;
 }
 
 void AttitudeCommand::CalcAttitude(const LeafContext& c,
                                    Eigen::Map<Eigen::Matrix3d> R_WD) const {
-  R_WD = DesiredAttitude(c);
+  R_WD = Eigen::Map<const Eigen::Matrix3d>(c.EvalCache(command_).data());
 }
 
 double AttitudeCommand::CalcThrust(const LeafContext& c) const {
@@ -77,38 +93,12 @@ double AttitudeCommand::CalcThrust(const LeafContext& c) const {
   return std::clamp(p.mass_kg * u, p.thrust_min_N, p.thrust_max_N);
 }
 
-namespace {
-// The rates of the reference's own attitude (built from a_ref, not from
-// the feedback-corrected a_des: feedback has no known derivatives).
-DesiredRates ReferenceRates(const LeafContext& c, const InputPort& a_ref,
-                            const InputPort& j, const InputPort& s,
-                            const InputPort& yaw, double g) {
-  const Eigen::Vector3d f_W = Eigen::Vector3d(a_ref.Eval(c)) + g * Eigen::Vector3d::UnitZ();
-  const auto y = yaw.Eval(c);
-  return DesiredRatesFromFlatOutputs(f_W, j.Eval(c), s.Eval(c), y[0], y[1], y[2]);
-}
-}  // namespace
-
 void AttitudeCommand::CalcRate(const LeafContext& c, VectorOut w_des_B) const {
-  const auto& p = c.params<AttitudeCommandParams>();
-  if (!p.tracking_feedforward) {
-    w_des_B.setZero();
-    return;
-  }
-  const DesiredRates r = ReferenceRates(c, *a_ref_, *j_, *s_, *yaw_, p.gravity_mps2);
-  const Eigen::Matrix3d R_BD = R_WB_->EvalRotation(c).transpose() * DesiredAttitude(c);
-  w_des_B = R_BD * r.w_D;
+  w_des_B = c.EvalCache(command_).segment<3>(9);
 }
 
 void AttitudeCommand::CalcAccel(const LeafContext& c, VectorOut alpha_des_B) const {
-  const auto& p = c.params<AttitudeCommandParams>();
-  if (!p.tracking_feedforward) {
-    alpha_des_B.setZero();
-    return;
-  }
-  const DesiredRates r = ReferenceRates(c, *a_ref_, *j_, *s_, *yaw_, p.gravity_mps2);
-  const Eigen::Matrix3d R_BD = R_WB_->EvalRotation(c).transpose() * DesiredAttitude(c);
-  alpha_des_B = R_BD * r.alpha_D;
+  alpha_des_B = c.EvalCache(command_).segment<3>(12);
 }
 
 }  // namespace roterr

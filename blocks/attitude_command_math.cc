@@ -41,6 +41,11 @@ DesiredRates DesiredRatesFromFlatOutputs(const Eigen::Vector3d& f_W,
                                          double yaw_rad, double yaw_rate_radps,
                                          double yaw_accel_radps2,
                                          double delta_s) {
+  // A reference at rest in thrust and yaw (a set point) has R_WD(t)
+  // constant: its rates are zero exactly, not the difference quotients'
+  // round-off (about 1e-10 rad/s^2 in alpha).
+  if (j_W.isZero(0) && s_W.isZero(0) && yaw_rate_radps == 0 && yaw_accel_radps2 == 0)
+    return DesiredRates{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   auto attitude_at = [&](double dt) {
     const Eigen::Vector3d f = f_W + j_W * dt + 0.5 * s_W * dt * dt;
     const double psi =

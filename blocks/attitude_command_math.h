@@ -31,6 +31,8 @@ Eigen::Vector3d ThrustDirection(const Eigen::Vector3d& f_W,
 /// flat outputs' second-order Taylor expansion (step `delta_s`), which is
 /// exact to O(delta^2) (about 1e-8 rad/s with the default) and needs no
 /// special cases where the closed-form expressions divide by |y_c x z|.
+/// When j, s and the yaw rate and acceleration are all zero, both rates
+/// are exactly zero.
 struct DesiredRates {
   Eigen::Vector3d w_D;      ///< rad/s, desired frame
   Eigen::Vector3d alpha_D;  ///< rad/s^2, desired frame

@@ -28,6 +28,7 @@ const ParamSchema& AttitudeControllerParams::Schema() {
 }
 
 AttitudeController::AttitudeController(const AttitudeControllerParams& params) {
+  DeclareTimeIndependent();
   DeclareParameters(params);
   const std::vector<std::string> xyz = {"x", "y", "z"};
   e_R_ = &DeclareVectorInputPort("e_R_B", 3, xyz);

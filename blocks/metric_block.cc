@@ -30,6 +30,7 @@ const ParamSchema& MetricParams::Schema() {
 RotationErrorMetric::RotationErrorMetric(MetricId id,
                                          const MetricParams& params)
     : id_(id) {
+  DeclareTimeIndependent();
   MetricName(id);  // Throws for an out-of-range id.
   DeclareParameters(params);
   R_WB_ = &DeclareRotationInputPort("R_WB");

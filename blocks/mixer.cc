@@ -5,6 +5,7 @@
 namespace roterr {
 
 Mixer::Mixer(const QuadrotorParams& vehicle, MixerParams::Mode mode) {
+  DeclareTimeIndependent();
   vehicle.Validate();
   params_.mode = mode;
   params_.rotor_thrust_min_N = vehicle.rotor_thrust_min_N;

@@ -14,6 +14,7 @@ const ParamSchema& PositionControllerParams::Schema() {
 }
 
 PositionController::PositionController(const PositionControllerParams& params) {
+  DeclareTimeIndependent();
   DeclareParameters(params);
   const std::vector<std::string> xyz = {"x", "y", "z"};
   p_ = &DeclareVectorInputPort("position_W", 3, xyz);

@@ -6,6 +6,7 @@ namespace roterr {
 
 ReferenceSource::ReferenceSource() {
   const std::vector<std::string> xyz = {"x", "y", "z"};
+  flat_ = DeclareCacheEntry(18, &ReferenceSource::CalcFlat);
   DeclareVectorOutputPort("p_des_W", 3, &ReferenceSource::CalcP, PortDeps::None(), xyz);
   DeclareVectorOutputPort("v_des_W", 3, &ReferenceSource::CalcV, PortDeps::None(), xyz);
   DeclareVectorOutputPort("a_ref_W", 3, &ReferenceSource::CalcA, PortDeps::None(), xyz);
@@ -15,14 +16,27 @@ ReferenceSource::ReferenceSource() {
                           {"yaw", "rate", "accel"});
 }
 
-void ReferenceSource::CalcP(const LeafContext& c, VectorOut y) const { y = Evaluate(c.time()).p_W; }
-void ReferenceSource::CalcV(const LeafContext& c, VectorOut y) const { y = Evaluate(c.time()).v_W; }
-void ReferenceSource::CalcA(const LeafContext& c, VectorOut y) const { y = Evaluate(c.time()).a_W; }
-void ReferenceSource::CalcJ(const LeafContext& c, VectorOut y) const { y = Evaluate(c.time()).j_W; }
-void ReferenceSource::CalcS(const LeafContext& c, VectorOut y) const { y = Evaluate(c.time()).s_W; }
-void ReferenceSource::CalcYaw(const LeafContext& c, VectorOut y) const {
+void ReferenceSource::CalcFlat(const LeafContext& c, VectorOut flat) const {
   const FlatReference r = Evaluate(c.time());
-  y << r.yaw_rad, r.yaw_rate_radps, r.yaw_accel_radps2;
+  flat << r.p_W, r.v_W, r.a_W, r.j_W, r.s_W, r.yaw_rad, r.yaw_rate_radps, r.yaw_accel_radps2;
+}
+void ReferenceSource::CalcP(const LeafContext& c, VectorOut y) const {
+  y = c.EvalCache(flat_).segment<3>(0);
+}
+void ReferenceSource::CalcV(const LeafContext& c, VectorOut y) const {
+  y = c.EvalCache(flat_).segment<3>(3);
+}
+void ReferenceSource::CalcA(const LeafContext& c, VectorOut y) const {
+  y = c.EvalCache(flat_).segment<3>(6);
+}
+void ReferenceSource::CalcJ(const LeafContext& c, VectorOut y) const {
+  y = c.EvalCache(flat_).segment<3>(9);
+}
+void ReferenceSource::CalcS(const LeafContext& c, VectorOut y) const {
+  y = c.EvalCache(flat_).segment<3>(12);
+}
+void ReferenceSource::CalcYaw(const LeafContext& c, VectorOut y) const {
+  y = c.EvalCache(flat_).segment<3>(15);
 }
 
 namespace {

@@ -39,12 +39,16 @@ class ReferenceSource : public LeafSystem {
   ReferenceSource();
 
  private:
+  // Evaluate(t) once per time, shared by the six outputs: p, v, a, j, s,
+  // then yaw, rate, accel (18 numbers).
+  void CalcFlat(const LeafContext& c, VectorOut flat) const;
   void CalcP(const LeafContext& c, VectorOut y) const;
   void CalcV(const LeafContext& c, VectorOut y) const;
   void CalcA(const LeafContext& c, VectorOut y) const;
   void CalcJ(const LeafContext& c, VectorOut y) const;
   void CalcS(const LeafContext& c, VectorOut y) const;
   void CalcYaw(const LeafContext& c, VectorOut y) const;
+  int flat_ = -1;
 };
 
 /// A constant position and yaw.

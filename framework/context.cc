@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <stdexcept>
 
 #include "roterr/framework/errors.h"
 #include "roterr/framework/leaf_system.h"
@@ -19,19 +20,26 @@ void LeafContext::ThrowNoAbstractState() const {
                    "' has no abstract state");
 }
 
+void LeafContext::ThrowReadsTime() const {
+  throw std::logic_error("block '" + root_->flat().leaves[leaf_].path + "' (" +
+                         system_->type_name() +
+                         ") declared itself independent of time "
+                         "(DeclareTimeIndependent) but reads the context's time");
+}
+
 void LeafContext::ThrowNoScratch() const {
   throw InputError("block '" + root_->flat().leaves[leaf_].path +
                    "' declared no scratch");
 }
 
 VectorOut LeafContext::mutable_continuous_state() {
-  root_->Invalidate();
+  root_->InvalidateContinuous();
   return VectorOut(root_->xc_.data() + xc_start_, xc_size_);
 }
 
 
 VectorOut LeafContext::mutable_discrete_state() {
-  root_->Invalidate();
+  root_->InvalidateDiscrete();
   return VectorOut(root_->xd_.data() + xd_start_, xd_size_);
 }
 
@@ -125,6 +133,7 @@ void Context::Init() {
     if (s.default_abstract_state())
       abstract_[i] = s.default_abstract_state()->Clone();
     lc.abstract_feeds_outputs_ = s.num_output_ports() > 0;
+    lc.time_independent_ = s.time_independent();
     scratch_[i] = s.MakeScratch();
   }
   // Output cache.
@@ -143,6 +152,75 @@ void Context::Init() {
       out_abstract_[g] = s.AllocateAbstractOutput(o.port);
   }
   out_values_.assign(off, 0.0);
+  // Cache entries.
+  first_cache_.resize(n_leaves);
+  int n_cache = 0, cache_size = 0;
+  for (int i = 0; i < n_leaves; ++i) {
+    const LeafSystem& s = *f.leaves[i].system;
+    first_cache_[i] = n_cache;
+    n_cache += s.num_cache_entries();
+    for (int k = 0; k < s.num_cache_entries(); ++k) cache_size += s.cache_calc(k).size;
+  }
+  cache_entries_.resize(n_cache);
+  cache_values_.assign(cache_size, 0.0);
+
+  // What each value can depend on, through feedthrough: bit 0 time or
+  // continuous state, bit 1 discrete state. A block's own calcs may read
+  // its continuous state, the time (unless it declared otherwise) and its
+  // discrete state; a state view reads exactly its state.
+  constexpr uint8_t kContinuous = 1, kDiscrete = 2;
+  auto own = [&](int leaf) {
+    const LeafSystem& s = *f.leaves[leaf].system;
+    uint8_t d = 0;
+    if (s.num_continuous_states() > 0 || !s.time_independent()) d |= kContinuous;
+    if (s.num_discrete_states() > 0) d |= kDiscrete;
+    return d;
+  };
+  auto port_of = [&](int g) -> const OutputPort& {
+    return f.leaves[f.outputs[g].leaf].system->get_output_port(f.outputs[g].port);
+  };
+  out_deps_.assign(n_out, 0);
+  for (int g = 0; g < n_out; ++g) {
+    const OutputPort& port = port_of(g);
+    switch (port.state_view()) {
+      case OutputPort::StateView::kContinuous: out_deps_[g] = kContinuous; break;
+      case OutputPort::StateView::kDiscrete: out_deps_[g] = kDiscrete; break;
+      case OutputPort::StateView::kNone: out_deps_[g] = own(f.outputs[g].leaf); break;
+    }
+  }
+  auto input_deps = [&](int leaf, int input) -> uint8_t {
+    const int src = f.slots[f.leaves[leaf].first_slot + input].source_output;
+    return src >= 0 ? out_deps_[src] : 0;
+  };
+  // Propagate along feedthrough until nothing changes (at most one pass
+  // per output in a chain; the passes are cheap).
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int g = 0; g < n_out; ++g) {
+      const OutputPort& port = port_of(g);
+      if (port.state_view() != OutputPort::StateView::kNone) continue;
+      const int leaf = f.outputs[g].leaf;
+      uint8_t d = out_deps_[g];
+      if (port.deps().all) {
+        const int n_in = f.leaves[leaf].system->num_input_ports();
+        for (int i = 0; i < n_in; ++i) d |= input_deps(leaf, i);
+      } else {
+        for (int i : port.deps().inputs) d |= input_deps(leaf, i);
+      }
+      if (d != out_deps_[g]) {
+        out_deps_[g] = d;
+        changed = true;
+      }
+    }
+  }
+  // A cache entry may read any input of its block.
+  cache_deps_.assign(n_cache, 0);
+  for (int i = 0; i < n_leaves; ++i) {
+    uint8_t d = own(i);
+    for (int k = 0; k < f.leaves[i].system->num_input_ports(); ++k) d |= input_deps(i, k);
+    for (int k = 0; k < f.leaves[i].system->num_cache_entries(); ++k)
+      cache_deps_[first_cache_[i] + k] = d;
+  }
   const int n_slots = static_cast<int>(f.slots.size());
   slots_.resize(n_slots);
   fixed_.resize(n_slots);
@@ -161,12 +239,27 @@ void Context::RebindLeaves() {
   }
   for (size_t i = 0; i < leaves_.size(); ++i)
     leaves_[i].slots_ = slots_.data() + leaves_[i].first_slot_;
+  int cache_offset = 0;
+  for (size_t i = 0; i < leaves_.size(); ++i) {
+    const LeafSystem& sys = *f.leaves[i].system;
+    leaves_[i].cache_ = cache_entries_.data() + first_cache_[i];
+    for (int k = 0; k < sys.num_cache_entries(); ++k) {
+      OutEntry& e = cache_entries_[first_cache_[i] + k];
+      e.epoch = 0;
+      e.stamp = StampFor(cache_deps_[first_cache_[i] + k]);
+      e.data = cache_values_.data() + cache_offset;
+      e.leaf = &leaves_[i];
+      e.calc = &sys.cache_calc(k);
+      cache_offset += e.calc->size;
+    }
+  }
   for (size_t g = 0; g < outs_.size(); ++g) {
     const auto& o = f.outputs[g];
     const LeafSystem& sys = *f.leaves[o.leaf].system;
     const OutputPort& port = sys.get_output_port(o.port);
     const LeafContext& lc = leaves_[o.leaf];
     outs_[g].epoch = 0;
+    outs_[g].stamp = StampFor(out_deps_[g]);
     outs_[g].data = out_values_.data() + out_offset_[g];
     outs_[g].leaf = &lc;
     outs_[g].calc = &sys.output_calc(o.port);
@@ -200,6 +293,18 @@ void Context::RebindLeaves() {
   }
 }
 
+const uint64_t* Context::StampFor(uint8_t deps) const {
+  switch (deps) {
+    case 0:  // parameters and fixed inputs only: every change of those
+    case 2:  // invalidates everything, so the discrete counter serves
+      return &other_epoch_;
+    case 1:
+      return &xc_epoch_;
+    default:
+      return &epoch_;
+  }
+}
+
 std::unique_ptr<Context> Context::Clone() const {
   auto c = std::unique_ptr<Context>(new Context(*system_));
   c->time_ = time_;
@@ -220,7 +325,7 @@ std::unique_ptr<Context> Context::Clone() const {
 
 void Context::SetTime(double t) {
   time_ = t;
-  Invalidate();
+  InvalidateContinuous();
 }
 
 void Context::SetContinuousState(const Eigen::VectorXd& x) {
@@ -229,7 +334,7 @@ void Context::SetContinuousState(const Eigen::VectorXd& x) {
                      std::to_string(x.size()) + ", the system has " +
                      std::to_string(xc_.size()) + " continuous states");
   xc_ = x;
-  Invalidate();
+  InvalidateContinuous();
 }
 
 void Context::SetDiscreteState(const Eigen::VectorXd& x) {
@@ -238,7 +343,7 @@ void Context::SetDiscreteState(const Eigen::VectorXd& x) {
                      std::to_string(x.size()) + ", the system has " +
                      std::to_string(xd_.size()) + " discrete states");
   xd_ = x;
-  Invalidate();
+  InvalidateDiscrete();
 }
 
 LeafContext& Context::leaf(const System& leaf) {

@@ -20,10 +20,13 @@ class System;
 
 namespace detail {
 // One per global output of a context: the cache entry and how to compute it.
-// It is current when epoch >= the context's epoch; outputs that view state
-// in place have epoch = max and are never computed.
+// It is current when epoch >= *stamp, the context's counter of the changes
+// the value can depend on (any change; time and continuous state; other
+// changes such as discrete state). Outputs that view state in place have
+// epoch = max and are never computed.
 struct OutEntry {
   uint64_t epoch = 0;
+  const uint64_t* stamp = nullptr;
   double* data = nullptr;
   const LeafContext* leaf = nullptr;
   const OutputCalc* calc = nullptr;
@@ -41,6 +44,8 @@ class LeafContext {
  public:
   inline double time() const;
   const LeafSystem& system() const { return *system_; }
+  /// Throws std::logic_error for a block that declared itself independent
+  /// of time (LeafSystem::DeclareTimeIndependent) and reads it anyway.
   /// Where this leaf's states start in the whole context's state vectors.
   int continuous_state_start() const { return xc_start_; }
   int num_continuous_states() const { return xc_size_; }
@@ -94,6 +99,10 @@ class LeafContext {
     return *static_cast<T*>(scratch_);
   }
 
+  /// Cache entry `index` of this leaf (LeafSystem::DeclareCacheEntry),
+  /// computed if the context changed since it last was.
+  inline VectorIn EvalCache(int index) const;
+
   /// Input port `i` of this leaf (the port's own Eval is the usual way).
   inline const double* EvalInput(int i) const;
   const AbstractValue& EvalAbstractInput(int i) const;
@@ -104,6 +113,7 @@ class LeafContext {
   void InvalidateRoot();
   [[noreturn]] void ThrowNoAbstractState() const;
   [[noreturn]] void ThrowNoScratch() const;
+  [[noreturn]] void ThrowReadsTime() const;
 
   Context* root_ = nullptr;
   const LeafSystem* system_ = nullptr;
@@ -112,9 +122,11 @@ class LeafContext {
   int xd_start_ = 0, xd_size_ = 0;
   int first_slot_ = 0;
   const detail::SlotEntry* slots_ = nullptr;  // this leaf's input slots
+  detail::OutEntry* cache_ = nullptr;         // this leaf's cache entries
   const void* params_ = nullptr;
   void* abstract_ = nullptr;
   bool abstract_feeds_outputs_ = false;  // the leaf has output ports
+  bool time_independent_ = false;        // LeafSystem::time_independent()
   void* scratch_ = nullptr;
 };
 
@@ -147,13 +159,13 @@ class Context {
     const double* src = x.data();
     double* dst = xc_.data();
     for (Eigen::Index i = 0, n = xc_.size(); i < n; ++i) dst[i] = src[i];
-    ++epoch_;
+    InvalidateContinuous();
   }
   /// For integrators: sets the time, invalidates the cache and returns the
   /// continuous state for writing in place (no copy).
   double* SetTimeAndWriteContinuousState(double t) {
     time_ = t;
-    ++epoch_;
+    InvalidateContinuous();
     return xc_.data();
   }
   const Eigen::VectorXd& discrete_state() const { return xd_; }
@@ -185,9 +197,9 @@ class Context {
   /// Internal (used by LeafContext and the simulator).
   const double* EvalGlobalOutput(int g) const {
     OutEntry& o = outs_[g];
-    if (o.epoch < epoch_) {
+    if (o.epoch < *o.stamp) {
       o.calc->fn(*o.calc, *o.leaf, o.data);
-      o.epoch = epoch_;
+      o.epoch = *o.stamp;
     }
     return o.data;
   }
@@ -196,9 +208,9 @@ class Context {
     const SlotEntry& s = slots_[slot];
     if (s.out != nullptr) {
       OutEntry& o = *s.out;
-      if (o.epoch < epoch_) {
+      if (o.epoch < *o.stamp) {
         o.calc->fn(*o.calc, *o.leaf, o.data);
-        o.epoch = epoch_;
+        o.epoch = *o.stamp;
       }
       return o.data;
     }
@@ -210,8 +222,28 @@ class Context {
   /// The numeric output cache, for the simulator's finite-value check.
   const std::vector<double>& output_buffer() const { return out_values_; }
   int output_offset(int g) const { return out_offset_[g]; }
-  void Invalidate() { ++epoch_; }
-  /// Changes whenever the cache is invalidated (for the simulator).
+  /// Marks every cached value stale.
+  void Invalidate() {
+    ++epoch_;
+    ++xc_epoch_;
+    ++other_epoch_;
+  }
+  /// Marks stale what can depend on time or continuous state: outputs of
+  /// blocks that hold continuous state or read time, and everything
+  /// downstream of them. Values that depend on discrete state and
+  /// parameters only (a mixer behind zero-order holds) stay.
+  void InvalidateContinuous() {
+    ++epoch_;
+    ++xc_epoch_;
+  }
+  /// Marks stale what can depend on discrete state; the controller outputs
+  /// upstream of the holds, computed from the continuous state, stay.
+  void InvalidateDiscrete() {
+    ++epoch_;
+    ++other_epoch_;
+  }
+  /// Changes whenever anything in the cache is invalidated (for the
+  /// simulator).
   uint64_t epoch() const { return epoch_; }
 
  private:
@@ -227,7 +259,7 @@ class Context {
   const System* system_;
   std::shared_ptr<const FlatSystem> flat_;
   double time_ = 0.0;
-  uint64_t epoch_ = 1;
+  uint64_t epoch_ = 1, xc_epoch_ = 1, other_epoch_ = 1;
   Eigen::VectorXd xc_, xd_;
   std::vector<LeafContext> leaves_;
   std::vector<std::unique_ptr<AbstractValue>> params_;
@@ -240,6 +272,16 @@ class Context {
   mutable std::vector<OutEntry> outs_;
   mutable std::vector<std::unique_ptr<AbstractValue>> out_abstract_;
 
+  // Cache entries of all leaves (DeclareCacheEntry), leaf by leaf.
+  mutable std::vector<double> cache_values_;
+  mutable std::vector<OutEntry> cache_entries_;
+  std::vector<int> first_cache_;  // per leaf
+  // What each global output and each cache entry can depend on: bit 0
+  // time or continuous state, bit 1 discrete state (Init works it out
+  // through the feedthrough of every block).
+  std::vector<uint8_t> out_deps_, cache_deps_;
+  const uint64_t* StampFor(uint8_t deps) const;
+
   // Where each slot reads from.
   std::vector<SlotEntry> slots_;
   std::vector<Eigen::VectorXd> fixed_;  // per slot; empty unless fixed
@@ -251,7 +293,10 @@ class Context {
 
 namespace roterr {
 
-inline double LeafContext::time() const { return root_->time_; }
+inline double LeafContext::time() const {
+  if (time_independent_) ThrowReadsTime();
+  return root_->time_;
+}
 
 inline VectorIn LeafContext::continuous_state() const {
   return VectorIn(root_->xc_.data() + xc_start_, xc_size_);
@@ -261,13 +306,22 @@ inline VectorIn LeafContext::discrete_state() const {
   return VectorIn(root_->xd_.data() + xd_start_, xd_size_);
 }
 
+inline VectorIn LeafContext::EvalCache(int index) const {
+  detail::OutEntry& o = cache_[index];
+  if (o.epoch < *o.stamp) {
+    o.calc->fn(*o.calc, *o.leaf, o.data);
+    o.epoch = *o.stamp;
+  }
+  return VectorIn(o.data, o.calc->size);
+}
+
 inline const double* LeafContext::EvalInput(int i) const {
   const detail::SlotEntry& s = slots_[i];
   if (s.out != nullptr) {
     detail::OutEntry& o = *s.out;
-    if (o.epoch < root_->epoch_) {
+    if (o.epoch < *o.stamp) {
       o.calc->fn(*o.calc, *o.leaf, o.data);
-      o.epoch = root_->epoch_;
+      o.epoch = *o.stamp;
     }
     return o.data;
   }

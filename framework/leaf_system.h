@@ -61,6 +61,10 @@ class LeafSystem : public System {
     return abstract0_.get();
   }
 
+  /// Whether the block declared that nothing it computes reads time
+  /// (DeclareTimeIndependent).
+  bool time_independent() const { return time_independent_; }
+
   /// Whether the block declared per-context scratch (DeclareScratch).
   bool has_scratch() const { return static_cast<bool>(scratch_make_); }
   /// A new scratch object for a new context (nullptr without scratch).
@@ -74,6 +78,9 @@ class LeafSystem : public System {
     c.fn(c, context, out);
   }
   const OutputCalc& output_calc(int port) const { return calcs_[port]; }
+  /// Cache entries (DeclareCacheEntry): how many, and how each is computed.
+  int num_cache_entries() const { return static_cast<int>(cache_calcs_.size()); }
+  const OutputCalc& cache_calc(int index) const { return cache_calcs_[index]; }
   /// Computes abstract output port `port` into `out`.
   void CalcAbstractOutput(int port, const LeafContext& context,
                           AbstractValue* out) const;
@@ -173,6 +180,29 @@ class LeafSystem : public System {
     abstract_models_.back() = std::make_unique<Value<T>>(model);
     return port;
   }
+
+  /// Declares a cache entry: `size` numbers computed by `calc` from the
+  /// context, kept until the context changes like an output's value, and
+  /// read with LeafContext::EvalCache(index). For work several outputs of
+  /// the block share (a desired attitude that the attitude, rate and
+  /// acceleration outputs all need): each output reads the entry instead
+  /// of repeating the work. Not a port: nothing outside the block sees it.
+  /// Returns the entry's index.
+  template <typename S>
+  int DeclareCacheEntry(int size, void (S::*calc)(const LeafContext&, VectorOut) const) {
+    cache_calcs_.push_back(MakeCalc(calc, &VectorTrampoline<S>, size));
+    return static_cast<int>(cache_calcs_.size()) - 1;
+  }
+
+  /// Declares that none of the block's calc methods, updates or cache
+  /// entries reads the context's time: its outputs change only with its
+  /// inputs, state and parameters. A context then keeps them across a
+  /// change of time or continuous state that none of its inputs sees: a
+  /// mixer behind zero-order holds is computed once per hold update, not
+  /// at every integrator stage. Blocks that declare nothing are taken to
+  /// read time. A block that declares this and then reads time gets
+  /// std::logic_error from LeafContext::time().
+  void DeclareTimeIndependent() { time_independent_ = true; }
 
   /// Declares the continuous state (once per block): its size, the name of
   /// each component (for errors and logs) and its default value.
@@ -303,6 +333,7 @@ class LeafSystem : public System {
   void AddEvent(PeriodicEvent e);
 
   std::vector<OutputCalc> calcs_;
+  std::vector<OutputCalc> cache_calcs_;
   std::vector<std::function<void(const LeafContext&, AbstractValue*)>>
       abstract_calcs_;
   std::vector<std::unique_ptr<AbstractValue>> abstract_models_;
@@ -313,6 +344,7 @@ class LeafSystem : public System {
   std::unique_ptr<AbstractValue> params0_;
   std::unique_ptr<AbstractValue> abstract0_;
   std::function<std::shared_ptr<void>()> scratch_make_;
+  bool time_independent_ = false;
 };
 
 }  // namespace roterr

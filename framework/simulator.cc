@@ -1,9 +1,9 @@
 #include "roterr/framework/simulator.h"
 
 #include <algorithm>
-#include <cfloat>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <limits>
 #include <string>
@@ -142,22 +142,13 @@ void Simulator::EvalDerivatives(double t, const Eigen::VectorXd& x,
   EvalDerivativesAtContext(xdot);
 }
 
-double Simulator::NextEventTime(double t) const {
-  double next = std::numeric_limits<double>::infinity();
-  for (const Event& ev : events_) {
-    const double period = ev.event->period_s;
-    const double offset = ev.event->offset_s;
-    double te;
-    if (t < offset - TimeTolerance(offset)) {
-      te = offset;
-    } else {
-      double k = std::ceil((t - offset) / period);
-      te = offset + k * period;
-      if (te <= t + TimeTolerance(t)) te = offset + (k + 1) * period;
-    }
-    next = std::min(next, te);
-  }
-  return next;
+double Simulator::NextTimeOf(const PeriodicEvent& e, double t) {
+  const double period = e.period_s;
+  const double offset = e.offset_s;
+  if (t < offset - TimeTolerance(offset)) return offset;
+  const double k = std::ceil((t - offset) / period);
+  const double te = offset + k * period;
+  return te <= t + TimeTolerance(t) ? offset + (k + 1) * period : te;
 }
 
 void Simulator::FireEvents(double t) {
@@ -215,16 +206,25 @@ void Simulator::AdvanceTo(double t_final) {
     LeafContext& lc = context_->leaf_at(i);
     lc.system().Reserve(lc, t_final);
   }
+  // Each event's next firing time, worked out once here (the context's
+  // time may have been set since the last call) and then only for the
+  // events that fire.
+  for (Event& ev : events_) ev.next_s = NextTimeOf(*ev.event, context_->time());
   while (context_->time() < t_final) {
-    const double t_event = NextEventTime(context_->time());
+    double t_event = std::numeric_limits<double>::infinity();
+    for (const Event& ev : events_) t_event = std::min(t_event, ev.next_s);
     const bool event_first = t_event <= t_final + TimeTolerance(t_final);
     const double t_target = event_first ? t_event : t_final;
-    IntegrateTo(t_target);
-    if (event_first) FireEvents(t_target);
+    IntegrateTo(t_target, event_first);
+    if (!event_first) continue;
+    FireEvents(t_target);
+    for (Event& ev : events_)
+      if (ev.next_s <= t_target + TimeTolerance(t_target))
+        ev.next_s = NextTimeOf(*ev.event, t_target);
   }
 }
 
-void Simulator::IntegrateTo(double t_target) {
+void Simulator::IntegrateTo(double t_target, bool events_follow) {
   if (context_->continuous_state().size() == 0) {
     context_->SetTime(t_target);
     return;
@@ -238,7 +238,7 @@ void Simulator::IntegrateTo(double t_target) {
       }
       const bool last = remaining <= options_.step_s * (1 + 1e-9);
       BeforeStep();
-      StepRk4(last ? remaining : options_.step_s);
+      StepRk4(last ? remaining : options_.step_s, !(last && events_follow));
       if (last) context_->SetTime(t_target);
     }
     return;
@@ -256,7 +256,7 @@ void Simulator::IntegrateTo(double t_target) {
     if (last) h = remaining;
     double err = 0;
     BeforeStep();
-    if (StepDormandPrince(h, &err)) {
+    if (StepDormandPrince(h, &err, !(last && events_follow))) {
       const double factor =
           err == 0 ? 5.0 : std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0);
       // A step shortened to land on an event says nothing about the step
@@ -365,7 +365,7 @@ void Simulator::BeforeStep() {
              "capped by step_s needs a larger step_s)"));
 }
 
-void Simulator::StepRk4(double h) {
+void Simulator::StepRk4(double h, bool check_outputs) {
   // Plain loops over raw arrays, stages written straight into the
   // context's state: for the state sizes of block diagrams this is
   // measurably cheaper than Eigen's dynamic-size expressions and copies.
@@ -388,7 +388,7 @@ void Simulator::StepRk4(double h) {
   x = context_->SetTimeAndWriteContinuousState(t + h);
   for (int i = 0; i < n; ++i) x[i] = x0[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   ++num_steps_;
-  if (options_.check_finite) CheckFinite();
+  if (options_.check_finite) CheckFinite(check_outputs);
 }
 
 double Simulator::InitialStep(double t_target) {
@@ -420,7 +420,7 @@ double Simulator::InitialStep(double t_target) {
   return std::min({100 * h0, h1, options_.step_s});
 }
 
-bool Simulator::StepDormandPrince(double h, double* err_norm) {
+bool Simulator::StepDormandPrince(double h, double* err_norm, bool check_outputs) {
   const double t = context_->time();
   x0_ = context_->continuous_state();
   if (fsal_valid_) {
@@ -463,11 +463,26 @@ bool Simulator::StepDormandPrince(double h, double* err_norm) {
   // The context already sits at (t + h, xnew) from the k7 evaluation.
   fsal_valid_ = true;
   ++num_steps_;
-  if (options_.check_finite) CheckFinite();
+  if (options_.check_finite) CheckFinite(check_outputs);
   return true;
 }
 
-void Simulator::CheckFinite() const {
+namespace {
+// Whether any of v[0..n) is NaN or infinite: its exponent bits are all
+// ones. Written on the bits so that the compiler vectorizes it.
+bool AnyNonFinite(const double* v, size_t n) {
+  constexpr uint64_t kExponent = 0x7ff0000000000000ull;
+  uint64_t bad = 0;
+  for (size_t i = 0; i < n; ++i) {
+    uint64_t bits;
+    std::memcpy(&bits, v + i, sizeof bits);
+    bad |= static_cast<uint64_t>((bits & kExponent) == kExponent);
+  }
+  return bad != 0;
+}
+}  // namespace
+
+void Simulator::CheckFinite(bool outputs) const {
   const Context& c = *context_;
   const FlatSystem& f = c.flat();
   auto state_error = [&](bool continuous, int index, double value) {
@@ -493,11 +508,10 @@ void Simulator::CheckFinite() const {
   const Eigen::VectorXd& xc = c.continuous_state();
   const Eigen::VectorXd& xd_all = c.discrete_state();
   const std::vector<double>& out_all = c.output_buffer();
-  // Fast path, one branch: |v| <= DBL_MAX is false exactly for NaN and inf.
-  bool bad = false;
-  for (Eigen::Index i = 0; i < xc.size(); ++i) bad |= !(std::abs(xc[i]) <= DBL_MAX);
-  for (Eigen::Index i = 0; i < xd_all.size(); ++i) bad |= !(std::abs(xd_all[i]) <= DBL_MAX);
-  for (double v : out_all) bad |= !(std::abs(v) <= DBL_MAX);
+  // Fast path: one pass over each buffer, one branch.
+  const bool bad = AnyNonFinite(xc.data(), static_cast<size_t>(xc.size())) ||
+                   AnyNonFinite(xd_all.data(), static_cast<size_t>(xd_all.size())) ||
+                   (outputs && AnyNonFinite(out_all.data(), out_all.size()));
   if (!bad) return;
   if (!xc.allFinite())
     for (int i = 0; i < xc.size(); ++i)
@@ -508,7 +522,7 @@ void Simulator::CheckFinite() const {
       if (!std::isfinite(xd[i])) state_error(false, i, xd[i]);
   const std::vector<double>& buf = c.output_buffer();
   Eigen::Map<const Eigen::VectorXd> all(buf.data(), buf.size());
-  if (all.allFinite()) return;
+  if (!outputs || all.allFinite()) return;
   for (int g = 0; g < static_cast<int>(f.outputs.size()); ++g) {
     const auto& o = f.outputs[g];
     const OutputPort& port = f.leaves[o.leaf].system->get_output_port(o.port);

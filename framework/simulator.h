@@ -88,17 +88,22 @@ class Simulator {
   struct Event {
     int leaf;
     const PeriodicEvent* event;
+    double next_s = 0;  // its next firing time (kept by AdvanceTo)
   };
   void EvalDerivatives(double t, const Eigen::VectorXd& x,
                        Eigen::VectorXd* xdot);
   void EvalDerivativesAtContext(Eigen::VectorXd* xdot);
-  double NextEventTime(double t) const;
+  static double NextTimeOf(const PeriodicEvent& e, double t);
   void FireEvents(double t);
-  void IntegrateTo(double t_target);
-  void StepRk4(double h);
-  bool StepDormandPrince(double h, double* err_norm);
+  // Steps to t_target. With events_follow, FireEvents runs at t_target
+  // next and checks everything there, so the last step checks only the
+  // state.
+  void IntegrateTo(double t_target, bool events_follow);
+  void StepRk4(double h, bool check_outputs);
+  bool StepDormandPrince(double h, double* err_norm, bool check_outputs);
   double InitialStep(double t_target);
-  void CheckFinite() const;
+  // Throws naming the first non-finite state (or output, with outputs).
+  void CheckFinite(bool outputs = true) const;
   void BeforeStep();
   std::string StateName(int continuous_index) const;
   int LargestErrorIndex() const;

@@ -30,7 +30,8 @@ Eigen::Matrix3d PlantInitialState::FromQuaternion(double w, double x, double y,
 }
 
 QuadrotorPlant::QuadrotorPlant(const QuadrotorParams& params, int engine_states,
-                               std::vector<std::string> engine_state_names)
+                               std::vector<std::string> engine_state_names,
+                               StoredOutputs stored)
     : params_(params),
       engine_states_(engine_states),
       engine_state_names_(std::move(engine_state_names)) {
@@ -39,12 +40,25 @@ QuadrotorPlant::QuadrotorPlant(const QuadrotorParams& params, int engine_states,
   cmd_ = &DeclareVectorInputPort("rotor_thrust_cmd_N", 4, {"0", "1", "2", "3"});
   f_ext_ = &DeclareVectorInputPort("external_force_N_W", 3, xyz);
   SetInputDefault(*f_ext_, Eigen::Vector3d::Zero());
-  DeclareVectorOutputPort("position_W", 3, &QuadrotorPlant::CalcPosition,
-                          PortDeps::None(), xyz);
-  DeclareVectorOutputPort("velocity_W", 3, &QuadrotorPlant::CalcVelocity,
-                          PortDeps::None(), xyz);
+  // Outputs the engine stores as they are read its state in place.
+  if (stored.p_W >= 0) {
+    DeclareStateOutputPort("position_W", stored.p_W, 3, xyz);
+  } else {
+    DeclareVectorOutputPort("position_W", 3, &QuadrotorPlant::CalcPosition,
+                            PortDeps::None(), xyz);
+  }
+  if (stored.v_W >= 0) {
+    DeclareStateOutputPort("velocity_W", stored.v_W, 3, xyz);
+  } else {
+    DeclareVectorOutputPort("velocity_W", 3, &QuadrotorPlant::CalcVelocity,
+                            PortDeps::None(), xyz);
+  }
   DeclareRotationOutputPort("R_WB", &QuadrotorPlant::CalcAttitude, PortDeps::None());
-  DeclareVectorOutputPort("w_B", 3, &QuadrotorPlant::CalcRate, PortDeps::None(), xyz);
+  if (stored.w_B >= 0) {
+    DeclareStateOutputPort("w_B", stored.w_B, 3, xyz);
+  } else {
+    DeclareVectorOutputPort("w_B", 3, &QuadrotorPlant::CalcRate, PortDeps::None(), xyz);
+  }
   DeclareVectorOutputPort("rotor_thrust_N", 4, &QuadrotorPlant::CalcRotors,
                           has_motor_state() ? PortDeps::None() : PortDeps::On({0}),
                           {"0", "1", "2", "3"});
@@ -121,9 +135,9 @@ void QuadrotorPlant::CalcRotors(const LeafContext& c, VectorOut y) const {
 }
 void QuadrotorPlant::CalcState(const LeafContext& c, VectorOut y) const {
   Eigen::Vector3d p, v, w;
-  Eigen::Matrix3d R;
-  EngineOutputs(c.continuous_state().data(), &p, &v, &R, &w);
-  Eigen::Quaterniond q(R);
+  const double* x = c.continuous_state().data();
+  EngineOutputs(x, &p, &v, nullptr, &w);
+  Eigen::Quaterniond q = EngineQuaternionWB(x);
   if (q.w() < 0) q.coeffs() *= -1;  // one of q, -q: the one with w >= 0
   y << p, v, q.w(), q.x(), q.y(), q.z(), w;
 }
@@ -139,7 +153,10 @@ std::vector<std::string> RigidBodyStateNames() {
 
 RigidBodyQuadrotorPlant::RigidBodyQuadrotorPlant(const QuadrotorParams& params,
                                                  const PlantInitialState& initial)
-    : QuadrotorPlant(params, RigidBodyState::kSize, RigidBodyStateNames()) {
+    : QuadrotorPlant(params, RigidBodyState::kSize, RigidBodyStateNames(),
+                     {RigidBodyState::kPositionW, RigidBodyState::kVelocityW,
+                      RigidBodyState::kAngularVelocityB}),
+      model_(this->params()) {
   Init(initial);
 }
 
@@ -153,7 +170,7 @@ void RigidBodyQuadrotorPlant::EngineDerivatives(const LeafContext&, const double
                                                 const Eigen::Vector4d& thrust_N,
                                                 const Eigen::Vector3d& f_ext_N_W,
                                                 double* xdot) const {
-  RigidBodyDerivatives(params(), x, thrust_N, f_ext_N_W, xdot);
+  model_.Derivatives(x, thrust_N, f_ext_N_W, xdot);
 }
 
 void RigidBodyQuadrotorPlant::EngineOutputs(const double* x, Eigen::Vector3d* p_W,
@@ -164,6 +181,10 @@ void RigidBodyQuadrotorPlant::EngineOutputs(const double* x, Eigen::Vector3d* p_
   if (v_W) *v_W = Eigen::Map<const Eigen::Vector3d>(x + RigidBodyState::kVelocityW);
   if (R_WB) *R_WB = RigidBodyRotationWB(x);
   if (w_B) *w_B = Eigen::Map<const Eigen::Vector3d>(x + RigidBodyState::kAngularVelocityB);
+}
+
+Eigen::Quaterniond RigidBodyQuadrotorPlant::EngineQuaternionWB(const double* x) const {
+  return RigidBodyQuaternionWB(x);
 }
 
 // ---------------------------------------------------------------- Simbody
@@ -190,7 +211,9 @@ SimbodyQuadrotorPlant::SimbodyQuadrotorPlant(const QuadrotorParams& params,
                                              RotorModel rotor_model,
                                              const PlantInitialState& initial)
     : QuadrotorPlant(params, rotor_model == RotorModel::kBodies ? 21 : 13,
-                     SimbodyStateNames(rotor_model)),
+                     SimbodyStateNames(rotor_model),
+                     // q = (quaternion, p_W[, rotor angles]), u = (w_W, v_W, ...)
+                     {4, rotor_model == RotorModel::kBodies ? 14 : 10, -1}),
       rotor_model_(rotor_model),
       layout_(std::make_unique<SimbodyQuadrotorModel>(params, ToModel(rotor_model))) {
   if (layout_->num_states() != engine_states())
@@ -223,6 +246,11 @@ void SimbodyQuadrotorPlant::EngineOutputs(const double* x, Eigen::Vector3d* p_W,
                                           Eigen::Vector3d* v_W, Eigen::Matrix3d* R_WB,
                                           Eigen::Vector3d* w_B) const {
   layout_->ReadOutputs(x, p_W, v_W, R_WB, w_B);
+}
+
+Eigen::Quaterniond SimbodyQuadrotorPlant::EngineQuaternionWB(const double* x) const {
+  // The free mobilizer's q starts with its quaternion (w, x, y, z).
+  return Eigen::Quaterniond(x[0], x[1], x[2], x[3]).normalized();
 }
 
 }  // namespace roterr

@@ -4,6 +4,7 @@
 
 #include "roterr/blocks/quadrotor_params.h"
 #include "roterr/framework/leaf_system.h"
+#include "roterr/plants/rigid_body_dynamics.h"
 
 namespace roterr {
 
@@ -53,8 +54,14 @@ class QuadrotorPlant : public LeafSystem {
   void SetInitialState(LeafContext& context, const PlantInitialState& s) const;
 
  protected:
+  /// Where an engine stores p_W, v_W and w_B as plain entries of its
+  /// state (-1: not stored, computed by EngineOutputs). Stored ones become
+  /// outputs that view the state in place, with no calc at all.
+  struct StoredOutputs {
+    int p_W = -1, v_W = -1, w_B = -1;
+  };
   QuadrotorPlant(const QuadrotorParams& params, int engine_states,
-                 std::vector<std::string> engine_state_names);
+                 std::vector<std::string> engine_state_names, StoredOutputs stored);
   /// Finishes construction: declares the state from `initial`.
   void Init(const PlantInitialState& initial);
 
@@ -71,6 +78,9 @@ class QuadrotorPlant : public LeafSystem {
   virtual void EngineOutputs(const double* x, Eigen::Vector3d* p_W,
                              Eigen::Vector3d* v_W, Eigen::Matrix3d* R_WB,
                              Eigen::Vector3d* w_B) const = 0;
+  /// q_WB, normalised, read from the engine's state for the `state`
+  /// output (no round trip through R_WB).
+  virtual Eigen::Quaterniond EngineQuaternionWB(const double* x) const = 0;
 
  private:
   void DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot) const override;
@@ -105,6 +115,9 @@ class RigidBodyQuadrotorPlant final : public QuadrotorPlant {
                          double* xdot) const override;
   void EngineOutputs(const double* x, Eigen::Vector3d* p_W, Eigen::Vector3d* v_W,
                      Eigen::Matrix3d* R_WB, Eigen::Vector3d* w_B) const override;
+  Eigen::Quaterniond EngineQuaternionWB(const double* x) const override;
+
+  RigidBodyModel model_;
 };
 
 class SimbodyQuadrotorModel;
@@ -138,6 +151,7 @@ class SimbodyQuadrotorPlant final : public QuadrotorPlant {
                          double* xdot) const override;
   void EngineOutputs(const double* x, Eigen::Vector3d* p_W, Eigen::Vector3d* v_W,
                      Eigen::Matrix3d* R_WB, Eigen::Vector3d* w_B) const override;
+  Eigen::Quaterniond EngineQuaternionWB(const double* x) const override;
   RotorModel rotor_model_;
   // For the state layout and the outputs only (const methods that never
   // call Simbody); derivatives use the context's own model (scratch).

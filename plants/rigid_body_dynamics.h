@@ -22,6 +22,26 @@ struct RigidBodyState {
   static constexpr int kSize = 13;
 };
 
+/// What the rigid-body equations below need from QuadrotorParams, worked
+/// out once (the inverse inertia, each rotor's torque per newton), so that
+/// a plant evaluating them thousands of times per simulated second does
+/// not redo it per call.
+class RigidBodyModel {
+ public:
+  /// Does not validate params.
+  explicit RigidBodyModel(const QuadrotorParams& params);
+  /// The same as RigidBodyDerivatives(params, ...) below.
+  void Derivatives(const double* x, const Eigen::Vector4d& rotor_thrust_N,
+                   const Eigen::Vector3d& external_force_N_W, double* xdot) const;
+
+ private:
+  double mass_kg_, gravity_mps2_, drag_Ns_per_m_;
+  Eigen::Matrix3d J_, J_inv_;
+  // Column i: the body torque of rotor i per newton of its thrust,
+  // r_i x e3 - spin_i * drag_ratio * e3.
+  Eigen::Matrix<double, 3, 4> torque_per_N_B_;
+};
+
 /// Newton-Euler equations of the quadrotor as one rigid body (rotors locked
 /// to the frame, no gyroscopic rotor effects):
 ///   p_dot = v
@@ -31,7 +51,8 @@ struct RigidBodyState {
 /// x and xdot hold RigidBodyState::kSize doubles and may not alias. The
 /// quaternion is normalised for the rotation only; q_dot uses q as stored,
 /// which keeps |q| constant along exact solutions. Allocation-free; does not
-/// validate params.
+/// validate params. Builds a RigidBodyModel per call: code that evaluates
+/// often keeps one.
 void RigidBodyDerivatives(const QuadrotorParams& params, const double* x,
                           const Eigen::Vector4d& rotor_thrust_N,
                           const Eigen::Vector3d& external_force_N_W,
@@ -42,6 +63,10 @@ Eigen::Quaterniond RigidBodyQuaternionWB(const double* x);
 
 /// R_WB (body to world) from the normalised quaternion in x.
 Eigen::Matrix3d RigidBodyRotationWB(const double* x);
+
+/// The body z axis in W, R_WB e3, from the quaternion in x (normalised):
+/// the only column of R_WB the thrust needs.
+Eigen::Vector3d RigidBodyZAxisW(const double* x);
 
 /// Writes a rigid-body state. R_WB must be a rotation matrix (orthonormal
 /// to 1e-6, det +1); throws InputError otherwise. The stored

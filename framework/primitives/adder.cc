@@ -10,6 +10,7 @@ Adder::Adder(int num_inputs, int size)
 }
 
 Adder::Adder(const std::vector<double>& signs, int size) : signs_(signs) {
+  DeclareTimeIndependent();
   if (signs.empty())
     throw InputError("Adder: needs at least one input");
   for (double s : signs)

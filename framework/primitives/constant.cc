@@ -21,6 +21,7 @@ Constant::Constant(const Eigen::VectorXd& value)
     : Constant(ConstantParams{value}) {}
 
 Constant::Constant(const ConstantParams& params) {
+  DeclareTimeIndependent();
   DeclareParameters(params);
   DeclareVectorOutputPort<&Constant::CalcY>(
       "y", static_cast<int>(params.value.size()), PortDeps::None());

@@ -14,6 +14,7 @@ const ParamSchema& GainParams::Schema() {
 Gain::Gain(int size, double k) : Gain(size, GainParams{Eigen::VectorXd::Constant(1, k)}) {}
 
 Gain::Gain(int size, const GainParams& params) {
+  DeclareTimeIndependent();
   if (params.k.size() != 1 && params.k.size() != size)
     throw InputError(ParamErrorMessage("GainParams", "k", params.k,
                                        "must have size 1 or " +

@@ -9,6 +9,7 @@ ZeroOrderHold::ZeroOrderHold(int size, double period_s, double offset_s)
 ZeroOrderHold::ZeroOrderHold(int size, double period_s, double offset_s,
                              const Eigen::VectorXd& initial_value)
     : period_s_(period_s) {
+  DeclareTimeIndependent();
   if (initial_value.size() != size)
     throw InputError("ZeroOrderHold: initial value has size " +
                      std::to_string(initial_value.size()) + ", expected " +

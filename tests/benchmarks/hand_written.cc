@@ -19,17 +19,17 @@ using State = Eigen::Matrix<double, 13, 1>;
 
 // One RK4 step of the rigid body with the rotor thrusts held, written the
 // way the simulator writes it.
-void Rk4Step(const QuadrotorParams& vehicle, const Eigen::Vector4d& rotors_N, double h,
+void Rk4Step(const RigidBodyModel& vehicle, const Eigen::Vector4d& rotors_N, double h,
              State* x) {
   const Eigen::Vector3d f_ext_W = Eigen::Vector3d::Zero();
   State x0 = *x, xt, k1, k2, k3, k4;
-  RigidBodyDerivatives(vehicle, x0.data(), rotors_N, f_ext_W, k1.data());
+  vehicle.Derivatives(x0.data(), rotors_N, f_ext_W, k1.data());
   xt = x0 + 0.5 * h * k1;
-  RigidBodyDerivatives(vehicle, xt.data(), rotors_N, f_ext_W, k2.data());
+  vehicle.Derivatives(xt.data(), rotors_N, f_ext_W, k2.data());
   xt = x0 + 0.5 * h * k2;
-  RigidBodyDerivatives(vehicle, xt.data(), rotors_N, f_ext_W, k3.data());
+  vehicle.Derivatives(xt.data(), rotors_N, f_ext_W, k3.data());
   xt = x0 + h * k3;
-  RigidBodyDerivatives(vehicle, xt.data(), rotors_N, f_ext_W, k4.data());
+  vehicle.Derivatives(xt.data(), rotors_N, f_ext_W, k4.data());
   *x = x0 + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
 }
 
@@ -50,6 +50,7 @@ HandWrittenRun HandWrittenCascade(const CascadeConfig& c, bool record_positions)
           "needs control_rate_hz = 1 / step_s");
 
   const QuadrotorParams& veh = c.vehicle;
+  const RigidBodyModel model(veh);
   const MetricId metric = MetricFromName(c.metric);
   const MetricOptions metric_options = c.metric_params.options();
   const Eigen::Matrix4d A_inv = AllocationMatrix(veh).inverse();
@@ -102,7 +103,7 @@ HandWrittenRun HandWrittenCascade(const CascadeConfig& c, bool record_positions)
     if (n > c.attitude.max_torque_norm_Nm) tau_B *= c.attitude.max_torque_norm_Nm / n;
     const Eigen::Vector4d rotors_N = Mix(mixer, A_inv, thrust_N, tau_B);
 
-    Rk4Step(veh, rotors_N, h, &x);
+    Rk4Step(model, rotors_N, h, &x);
     ++run.steps;
     if (record_positions) run.p_W.push_back(x.segment<3>(RigidBodyState::kPositionW));
   }
@@ -112,6 +113,7 @@ HandWrittenRun HandWrittenCascade(const CascadeConfig& c, bool record_positions)
 
 HandWrittenRun HoverLoop(const QuadrotorParams& veh, double duration_s, double step_s) {
   const Eigen::Matrix4d A_inv = AllocationMatrix(veh).inverse();
+  const RigidBodyModel model(veh);
   const Eigen::Vector3d kR(0.8, 0.8, 0.2), kw(0.12, 0.12, 0.06);  // N m, N m s
   const double kp_z = 6.0, kv_z = 4.0;
   State x;
@@ -131,7 +133,7 @@ HandWrittenRun HoverLoop(const QuadrotorParams& veh, double duration_s, double s
     const Eigen::Vector3d tau_B = -2.0 * sign * kR.cwiseProduct(q_v) - kw.cwiseProduct(w_B);
     const Eigen::Vector4d rotors_N =
         A_inv * Eigen::Vector4d(thrust_N, tau_B.x(), tau_B.y(), tau_B.z());
-    Rk4Step(veh, rotors_N, step_s, &x);
+    Rk4Step(model, rotors_N, step_s, &x);
     ++run.steps;
   }
   run.x_final = x;
