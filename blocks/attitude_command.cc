@@ -59,23 +59,24 @@ void AttitudeCommand::CalcCommand(const LeafContext& c, VectorOut command) const
   const auto& p = c.params<AttitudeCommandParams>();
   const Eigen::Vector3d g_W = p.gravity_mps2 * Eigen::Vector3d::UnitZ();
   const Eigen::Map<const Eigen::Matrix3d> R_WB = R_WB_->EvalRotation(c);
-  const auto yaw = yaw_->Eval(c);
-  const Eigen::Vector3d f_W = Eigen::Vector3d(a_des_->Eval(c)) + g_W;
+  const Eigen::Vector3d yaw = yaw_->EvalFixed<3>(c);
+  const Eigen::Vector3d f_W = a_des_->EvalFixed<3>(c) + g_W;
   const Eigen::Matrix3d R_WD =
       DesiredAttitudeFromThrustAndYaw(ThrustDirection(f_W, R_WB.col(2)), yaw[0]);
   Eigen::Map<Eigen::Matrix3d>(command.data()) = R_WD;
   if (!p.tracking_feedforward) {
-    command.tail<6>().setZero();
+    Eigen::Map<Eigen::Matrix<double, 6, 1>>(command.data() + 9).setZero();
     return;
   }
   // The rates of the reference's own attitude (built from a_ref, not from
   // the feedback-corrected a_des: feedback has no known derivatives),
   // expressed in the current body frame.
-  const DesiredRates r = DesiredRatesFromFlatOutputs(
-      Eigen::Vector3d(a_ref_->Eval(c)) + g_W, j_->Eval(c), s_->Eval(c), yaw[0], yaw[1], yaw[2]);
+  const DesiredRates r =
+      DesiredRatesFromFlatOutputs(a_ref_->EvalFixed<3>(c) + g_W, j_->EvalFixed<3>(c),
+                                  s_->EvalFixed<3>(c), yaw[0], yaw[1], yaw[2]);
   const Eigen::Matrix3d R_BD = R_WB.transpose() * R_WD;
-  command.segment<3>(9) = R_BD * r.w_D;
-  command.segment<3>(12) = R_BD * r.alpha_D;
+  Eigen::Map<Eigen::Vector3d>(command.data() + 9) = R_BD * r.w_D;
+  Eigen::Map<Eigen::Vector3d>(command.data() + 12) = R_BD * r.alpha_D;
 }
 
 void AttitudeCommand::CalcAttitude(const LeafContext& c,
@@ -86,7 +87,7 @@ void AttitudeCommand::CalcAttitude(const LeafContext& c,
 double AttitudeCommand::CalcThrust(const LeafContext& c) const {
   const auto& p = c.params<AttitudeCommandParams>();
   const Eigen::Vector3d f_W =
-      Eigen::Vector3d(a_des_->Eval(c)) + p.gravity_mps2 * Eigen::Vector3d::UnitZ();
+      a_des_->EvalFixed<3>(c) + p.gravity_mps2 * Eigen::Vector3d::UnitZ();
   const double u = p.thrust_mode == ThrustMode::kProjectZ
                        ? f_W.dot(R_WB_->EvalRotation(c).col(2))
                        : f_W.norm();
@@ -94,11 +95,11 @@ double AttitudeCommand::CalcThrust(const LeafContext& c) const {
 }
 
 void AttitudeCommand::CalcRate(const LeafContext& c, VectorOut w_des_B) const {
-  w_des_B = c.EvalCache(command_).segment<3>(9);
+  Eigen::Map<Eigen::Vector3d>(w_des_B.data()) = c.EvalCache(command_).segment<3>(9);
 }
 
 void AttitudeCommand::CalcAccel(const LeafContext& c, VectorOut alpha_des_B) const {
-  alpha_des_B = c.EvalCache(command_).segment<3>(12);
+  Eigen::Map<Eigen::Vector3d>(alpha_des_B.data()) = c.EvalCache(command_).segment<3>(12);
 }
 
 }  // namespace roterr

@@ -43,18 +43,18 @@ AttitudeController::AttitudeController(const AttitudeControllerParams& params) {
 
 void AttitudeController::CalcTorque(const LeafContext& c, VectorOut tau) const {
   const auto& p = c.params<AttitudeControllerParams>();
-  const Eigen::Vector3d w_B = w_->Eval(c);
-  const Eigen::Vector3d w_des_B = w_des_->Eval(c);  // R_BD w_D
+  const Eigen::Vector3d w_B = w_->EvalFixed<3>(c);
+  const Eigen::Vector3d w_des_B = w_des_->EvalFixed<3>(c);  // R_BD w_D
   // d/dt (R_BD w_D) seen in B is R_BD alpha_D - w_B x (R_BD w_D): with both
   // terms the rate error obeys e_w' = -K_R e_R - K_w e_w exactly.
   const Eigen::Vector3d alpha_B =
-      -p.kR_per_s2.cwiseProduct(Eigen::Vector3d(e_R_->Eval(c))) -
+      -p.kR_per_s2.cwiseProduct(e_R_->EvalFixed<3>(c)) -
       p.kw_per_s.cwiseProduct(w_B - w_des_B) - w_B.cross(w_des_B) +
-      Eigen::Vector3d(alpha_des_->Eval(c));
+      alpha_des_->EvalFixed<3>(c);
   Eigen::Vector3d t = p.inertia_kgm2 * alpha_B + w_B.cross(p.inertia_kgm2 * w_B);
   const double n = t.norm();
   if (n > p.max_torque_norm_Nm) t *= p.max_torque_norm_Nm / n;
-  tau = t;
+  Eigen::Map<Eigen::Vector3d>(tau.data()) = t;
 }
 
 }  // namespace roterr

@@ -47,7 +47,8 @@ void RotationErrorMetric::CalcErrorB(const LeafContext& context,
                                      VectorOut e_R_B) const {
   const Eigen::Matrix3d R_WB = R_WB_->EvalRotation(context);
   const Eigen::Matrix3d R_WD = R_WD_->EvalRotation(context);
-  e_R_B = EvalMetric(id_, R_WB, R_WD, context.params<MetricParams>().options());
+  Eigen::Map<Eigen::Vector3d>(e_R_B.data()) =
+      EvalMetric(id_, R_WB, R_WD, context.params<MetricParams>().options());
 }
 
 std::string MetricBlockTypeName(MetricId id) {

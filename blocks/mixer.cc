@@ -22,12 +22,13 @@ Mixer::Mixer(const QuadrotorParams& vehicle, MixerParams::Mode mode) {
 }
 
 void Mixer::CalcRotors(const LeafContext& c, VectorOut rotors) const {
-  rotors = Mix(params_, A_inv_, thrust_->EvalScalar(c), torque_->Eval(c));
+  Eigen::Map<Eigen::Vector4d>(rotors.data()) =
+      Mix(params_, A_inv_, thrust_->EvalScalar(c), torque_->EvalFixed<3>(c));
 }
 
 void Mixer::CalcWrench(const LeafContext& c, VectorOut wrench) const {
   const Eigen::Vector4d rotors =
-      Mix(params_, A_inv_, thrust_->EvalScalar(c), torque_->Eval(c));
+      Mix(params_, A_inv_, thrust_->EvalScalar(c), torque_->EvalFixed<3>(c));
   wrench = Wrench(A_, rotors);
 }
 

@@ -31,10 +31,11 @@ PositionController::PositionController(const PositionControllerParams& params) {
 void PositionController::CalcAccel(const LeafContext& context,
                                    VectorOut a_des) const {
   const auto& k = context.params<PositionControllerParams>();
-  const Eigen::Vector3d e_p = p_->Eval(context) - p_des_->Eval(context);
-  const Eigen::Vector3d e_v = v_->Eval(context) - v_des_->Eval(context);
-  a_des = -k.kp_per_s2.cwiseProduct(e_p) - k.kv_per_s.cwiseProduct(e_v) +
-          Eigen::Vector3d(a_ff_->Eval(context));
+  const Eigen::Vector3d e_p = p_->EvalFixed<3>(context) - p_des_->EvalFixed<3>(context);
+  const Eigen::Vector3d e_v = v_->EvalFixed<3>(context) - v_des_->EvalFixed<3>(context);
+  Eigen::Map<Eigen::Vector3d>(a_des.data()) = -k.kp_per_s2.cwiseProduct(e_p) -
+                                              k.kv_per_s.cwiseProduct(e_v) +
+                                              a_ff_->EvalFixed<3>(context);
 }
 
 }  // namespace roterr

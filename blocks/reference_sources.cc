@@ -17,26 +17,35 @@ ReferenceSource::ReferenceSource() {
 }
 
 void ReferenceSource::CalcFlat(const LeafContext& c, VectorOut flat) const {
-  const FlatReference r = Evaluate(c.time());
-  flat << r.p_W, r.v_W, r.a_W, r.j_W, r.s_W, r.yaw_rad, r.yaw_rate_radps, r.yaw_accel_radps2;
+  // A time-independent source (a set point) may not read the time.
+  const FlatReference r = Evaluate(time_independent() ? 0.0 : c.time());
+  double* f = flat.data();
+  Eigen::Map<Eigen::Vector3d>(f + 0) = r.p_W;
+  Eigen::Map<Eigen::Vector3d>(f + 3) = r.v_W;
+  Eigen::Map<Eigen::Vector3d>(f + 6) = r.a_W;
+  Eigen::Map<Eigen::Vector3d>(f + 9) = r.j_W;
+  Eigen::Map<Eigen::Vector3d>(f + 12) = r.s_W;
+  f[15] = r.yaw_rad;
+  f[16] = r.yaw_rate_radps;
+  f[17] = r.yaw_accel_radps2;
 }
 void ReferenceSource::CalcP(const LeafContext& c, VectorOut y) const {
-  y = c.EvalCache(flat_).segment<3>(0);
+  Eigen::Map<Eigen::Vector3d>(y.data()) = c.EvalCache(flat_).segment<3>(0);
 }
 void ReferenceSource::CalcV(const LeafContext& c, VectorOut y) const {
-  y = c.EvalCache(flat_).segment<3>(3);
+  Eigen::Map<Eigen::Vector3d>(y.data()) = c.EvalCache(flat_).segment<3>(3);
 }
 void ReferenceSource::CalcA(const LeafContext& c, VectorOut y) const {
-  y = c.EvalCache(flat_).segment<3>(6);
+  Eigen::Map<Eigen::Vector3d>(y.data()) = c.EvalCache(flat_).segment<3>(6);
 }
 void ReferenceSource::CalcJ(const LeafContext& c, VectorOut y) const {
-  y = c.EvalCache(flat_).segment<3>(9);
+  Eigen::Map<Eigen::Vector3d>(y.data()) = c.EvalCache(flat_).segment<3>(9);
 }
 void ReferenceSource::CalcS(const LeafContext& c, VectorOut y) const {
-  y = c.EvalCache(flat_).segment<3>(12);
+  Eigen::Map<Eigen::Vector3d>(y.data()) = c.EvalCache(flat_).segment<3>(12);
 }
 void ReferenceSource::CalcYaw(const LeafContext& c, VectorOut y) const {
-  y = c.EvalCache(flat_).segment<3>(15);
+  Eigen::Map<Eigen::Vector3d>(y.data()) = c.EvalCache(flat_).segment<3>(15);
 }
 
 namespace {
@@ -50,6 +59,7 @@ void CheckFinite(const char* who, const char* field, double v) {
 }  // namespace
 
 SetpointReference::SetpointReference(const Eigen::Vector3d& p_W, double yaw_rad) {
+  DeclareTimeIndependent();  // the same reference at every time
   CheckFinite("SetpointReference", "p_W", p_W);
   CheckFinite("SetpointReference", "yaw_rad", yaw_rad);
   ref_.p_W = p_W;

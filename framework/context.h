@@ -334,6 +334,13 @@ inline Eigen::Map<const Eigen::VectorXd> InputPort::Eval(
   return Eigen::Map<const Eigen::VectorXd>(context.EvalInput(index()), size());
 }
 
+template <int N>
+inline Eigen::Map<const Eigen::Matrix<double, N, 1>> InputPort::EvalFixed(
+    const LeafContext& context) const {
+  if (size() != N) ThrowSizeIsNot(N);
+  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(context.EvalInput(index()));
+}
+
 inline double InputPort::EvalScalar(const LeafContext& context) const {
   return *context.EvalInput(index());
 }

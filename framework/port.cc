@@ -1,5 +1,7 @@
 #include "roterr/framework/port.h"
 
+#include <stdexcept>
+
 #include "roterr/framework/context.h"
 #include "roterr/framework/system.h"
 
@@ -17,6 +19,11 @@ std::string_view PortTypeName(PortType type) {
 
 std::string PortBase::FullName() const {
   return system_->PathName() + "." + name_;
+}
+
+void InputPort::ThrowSizeIsNot(int n) const {
+  throw std::logic_error("input port '" + FullName() + "' has " + std::to_string(size()) +
+                         " components, read as " + std::to_string(n));
 }
 
 std::string PortBase::TypeDescription() const {

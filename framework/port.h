@@ -88,6 +88,13 @@ class InputPort : public PortBase {
 
   inline Eigen::Map<const Eigen::VectorXd> Eval(
       const LeafContext& context) const;
+  /// Eval as a fixed-size view, for a port of N components: the block's
+  /// arithmetic on it then compiles to straight-line code instead of
+  /// loops over a size known only at run time. Throws std::logic_error if
+  /// the port's size is not N.
+  template <int N>
+  inline Eigen::Map<const Eigen::Matrix<double, N, 1>> EvalFixed(
+      const LeafContext& context) const;
   inline double EvalScalar(const LeafContext& context) const;
   inline Eigen::Map<const Eigen::Matrix3d> EvalRotation(
       const LeafContext& context) const;
@@ -96,6 +103,7 @@ class InputPort : public PortBase {
 
  private:
   friend class LeafSystem;
+  [[noreturn]] void ThrowSizeIsNot(int n) const;
   bool has_default_ = false;
   Eigen::VectorXd default_;
 };

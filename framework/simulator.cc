@@ -142,25 +142,27 @@ void Simulator::EvalDerivatives(double t, const Eigen::VectorXd& x,
   EvalDerivativesAtContext(xdot);
 }
 
-double Simulator::NextTimeOf(const PeriodicEvent& e, double t) {
+double Simulator::NextIndexOf(const PeriodicEvent& e, double t) {
   const double period = e.period_s;
   const double offset = e.offset_s;
-  if (t < offset - TimeTolerance(offset)) return offset;
+  if (t < offset - TimeTolerance(offset)) return 0;
   const double k = std::ceil((t - offset) / period);
-  const double te = offset + k * period;
-  return te <= t + TimeTolerance(t) ? offset + (k + 1) * period : te;
+  return offset + k * period <= t + TimeTolerance(t) ? k + 1 : k;
 }
 
-void Simulator::FireEvents(double t) {
+void Simulator::FireEvents(double t, bool scheduled) {
   bool any_update = false;
-  auto due = [t](const PeriodicEvent& e) {
+  const double tol = TimeTolerance(t);
+  auto due = [t, tol, scheduled](const Event& ev) {
+    if (scheduled) return std::abs(ev.next_s - t) <= tol;
+    const PeriodicEvent& e = *ev.event;
     if (t < e.offset_s - TimeTolerance(e.offset_s)) return false;
     const double k = std::round((t - e.offset_s) / e.period_s);
-    return std::abs(e.offset_s + k * e.period_s - t) <= TimeTolerance(t);
+    return std::abs(e.offset_s + k * e.period_s - t) <= tol;
   };
   for (const Event& ev : events_) {
     if (ev.event->kind != PeriodicEvent::Kind::kDiscreteUpdate) continue;
-    if (!due(*ev.event)) continue;
+    if (!due(ev)) continue;
     if (!any_update) {
       xd_next_ = context_->discrete_state();
       any_update = true;
@@ -180,7 +182,7 @@ void Simulator::FireEvents(double t) {
   const uint64_t epoch_before = context_->epoch();
   for (const Event& ev : events_) {
     if (ev.event->kind != PeriodicEvent::Kind::kPublish) continue;
-    if (!due(*ev.event)) continue;
+    if (!due(ev)) continue;
     Located(*context_, ev.leaf, "the periodic publish",
             [&] { ev.event->publish(context_->leaf_at(ev.leaf)); });
   }
@@ -191,7 +193,7 @@ void Simulator::FireEvents(double t) {
 void Simulator::Initialize() {
   if (initialized_) return;
   initialized_ = true;
-  FireEvents(context_->time());
+  FireEvents(context_->time(), /*scheduled=*/false);
 }
 
 void Simulator::AdvanceTo(double t_final) {
@@ -209,7 +211,10 @@ void Simulator::AdvanceTo(double t_final) {
   // Each event's next firing time, worked out once here (the context's
   // time may have been set since the last call) and then only for the
   // events that fire.
-  for (Event& ev : events_) ev.next_s = NextTimeOf(*ev.event, context_->time());
+  for (Event& ev : events_) {
+    ev.k_next = NextIndexOf(*ev.event, context_->time());
+    ev.next_s = ev.event->offset_s + ev.k_next * ev.event->period_s;
+  }
   while (context_->time() < t_final) {
     double t_event = std::numeric_limits<double>::infinity();
     for (const Event& ev : events_) t_event = std::min(t_event, ev.next_s);
@@ -217,10 +222,14 @@ void Simulator::AdvanceTo(double t_final) {
     const double t_target = event_first ? t_event : t_final;
     IntegrateTo(t_target, event_first);
     if (!event_first) continue;
-    FireEvents(t_target);
-    for (Event& ev : events_)
-      if (ev.next_s <= t_target + TimeTolerance(t_target))
-        ev.next_s = NextTimeOf(*ev.event, t_target);
+    FireEvents(t_target, /*scheduled=*/true);
+    // The events that fired move on by one period.
+    const double tol = TimeTolerance(t_target);
+    for (Event& ev : events_) {
+      if (std::abs(ev.next_s - t_target) > tol) continue;
+      ev.k_next += 1;
+      ev.next_s = ev.event->offset_s + ev.k_next * ev.event->period_s;
+    }
   }
 }
 
@@ -468,17 +477,21 @@ bool Simulator::StepDormandPrince(double h, double* err_norm, bool check_outputs
 }
 
 namespace {
-// Whether any of v[0..n) is NaN or infinite: its exponent bits are all
-// ones. Written on the bits so that the compiler vectorizes it.
+// Whether any of v[0..n) is NaN or infinite, i.e. has all exponent bits
+// set. Adding 1 just above the mantissa to the exponent bits carries into
+// the sign bit exactly for those, so OR-ing the sums and testing the sign
+// bit finds one: integer operations without a branch per value, which the
+// compiler turns into SIMD code.
 bool AnyNonFinite(const double* v, size_t n) {
   constexpr uint64_t kExponent = 0x7ff0000000000000ull;
-  uint64_t bad = 0;
+  constexpr uint64_t kExponentOne = 0x0010000000000000ull;
+  uint64_t any = 0;
   for (size_t i = 0; i < n; ++i) {
     uint64_t bits;
     std::memcpy(&bits, v + i, sizeof bits);
-    bad |= static_cast<uint64_t>((bits & kExponent) == kExponent);
+    any |= (bits & kExponent) + kExponentOne;
   }
-  return bad != 0;
+  return (any >> 63) != 0;
 }
 }  // namespace
 

@@ -88,13 +88,18 @@ class Simulator {
   struct Event {
     int leaf;
     const PeriodicEvent* event;
-    double next_s = 0;  // its next firing time (kept by AdvanceTo)
+    // Its next firing, offset + k_next * period (kept by AdvanceTo).
+    double k_next = 0;
+    double next_s = 0;
   };
   void EvalDerivatives(double t, const Eigen::VectorXd& x,
                        Eigen::VectorXd* xdot);
   void EvalDerivativesAtContext(Eigen::VectorXd* xdot);
-  static double NextTimeOf(const PeriodicEvent& e, double t);
-  void FireEvents(double t);
+  // The index k of the first firing of e after t (beyond its tolerance).
+  static double NextIndexOf(const PeriodicEvent& e, double t);
+  // Fires the events due at t: with `scheduled`, those whose next_s is t
+  // (AdvanceTo's loop); otherwise those with any firing at t.
+  void FireEvents(double t, bool scheduled);
   // Steps to t_target. With events_follow, FireEvents runs at t_target
   // next and checks everything there, so the last step checks only the
   // state.

@@ -97,15 +97,15 @@ void QuadrotorPlant::SetInitialState(LeafContext& context,
 
 Eigen::Vector4d QuadrotorPlant::ActualThrust(const LeafContext& c) const {
   if (has_motor_state()) return c.continuous_state().tail<4>();
-  return cmd_->Eval(c);
+  return cmd_->EvalFixed<4>(c);
 }
 
 void QuadrotorPlant::DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot) const {
   const auto x = c.continuous_state();
   const Eigen::Vector4d thrust = ActualThrust(c);
-  EngineDerivatives(c, x.data(), thrust, f_ext_->Eval(c), xdot.data());
+  EngineDerivatives(c, x.data(), thrust, f_ext_->EvalFixed<3>(c), xdot.data());
   if (has_motor_state())
-    xdot.tail<4>() = (Eigen::Vector4d(cmd_->Eval(c)) - thrust) /
+    xdot.tail<4>() = (Eigen::Vector4d(cmd_->EvalFixed<4>(c)) - thrust) /
                      params_.motor_time_constant_s;
 }
 

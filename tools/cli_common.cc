@@ -51,6 +51,17 @@ void CheckWritableFolder(const std::string& dir) {
 OutputFolder::OutputFolder(const std::string& dir, const std::string& command) : dir_(dir) {
   EnsureDirectory(dir);
   namespace fs = std::filesystem;
+  // The mark goes first, written in place rather than through a temporary
+  // file: it is its presence that tells, so an interrupt at any later
+  // point, even while it is being written, leaves the folder marked.
+  {
+    std::ofstream mark(dir + "/INCOMPLETE", std::ios::trunc);
+    mark << "`" << command << "` is writing this folder (process " << ::getpid()
+         << "). While this file is here the folder's files are partial: the command is "
+            "still running, or it was interrupted or failed. run.json is written last, "
+            "when everything is complete.\n";
+    if (!mark) throw InputError("cannot write '" + dir + "/INCOMPLETE'");
+  }
   std::error_code ec;
   fs::remove(fs::path(dir) / "run.json", ec);
   // Leftovers of a killed run: "<name>.tmp.<pid>" in the folder and its
@@ -74,12 +85,6 @@ OutputFolder::OutputFolder(const std::string& dir, const std::string& command) :
       fs::remove(entry.path(), ec);
     }
   }
-  WriteFileAtomically(dir + "/INCOMPLETE",
-                      "`" + command + "` is writing this folder (process " +
-                          std::to_string(::getpid()) +
-                          "). While this file is here the folder's files are partial: the "
-                          "command is still running, or it was interrupted or failed. "
-                          "run.json is written last, when everything is complete.\n");
 }
 
 void OutputFolder::MarkComplete() {

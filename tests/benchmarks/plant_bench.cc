@@ -8,6 +8,7 @@
 //   one plain loop (hand_written.h), and against a much simpler hover loop.
 //   Each iteration runs the baseline and the framework back to back, so
 //   the ratio counters compare runs made under the same load.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -152,12 +153,19 @@ CascadeConfig LongRun(bool log) {
 
 // What a sweep keeps of a run instead of its trajectory, updated every step
 // by a simulator monitor: largest tilt, lowest altitude, largest distance
-// from the start-to-goal line, final distance to the goal.
+// from the start-to-goal line, final distance to the goal. The monitor
+// keeps monotonic stand-ins (cos of the tilt, squared distances) and
+// Finish() converts them once.
 struct SweepMeasures {
-  double max_tilt_rad = 0;
+  double min_cos_tilt = 1;
   double min_z_m = INFINITY;
-  double max_line_distance_m = 0;
+  double max_line_distance2_m2 = 0;
   double final_error_m = 0;
+  double max_tilt_rad = 0, max_line_distance_m = 0;
+  void Finish() {
+    max_tilt_rad = std::acos(std::clamp(min_cos_tilt, -1.0, 1.0));
+    max_line_distance_m = std::sqrt(max_line_distance2_m2);
+  }
 };
 
 // Runs the built cascade once for config.duration_s in a fresh context
@@ -170,20 +178,23 @@ int64_t RunBuilt(const Cascade& cascade, const CascadeConfig& config, SweepMeasu
   const Eigen::Vector3d start_W = config.initial.p_W;
   const Eigen::Vector3d goal_W = config.reference.p_W;
   const Eigen::Vector3d line_W = (goal_W - start_W).normalized();
+  *m = SweepMeasures{};
   sim.set_monitor(
       [&](const Simulator& s) {
         const Eigen::Map<const Eigen::Vector3d> p_W(s.context().EvalGlobalOutput(p_index));
-        const Eigen::Map<const Eigen::Matrix3d> R_WB(s.context().EvalGlobalOutput(R_index));
-        m->max_tilt_rad = std::max(
-            m->max_tilt_rad, std::atan2(std::hypot(R_WB(0, 2), R_WB(1, 2)), R_WB(2, 2)));
+        // R_WB(2, 2) = z_B . z_W is the cosine of the tilt.
+        const double cos_tilt = s.context().EvalGlobalOutput(R_index)[8];
+        m->min_cos_tilt = std::min(m->min_cos_tilt, cos_tilt);
         m->min_z_m = std::min(m->min_z_m, p_W.z());
         const Eigen::Vector3d d_W = p_W - start_W;
-        m->max_line_distance_m =
-            std::max(m->max_line_distance_m, (d_W - d_W.dot(line_W) * line_W).norm());
-        m->final_error_m = (p_W - goal_W).norm();
+        m->max_line_distance2_m2 =
+            std::max(m->max_line_distance2_m2, (d_W - d_W.dot(line_W) * line_W).squaredNorm());
       },
       1);
   sim.AdvanceTo(config.duration_s);
+  m->final_error_m =
+      (Eigen::Map<const Eigen::Vector3d>(context.EvalGlobalOutput(p_index)) - goal_W).norm();
+  m->Finish();
   return sim.num_steps();
 }
 
@@ -261,6 +272,7 @@ void BM_CascadeVsHover(benchmark::State& state) {
   state.counters["hand_vs_hover"] = static_cast<double>(steps) / t_hand / hover_rate;
 }
 BENCHMARK(BM_CascadeVsHover)->Unit(benchmark::kMillisecond);
+
 
 }  // namespace
 }  // namespace roterr
