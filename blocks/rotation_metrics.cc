@@ -204,29 +204,57 @@ Eigen::Matrix3d ErrorRotation(const Eigen::Matrix3d& R_WB,
 // Thrust-vector / yaw decomposition
 // ---------------------------------------------------------------------------
 
-TiltYawDecomposition Decompose(const Eigen::Matrix3d& R_e) {
-  const Eigen::Vector3d e3 = Eigen::Vector3d::UnitZ();
-  TiltYawDecomposition d;
+namespace {
 
+// The tilt part of R_e without transcendental functions: the tilt angle's
+// sine and cosine come straight from z_des_B, and R_tv from them.
+struct Tilt {
+  double sin_rho = 0, cos_rho = 1;  // of rho_tv, normalised
+  double one_minus_cos = 0;         // 1 - cos(rho_tv), without cancellation
+  Eigen::Vector3d n = Eigen::Vector3d::UnitX();
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  double y = 0, x = 1;  // rho_tv = atan2(y, x), unnormalised
+};
+
+Tilt TiltOf(const Eigen::Matrix3d& R_e) {
+  Tilt t;
   // Desired body z in the body frame, R_e^T e3 = R_BD e3: the third row of
   // R_e, so no arithmetic (and no rounding) is involved.
-  const Eigen::Vector3d z_des_B = R_e.row(2).transpose();
-  // z_des_B x e3 = (z_y, -z_x, 0): exact, and its z component is exactly 0.
-  const Eigen::Vector3d z_des_cross_e3_B(z_des_B.y(), -z_des_B.x(), 0.0);
-  const double sin_rho_tv = std::hypot(z_des_B.x(), z_des_B.y());
+  const double zx = R_e(2, 0), zy = R_e(2, 1), zz = R_e(2, 2);
+  t.y = std::hypot(zx, zy);
+  t.x = zz;
+  // eqs. (5)-(6). The cross product z_des_B x e3 = (z_y, -z_x, 0) is
+  // exactly zero only when the z axes are parallel (rho_tv = 0: n_tv is
+  // multiplied by zero in every metric) or opposite (rho_tv = pi: every
+  // horizontal axis is a shortest tilt). The body x axis is chosen in both
+  // cases, so n_tv is always a unit vector with n_tv.z() == 0 exactly.
+  if (t.y > 0.0) t.n = Eigen::Vector3d(zy / t.y, -zx / t.y, 0.0);
+  const double r = std::hypot(t.y, t.x);
+  if (!(r > 0.0)) return t;  // not a rotation; the identity tilt
+  t.sin_rho = t.y / r;
+  t.cos_rho = t.x / r;
+  // 1 - cos as sin^2 / (1 + cos) where cos > 0: no cancellation near 0.
+  t.one_minus_cos = t.cos_rho > 0.0 ? t.sin_rho * t.sin_rho / (1.0 + t.cos_rho)
+                                    : 1.0 - t.cos_rho;
+  // Rot(n, rho) = I + sin K + (1 - cos) K^2 with K = Hat(n), n = (a, b, 0):
+  // K^2 = n n^T - I.
+  const double a = t.n.x(), b = t.n.y(), s = t.sin_rho, w = t.one_minus_cos;
+  t.R << 1.0 - w * b * b, w * a * b, s * b,
+         w * a * b, 1.0 - w * a * a, -s * a,
+         -s * b, s * a, 1.0 - w;
+  return t;
+}
 
+}  // namespace
+
+TiltYawDecomposition Decompose(const Eigen::Matrix3d& R_e) {
+  const Eigen::Vector3d e3 = Eigen::Vector3d::UnitZ();
+  const Tilt tilt = TiltOf(R_e);
+  TiltYawDecomposition d;
   // eq. (4) as atan2: acos(e3^T R_e e3) loses half the digits near 0 and pi.
-  d.rho_tv = std::atan2(sin_rho_tv, z_des_B.z());
-  // eqs. (5)-(6). The cross product is exactly zero only when the z axes are
-  // parallel (rho_tv = 0: n_tv is multiplied by zero in every metric) or
-  // opposite (rho_tv = pi: every horizontal axis is a shortest tilt). The
-  // body x axis is chosen in both cases, so n_tv is always a unit vector.
-  if (sin_rho_tv > 0.0) {
-    d.n_tv = z_des_cross_e3_B / sin_rho_tv;
-  } else {
-    d.n_tv = Eigen::Vector3d::UnitX();
-  }
-  d.R_tv = RotationFromAxisAngle(d.n_tv, d.rho_tv);
+  d.rho_tv = std::atan2(tilt.y, tilt.x);
+  d.n_tv = tilt.n;
+  d.R_tv = tilt.R;
 
   // eq. (7). R_yaw e3 = R_e R_tv^T e3 = R_e z_des_B = e3, so R_yaw is a
   // rotation about the body z axis by some psi in (-pi, pi].
@@ -301,9 +329,30 @@ Eigen::Vector3d MetricD(const Eigen::Matrix3d& R_WB,
 
 Eigen::Vector3d MetricE(const Eigen::Matrix3d& R_WB,
                         const Eigen::Matrix3d& R_WD) {
-  const TiltYawDecomposition d = Decompose(ErrorRotation(R_WB, R_WD));
-  return 2.0 * std::sin(0.5 * d.rho_tv) * d.n_tv +
-         2.0 * std::sin(0.5 * d.rho_yaw) * d.n_yaw;  // eq. (18)
+  // eq. (18), 2 sin(rho_tv / 2) n_tv + 2 sin(rho_yaw / 2) n_yaw, with the
+  // half-angle sines from the decomposition's sines and cosines instead of
+  // from the angles: no atan2 and no sin where |yaw error| <= pi/2.
+  const Eigen::Matrix3d R_e = ErrorRotation(R_WB, R_WD);
+  const Tilt tilt = TiltOf(R_e);
+  // 2 sin(rho / 2) = sqrt(2 (1 - cos rho)).
+  Eigen::Vector3d e_R = std::sqrt(2.0 * tilt.one_minus_cos) * tilt.n;
+  // The yaw remainder's entries give 2 r sin(psi) and 2 r cos(psi).
+  const Eigen::Matrix3d R_yaw = R_e * tilt.R.transpose();
+  const double s = R_yaw(1, 0) - R_yaw(0, 1);
+  const double c = R_yaw(0, 0) + R_yaw(1, 1);
+  if (c >= 0.0) {
+    // |psi| <= pi/2: 2 sin(psi / 2) = 2 sin(psi) / sqrt(2 (1 + cos psi)),
+    // with sin psi = s / h, cos psi = c / h; its sign is psi's (n_yaw).
+    const double h = std::hypot(s, c);
+    if (h > 0.0) e_R.z() += 2.0 * s / std::sqrt(2.0 * h * (h + c));
+  } else {
+    // Near pi the sign of psi decides n_yaw: the angle itself, as in
+    // Decompose (-pi counts as +pi).
+    double psi = std::atan2(s, c);
+    if (psi <= -kPi) psi = kPi;
+    e_R.z() += 2.0 * std::sin(0.5 * psi);
+  }
+  return e_R;
 }
 
 Eigen::Vector3d MetricF(const Eigen::Matrix3d& R_WB,

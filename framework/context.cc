@@ -295,8 +295,9 @@ void Context::RebindLeaves() {
 
 const uint64_t* Context::StampFor(uint8_t deps) const {
   switch (deps) {
-    case 0:  // parameters and fixed inputs only: every change of those
-    case 2:  // invalidates everything, so the discrete counter serves
+    case 0:  // parameters and fixed inputs only (a set point)
+      return &rare_epoch_;
+    case 2:
       return &other_epoch_;
     case 1:
       return &xc_epoch_;

@@ -227,6 +227,7 @@ class Context {
     ++epoch_;
     ++xc_epoch_;
     ++other_epoch_;
+    ++rare_epoch_;
   }
   /// Marks stale what can depend on time or continuous state: outputs of
   /// blocks that hold continuous state or read time, and everything
@@ -259,7 +260,10 @@ class Context {
   const System* system_;
   std::shared_ptr<const FlatSystem> flat_;
   double time_ = 0.0;
-  uint64_t epoch_ = 1, xc_epoch_ = 1, other_epoch_ = 1;
+  // Any change; time or continuous state (and rare ones); discrete state
+  // (and rare ones); rare ones only (parameters, fixed inputs, abstract
+  // state): Invalidate() moves them all.
+  uint64_t epoch_ = 1, xc_epoch_ = 1, other_epoch_ = 1, rare_epoch_ = 1;
   Eigen::VectorXd xc_, xd_;
   std::vector<LeafContext> leaves_;
   std::vector<std::unique_ptr<AbstractValue>> params_;

@@ -1011,3 +1011,43 @@ TEST(EvalMetricTest, DispatchesToEachMetricWithOptions) {
 
 }  // namespace
 }  // namespace roterr
+
+namespace roterr {
+namespace {
+
+// Metric E is computed from the decomposition's sines and cosines without
+// the angles; it must equal eq. (18) written with them, 2 sin(rho_tv / 2)
+// n_tv + 2 sin(rho_yaw / 2) n_yaw, to round-off: on random rotations, on
+// small ones, and near the half turns of tilt and of yaw.
+TEST(MetricETest, HalfAngleFormsEqualTheAngleForm) {
+  std::mt19937 rng(20261216);
+  auto angle_form = [](const Eigen::Matrix3d& R_WB, const Eigen::Matrix3d& R_WD) {
+    const TiltYawDecomposition d = Decompose(ErrorRotation(R_WB, R_WD));
+    return Eigen::Vector3d(2.0 * std::sin(0.5 * d.rho_tv) * d.n_tv +
+                           2.0 * std::sin(0.5 * d.rho_yaw) * d.n_yaw);
+  };
+  double worst = 0;
+  int n = 0;
+  for (double magnitude : {1e-9, 1e-4, 0.3, 1.5, 3.0, 3.14159, 3.1415926535}) {
+    for (int i = 0; i < 300; ++i) {
+      const Eigen::Matrix3d R_WD = RandomRotation(rng);
+      // Random error rotations, pure yaws and tilt-then-yaw ones.
+      Eigen::Matrix3d R_e;
+      switch (i % 3) {
+        case 0: R_e = ExpSO3(magnitude * RandomUnitVector(rng)); break;
+        case 1: R_e = ExpSO3(Eigen::Vector3d(0, 0, (i % 2 ? 1 : -1) * magnitude)); break;
+        default:
+          R_e = ExpSO3(Eigen::Vector3d(0, 0, magnitude)) *
+                ExpSO3(magnitude * RandomHorizontalUnitVector(rng));
+      }
+      const Eigen::Matrix3d R_WB = R_WD * R_e;
+      worst = std::max(worst, (MetricE(R_WB, R_WD) - angle_form(R_WB, R_WD)).norm());
+      ++n;
+    }
+  }
+  EXPECT_EQ(n, 2100);
+  EXPECT_LT(worst, 1e-14);
+}
+
+}  // namespace
+}  // namespace roterr
