@@ -88,7 +88,8 @@ Cascade BuildCascade(const CascadeConfig& cfg) {
   QuadrotorPlant* plant = nullptr;
   if (cfg.plant == PlantType::kSimbody) {
     plant = b.AddSystem("plant", std::make_unique<SimbodyQuadrotorPlant>(
-                                     cfg.vehicle, cfg.rotor_model, cfg.initial));
+                                     cfg.vehicle, cfg.rotor_model, cfg.initial,
+                                     cfg.simbody_derivatives));
   } else {
     plant = b.AddSystem("plant", std::make_unique<RigidBodyQuadrotorPlant>(
                                      cfg.vehicle, cfg.initial));

@@ -64,6 +64,9 @@ struct CascadeConfig {
   QuadrotorParams vehicle;
   PlantType plant = PlantType::kSimbody;
   RotorModel rotor_model = RotorModel::kForces;
+  /// Simbody plant only: how it asks Simbody for accelerations (the same
+  /// dynamics; the default is the faster path).
+  SimbodyDerivatives simbody_derivatives = SimbodyDerivatives::kOperators;
   MixerParams::Mode mixer_mode = MixerParams::Mode::kIdeal;
   double control_rate_hz = 1000.0;
   SimulatorOptions simulator;  ///< RK4, 1 ms by default

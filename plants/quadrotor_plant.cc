@@ -209,7 +209,8 @@ std::vector<std::string> SimbodyStateNames(RotorModel m) {
 
 SimbodyQuadrotorPlant::SimbodyQuadrotorPlant(const QuadrotorParams& params,
                                              RotorModel rotor_model,
-                                             const PlantInitialState& initial)
+                                             const PlantInitialState& initial,
+                                             SimbodyDerivatives derivatives)
     : QuadrotorPlant(params, rotor_model == RotorModel::kBodies ? 21 : 13,
                      SimbodyStateNames(rotor_model),
                      // q = (quaternion, p_W[, rotor angles]), u = (w_W, v_W, ...)
@@ -221,8 +222,13 @@ SimbodyQuadrotorPlant::SimbodyQuadrotorPlant(const QuadrotorParams& params,
                            std::to_string(layout_->num_states()) + " states, expected " +
                            std::to_string(engine_states()));
   const QuadrotorParams p = this->params();
-  DeclareScratch<SimbodyQuadrotorModel>([p, rotor_model] {
-    return std::make_unique<SimbodyQuadrotorModel>(p, ToModel(rotor_model));
+  const auto path = derivatives == SimbodyDerivatives::kOperators
+                        ? SimbodyQuadrotorModel::DerivativePath::kOperators
+                        : SimbodyQuadrotorModel::DerivativePath::kRealizeAcceleration;
+  DeclareScratch<SimbodyQuadrotorModel>([p, rotor_model, path] {
+    return std::make_unique<SimbodyQuadrotorModel>(
+        p, ToModel(rotor_model), SimbodyQuadrotorModel::kDefaultRotorSpeedTrackingRatePerS,
+        path);
   });
   Init(initial);
 }

@@ -134,11 +134,19 @@ enum class RotorModel {
 /// a Simbody System must not be shared between threads even with separate
 /// States (docs/simbody.md). Contexts of one
 /// diagram can therefore run in parallel threads.
+/// How the Simbody plant gets its accelerations from Simbody (the same
+/// dynamics; see SimbodyQuadrotorModel::DerivativePath).
+enum class SimbodyDerivatives {
+  kOperators,            ///< forces computed here, Simbody's operators (default)
+  kRealizeAcceleration,  ///< force elements, realize Stage::Acceleration
+};
+
 class SimbodyQuadrotorPlant final : public QuadrotorPlant {
  public:
   explicit SimbodyQuadrotorPlant(const QuadrotorParams& params = {},
                                  RotorModel rotor_model = RotorModel::kForces,
-                                 const PlantInitialState& initial = {});
+                                 const PlantInitialState& initial = {},
+                                 SimbodyDerivatives derivatives = SimbodyDerivatives::kOperators);
   ~SimbodyQuadrotorPlant() override;
   std::string type_name() const override { return "SimbodyQuadrotorPlant"; }
   RotorModel rotor_model() const { return rotor_model_; }

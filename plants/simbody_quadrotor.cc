@@ -62,13 +62,20 @@ SimTK::Inertia ToInertia(const ::Eigen::Matrix3d& J) {
 // it, and Simbody handles refer into its system.
 struct SimbodyQuadrotorModel::Impl {
   Impl(const QuadrotorParams& params, RotorModel rotor_model,
-       double tracking_rate_per_s);
+       double tracking_rate_per_s, bool force_elements);
 
   class Forces;
 
   QuadrotorParams params;
   bool rotor_bodies;
   double tracking_rate_per_s;
+  // The operators path: the frame's mass and centre of mass (B), each
+  // body's mass (for gravity), and the buffers the operators use.
+  double frame_mass_kg = 0, rotor_mass_kg = 0;
+  SimTK::Vec3 frame_com_in_B{0};
+  SimTK::Vector_<SimTK::SpatialVec> body_forces;
+  SimTK::Vector mobility_forces, udot;
+  SimTK::Vector_<SimTK::SpatialVec> A_GB;
 
   SimTK::MultibodySystem system;
   SimTK::SimbodyMatterSubsystem matter;
@@ -141,7 +148,7 @@ class SimbodyQuadrotorModel::Impl::Forces
 };
 
 SimbodyQuadrotorModel::Impl::Impl(const QuadrotorParams& p, RotorModel model,
-                                  double rate)
+                                  double rate, bool force_elements)
     : params(p),
       rotor_bodies(model == RotorModel::kBodies),
       tracking_rate_per_s(rate),
@@ -203,11 +210,16 @@ SimbodyQuadrotorModel::Impl::Impl(const QuadrotorParams& p, RotorModel model,
     }
   }
 
-  Force::Gravity(forces, matter, UnitVec3(0, 0, -1), p.gravity_mps2);
-  thrust_input = Measure_<Vec4>::Variable(forces, Stage::Dynamics, Vec4(0));
-  external_force_input =
-      Measure_<Vec3>::Variable(forces, Stage::Dynamics, Vec3(0));
-  Force::Custom(forces, new Forces(this));
+  frame_mass_kg = m_frame;
+  rotor_mass_kg = m_r;
+  frame_com_in_B = Vec3(frame_com_B(0), frame_com_B(1), frame_com_B(2));
+  if (force_elements) {
+    Force::Gravity(forces, matter, UnitVec3(0, 0, -1), p.gravity_mps2);
+    thrust_input = Measure_<Vec4>::Variable(forces, Stage::Dynamics, Vec4(0));
+    external_force_input =
+        Measure_<Vec3>::Variable(forces, Stage::Dynamics, Vec3(0));
+    Force::Custom(forces, new Forces(this));
+  }
 
   system.realizeTopology();
   state = system.getDefaultState();
@@ -216,8 +228,9 @@ SimbodyQuadrotorModel::Impl::Impl(const QuadrotorParams& p, RotorModel model,
 
 SimbodyQuadrotorModel::SimbodyQuadrotorModel(const QuadrotorParams& params,
                                              RotorModel rotor_model,
-                                             double tracking_rate_per_s)
-    : params_(params), rotor_model_(rotor_model) {
+                                             double tracking_rate_per_s,
+                                             DerivativePath path)
+    : params_(params), rotor_model_(rotor_model), path_(path) {
   params_.Validate();
   if (!std::isfinite(tracking_rate_per_s) || !(tracking_rate_per_s > 0.0)) {
     std::ostringstream out;
@@ -225,7 +238,8 @@ SimbodyQuadrotorModel::SimbodyQuadrotorModel(const QuadrotorParams& params,
         << tracking_rate_per_s << ") must be finite and > 0";
     throw InputError(out.str());
   }
-  impl_ = std::make_unique<Impl>(params_, rotor_model, tracking_rate_per_s);
+  impl_ = std::make_unique<Impl>(params_, rotor_model, tracking_rate_per_s,
+                                 path == DerivativePath::kRealizeAcceleration);
 
   const SimTK::State& s = impl_->state;
   num_q_ = s.getNQ();
@@ -295,6 +309,10 @@ void SimbodyQuadrotorModel::CalcDerivatives(
   SimTK::State& s = impl_->state;
   const int n = num_states();
   std::memcpy(s.updY().updContiguousScalarData(), x, n * sizeof(double));
+  if (path_ == DerivativePath::kOperators) {
+    CalcDerivativesByOperators(rotor_thrust_N, external_force_N_W, xdot);
+    return;
+  }
   impl_->thrust_input.setValue(
       s, SimTK::Vec4(rotor_thrust_N(0), rotor_thrust_N(1), rotor_thrust_N(2),
                      rotor_thrust_N(3)));
@@ -304,6 +322,72 @@ void SimbodyQuadrotorModel::CalcDerivatives(
   impl_->system.realize(s, SimTK::Stage::Acceleration);
   const SimTK::Vector& ydot = s.getYDot();
   std::memcpy(xdot, ydot.getContiguousScalarData(), n * sizeof(double));
+}
+
+void SimbodyQuadrotorModel::CalcDerivativesByOperators(
+    const ::Eigen::Vector4d& thrust_N, const ::Eigen::Vector3d& external_force_N_W,
+    double* xdot) {
+  using namespace SimTK;
+  Impl& m = *impl_;
+  State& s = m.state;
+  const QuadrotorParams& p = m.params;
+  // Kinematics only: the forces below need R_WB and v_W, the operator the
+  // velocity-dependent terms; no force element runs at Dynamics.
+  m.system.realize(s, Stage::Dynamics);
+  // R_WB and v_W straight from the state vector (the same values Simbody
+  // holds; asking the State for them costs cache lookups).
+  const double* x = s.getY().getContiguousScalarData();
+  const ::Eigen::Matrix3d R = ::Eigen::Quaterniond(x[kFrameQuaternion], x[kFrameQuaternion + 1],
+                                                   x[kFrameQuaternion + 2], x[kFrameQuaternion + 3])
+                                  .normalized()
+                                  .toRotationMatrix();
+  const Mat33 R_WB(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1),
+                   R(2, 2));
+  const Vec3 z_W = R_WB.col(2);
+  const Vec3 g_W(0, 0, -p.gravity_mps2);
+
+  m.body_forces.resize(m.matter.getNumBodies());
+  m.body_forces.setToZero();
+  m.mobility_forces.resize(num_u_);
+  m.mobility_forces.setToZero();
+  // Thrust at each rotor, drag reaction about z_B, gravity at the frame's
+  // centre of mass, linear drag and the external force at the origin (the
+  // vehicle's centre of mass): as the force elements of the other path.
+  Vec3 torque_W(0), force_W(0);
+  double drag_torque_z = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    const Vec3 r_W = R_WB * Vec3(p.rotor_positions_m_B(0, i), p.rotor_positions_m_B(1, i),
+                                 p.rotor_positions_m_B(2, i));
+    const Vec3 f_W = thrust_N(i) * z_W;
+    torque_W += r_W % f_W;
+    force_W += f_W;
+    drag_torque_z -= p.spin_directions(i) * p.rotor_drag_torque_ratio_m * thrust_N(i);
+  }
+  torque_W += drag_torque_z * z_W;
+  const Vec3 weight_W = m.frame_mass_kg * g_W;
+  torque_W += (R_WB * m.frame_com_in_B) % weight_W;
+  force_W += weight_W;
+  const Vec3 v_W(x[num_q_ + kFrameVelocity], x[num_q_ + kFrameVelocity + 1],
+                 x[num_q_ + kFrameVelocity + 2]);
+  force_W += Vec3(external_force_N_W(0), external_force_N_W(1), external_force_N_W(2)) -
+             p.linear_drag_coefficient_Ns_per_m * v_W;
+  m.body_forces[m.frame.getMobilizedBodyIndex()] = SpatialVec(torque_W, force_W);
+  if (m.rotor_bodies) {
+    const double gain = p.rotor_spin_inertia_kgm2 * m.tracking_rate_per_s;
+    for (int i = 0; i < 4; ++i) {
+      // Each rotor's weight at its hub (its origin and centre of mass).
+      m.body_forces[m.rotors[i].getMobilizedBodyIndex()] =
+          SpatialVec(Vec3(0), m.rotor_mass_kg * g_W);
+      const double omega = x[num_q_ + kFrameNu + i];  // the layout the constructor checked
+      m.mobility_forces[kFrameNu + i] =
+          gain * (RotorRateForThrust(p, i, thrust_N(i)) - omega);
+    }
+  }
+  m.matter.calcAccelerationIgnoringConstraints(s, m.mobility_forces, m.body_forces, m.udot,
+                                               m.A_GB);
+  const Vector& qdot = s.getQDot();
+  std::memcpy(xdot, qdot.getContiguousScalarData(), num_q_ * sizeof(double));
+  for (int i = 0; i < num_u_; ++i) xdot[num_q_ + i] = m.udot[i];
 }
 
 void SimbodyQuadrotorModel::ReadOutputs(const double* x, ::Eigen::Vector3d* p_W,

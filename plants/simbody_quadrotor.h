@@ -57,6 +57,20 @@ class SimbodyQuadrotorModel {
     /// Rotors as spinning bodies on Pin joints.
     kBodies,
   };
+  /// How CalcDerivatives asks Simbody for the accelerations.
+  enum class DerivativePath {
+    /// The model computes the applied forces itself (in the body forces
+    /// and mobility forces Simbody's operators take), realizes only
+    /// Stage::Dynamics of a system that has no force elements, and calls
+    /// calcAccelerationIgnoringConstraints (there are no constraints).
+    /// The default: it skips Simbody's force-subsystem and input-measure
+    /// bookkeeping.
+    kOperators,
+    /// Gravity, the rotors and the external force as Simbody force
+    /// elements reading the inputs from the State; realize
+    /// Stage::Acceleration and read udot. The reference for kOperators.
+    kRealizeAcceleration,
+  };
 
   static constexpr double kDefaultRotorSpeedTrackingRatePerS = 1000.0;
 
@@ -66,7 +80,8 @@ class SimbodyQuadrotorModel {
   /// not a valid inertia.
   SimbodyQuadrotorModel(const QuadrotorParams& params, RotorModel rotor_model,
                         double rotor_speed_tracking_rate_per_s =
-                            kDefaultRotorSpeedTrackingRatePerS);
+                            kDefaultRotorSpeedTrackingRatePerS,
+                        DerivativePath path = DerivativePath::kOperators);
   ~SimbodyQuadrotorModel();
 
   SimbodyQuadrotorModel(const SimbodyQuadrotorModel&) = delete;
@@ -90,8 +105,8 @@ class SimbodyQuadrotorModel {
                        double* x) const;
 
   /// xdot = f(x, inputs); x and xdot hold num_states() doubles. Copies x
-  /// into the scratch State, stores the inputs in it, realizes Acceleration
-  /// and copies [qdot; udot] out. This code allocates nothing; Simbody 3.7's
+  /// into the scratch State and, along the DerivativePath, computes udot;
+  /// copies [qdot; udot] out. This code allocates nothing; Simbody 3.7's
   /// forward dynamics itself makes two small heap allocations per call
   /// (temporary Vectors). Not thread-safe: it writes the scratch State.
   void CalcDerivatives(const double* x, const Eigen::Vector4d& rotor_thrust_N,
@@ -114,9 +129,12 @@ class SimbodyQuadrotorModel {
 
  private:
   struct Impl;
+  void CalcDerivativesByOperators(const Eigen::Vector4d& rotor_thrust_N,
+                                  const Eigen::Vector3d& external_force_N_W, double* xdot);
 
   QuadrotorParams params_;
   RotorModel rotor_model_;
+  DerivativePath path_;
   int num_q_ = 0;
   int num_u_ = 0;
   std::unique_ptr<Impl> impl_;

@@ -38,6 +38,7 @@ roterr_add_test(plants_test plants/simbody_check_test.cc
 
 roterr_add_test(diagrams_test diagrams/mass_spring_damper_test.cc
   diagrams/paper_findings_test.cc diagrams/log_columns_test.cc
+  diagrams/simbody_paths_test.cc
   LIBS roterr::diagrams)
 
 # Contexts of one diagram in parallel threads; its own executable, so the

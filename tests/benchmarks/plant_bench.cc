@@ -27,6 +27,10 @@
 namespace roterr {
 namespace {
 
+double Seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 QuadrotorParams IdealMotors() {
   QuadrotorParams p;
   p.motor_time_constant_s = 0;
@@ -64,6 +68,42 @@ void BM_SimbodyPlantForces(benchmark::State& state) {
   RunDiagram(state, std::make_unique<SimbodyQuadrotorPlant>(IdealMotors(), RotorModel::kForces));
 }
 BENCHMARK(BM_SimbodyPlantForces);
+
+// The two ways of asking Simbody for accelerations, side by side on the
+// hover diagram (rotors as forces): steps per second of each and the
+// speedup of the default (operators) over realizing Stage::Acceleration.
+void BM_SimbodyDerivativePaths(benchmark::State& state) {
+  auto build = [](SimbodyDerivatives path) {
+    const QuadrotorParams p = IdealMotors();
+    DiagramBuilder b;
+    b.AddSystem("plant", std::make_unique<SimbodyQuadrotorPlant>(p, RotorModel::kForces,
+                                                                 PlantInitialState{}, path));
+    b.AddSystem("cmd", std::make_unique<Constant>(
+                           Eigen::VectorXd::Constant(4, p.mass_kg * p.gravity_mps2 / 4)));
+    b.Connect("cmd.y", "plant.rotor_thrust_cmd_N");
+    return b.Build();
+  };
+  const auto fast = build(SimbodyDerivatives::kOperators);
+  const auto reference = build(SimbodyDerivatives::kRealizeAcceleration);
+  SimulatorOptions opt;
+  opt.max_steps = 0;
+  Simulator sim_fast(*fast, nullptr, opt), sim_reference(*reference, nullptr, opt);
+  double t = 0, t_fast = 0, t_reference = 0;
+  for (auto _ : state) {
+    t += 0.1;  // 100 steps each
+    auto t0 = std::chrono::steady_clock::now();
+    sim_fast.AdvanceTo(t);
+    t_fast += Seconds(t0);
+    t0 = std::chrono::steady_clock::now();
+    sim_reference.AdvanceTo(t);
+    t_reference += Seconds(t0);
+  }
+  state.counters["operators_steps_per_s"] = static_cast<double>(sim_fast.num_steps()) / t_fast;
+  state.counters["realize_steps_per_s"] =
+      static_cast<double>(sim_reference.num_steps()) / t_reference;
+  state.counters["speedup"] = t_reference / t_fast;
+}
+BENCHMARK(BM_SimbodyDerivativePaths);
 
 void BM_SimbodyPlantBodies(benchmark::State& state) {
   RunDiagram(state, std::make_unique<SimbodyQuadrotorPlant>(IdealMotors(), RotorModel::kBodies));
@@ -137,10 +177,6 @@ BENCHMARK(BM_Cascade)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // ------------------------------------------------------------------------
 // The cascade against hand-written code.
-
-double Seconds(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // Experiment 3 (diagonal step, metric E) on the rigid-body plant for 5 s:
 // the paper's longest travel, and the hand-written loop's configuration.

@@ -2,6 +2,7 @@
 #include "roterr/plants/simbody_quadrotor.h"
 
 #include <cmath>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -426,6 +427,52 @@ TEST(SimbodyQuadrotorPhysicsTest, MovedModelKeepsWorking) {
   SimbodyQuadrotorModel c(p, RotorModel::kBodies);
   c = std::move(b);
   EXPECT_EQ(Derivatives(&c, x, HoverThrusts(p)), before);
+}
+
+}  // namespace
+}  // namespace roterr
+
+namespace roterr {
+namespace {
+
+// The default derivative path (forces computed by the model, Simbody's
+// operators) against the force-element path that realizes Acceleration:
+// the same derivatives at random states and inputs, with drag, an
+// external force, rotor offsets above the centre of mass and spinning
+// rotors, so every force term is exercised.
+TEST_P(SimbodyQuadrotorTest, OperatorPathGivesTheForceElementDerivatives) {
+  QuadrotorParams p;
+  p.linear_drag_coefficient_Ns_per_m = 0.3;
+  for (int i = 0; i < 4; ++i) p.rotor_positions_m_B(2, i) = 0.02;
+  using Path = SimbodyQuadrotorModel::DerivativePath;
+  SimbodyQuadrotorModel fast(p, GetParam(), SimbodyQuadrotorModel::kDefaultRotorSpeedTrackingRatePerS,
+                             Path::kOperators);
+  SimbodyQuadrotorModel reference(p, GetParam(),
+                                  SimbodyQuadrotorModel::kDefaultRotorSpeedTrackingRatePerS,
+                                  Path::kRealizeAcceleration);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worst = 0, scale = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Quaterniond q = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized();
+    std::vector<double> x(fast.num_states());
+    fast.SetInitialState(Eigen::Vector3d(u(rng), u(rng), u(rng)),
+                         Eigen::Vector3d(3 * u(rng), 3 * u(rng), 3 * u(rng)),
+                         q.toRotationMatrix(), Eigen::Vector3d(5 * u(rng), 5 * u(rng), 5 * u(rng)),
+                         Eigen::Vector4d(2 + u(rng), 2 + u(rng), 2 + u(rng), 2 + u(rng)), x.data());
+    if (GetParam() == RotorModel::kBodies)
+      for (int i = 0; i < 4; ++i) x[fast.num_q() + 6 + i] *= 1 + 0.2 * u(rng);  // off command
+    const Eigen::Vector4d T(1.5 + u(rng), 1.5 + u(rng), 1.5 + u(rng), 1.5 + u(rng));
+    const Eigen::Vector3d f_ext(u(rng), u(rng), u(rng));
+    const std::vector<double> a = Derivatives(&fast, x, T, f_ext);
+    const std::vector<double> b = Derivatives(&reference, x, T, f_ext);
+    for (size_t i = 0; i < a.size(); ++i) {
+      worst = std::max(worst, std::abs(a[i] - b[i]));
+      scale = std::max(scale, std::abs(b[i]));
+    }
+  }
+  EXPECT_GT(scale, 1.0);  // the derivatives are not all small
+  EXPECT_LT(worst, 1e-12 * scale);
 }
 
 }  // namespace
