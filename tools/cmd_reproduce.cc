@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -33,6 +34,38 @@ struct ReproduceOptions {
   int jobs = 0;
   bool plot = true;
 };
+
+// What plot_paper.py --stdin reads: for each of the main runs a line
+// "<experiment key> <metric letter> <n>\n" and n rows of the columns
+// kPlotColumns as raw doubles, then "END\n". Every 5th sample (5 ms at
+// the 1 ms log; the figures are some 1000 pixels wide) and the last one.
+constexpr const char* kPlotColumns[] = {"time_s", "x_m",  "y_m",  "z_m",
+                                        "roll_deg", "eR_x", "eR_y", "eR_z"};
+std::string PlotData(const std::vector<CascadeRun>& runs,
+                     const std::vector<std::vector<std::vector<double>>>& rows,
+                     const std::vector<const ExperimentSpec*>& which,
+                     const std::vector<std::string>& labels, size_t n_main) {
+  const std::vector<std::string> header = RunCsvHeader();
+  std::vector<size_t> cols;
+  for (const char* name : kPlotColumns)
+    cols.push_back(static_cast<size_t>(
+        std::find(header.begin(), header.end(), name) - header.begin()));
+  std::string out;
+  for (size_t i = 0; i < n_main && i < runs.size(); ++i) {
+    const auto& r = rows[i];
+    std::vector<size_t> picked;
+    for (size_t k = 0; k < r.size(); k += 5) picked.push_back(k);
+    if (!r.empty() && picked.back() != r.size() - 1) picked.push_back(r.size() - 1);
+    out += which[i]->key + " " + labels[i] + " " + std::to_string(picked.size()) + "\n";
+    for (size_t k : picked)
+      for (size_t c : cols) {
+        const double v = r[k][c];
+        out.append(reinterpret_cast<const char*>(&v), sizeof v);
+      }
+  }
+  out += "END\n";
+  return out;
+}
 
 // "" for a NaN (an event that did not happen), else %.6g.
 std::string Cell(double v, const char* fmt = "%.4g") {
@@ -179,6 +212,18 @@ void Reproduce(const ReproduceOptions& o) {
                jobs > 1 ? "s" : "");
   spdlog::debug("experiment files from {}", dir);
   const auto t0 = std::chrono::steady_clock::now();
+  // The figures' Python starts now, so that its start-up (importing
+  // matplotlib) overlaps the simulations; it draws once the data arrives.
+  std::optional<PlotProcess> plot;
+  if (o.plot) {
+    std::string names;
+    for (MetricId id : metrics)
+      names += (names.empty() ? "" : ",") + std::string(MetricLetter(id)) + ":" +
+               std::string(MetricName(id));
+    plot.emplace("plot_paper.py",
+                 std::vector<std::string>{"--dir", o.out, "--names", names, "--stdin"},
+                 "Nothing was written.");
+  }
   const std::vector<CascadeRun> runs = RunAllCascadeDiagrams(specs, jobs);
   const double sim_wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -189,10 +234,17 @@ void Reproduce(const ReproduceOptions& o) {
   std::vector<RunSummary> extras;
   for (size_t i = 0; i < runs.size(); ++i)
     (i < n_main ? summaries : extras).push_back(Summarize(*which[i], runs[i]));
+  std::vector<std::vector<std::vector<double>>> rows(runs.size());
+  ParallelFor(runs.size(), jobs, [&](size_t i) { rows[i] = RunCsvRows(runs[i]); });
+  // The figures' data goes first, so that the drawing overlaps the
+  // writing of the CSV files.
+  if (plot) {
+    plot->Send(PlotData(runs, rows, which, labels, n_main));
+    plot->CloseInput();
+  }
   // The run CSVs are some 80 MB of text: format them on every thread.
   ParallelFor(runs.size(), jobs, [&](size_t i) {
-    WriteCsv(o.out + "/runs/" + which[i]->key + "_" + labels[i] + ".csv", header,
-             RunCsvRows(runs[i]));
+    WriteCsv(o.out + "/runs/" + which[i]->key + "_" + labels[i] + ".csv", header, rows[i]);
   });
 
   // summary.csv: every number for every run.
@@ -287,14 +339,7 @@ void Reproduce(const ReproduceOptions& o) {
   }
   j["runs"] = jr;
 
-  if (o.plot) {
-    std::string names;
-    for (MetricId id : metrics)
-      names += (names.empty() ? "" : ",") + std::string(MetricLetter(id)) + ":" +
-               std::string(MetricName(id));
-    RunPlotScript("plot_paper.py", {"--dir", o.out, "--names", names},
-                  "The CSV files are written in '" + o.out + "'.");
-  }
+  if (plot) plot->Wait("The CSV files are written in '" + o.out + "'.");
   j["total_wall_time_s"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   WriteFileAtomically(o.out + "/run.json", j.dump(2) + "\n");

@@ -1,14 +1,17 @@
 #!/usr/bin/python3
 """Figures of `roterr reproduce`: Fig. 2-4 of the paper and |e_R| over time.
 
-Reads DIR/runs/<experiment>_<letter>.csv (written by roterr) and writes
-DIR/figures/*.png and *.svg. Exit code 3 when matplotlib is missing.
+Reads DIR/runs/<experiment>_<letter>.csv (written by roterr), or with
+--stdin the same columns as roterr reproduce sends them (it starts this
+script before simulating, so that importing matplotlib overlaps the runs),
+and writes DIR/figures/*.png and *.svg. Exit code 3 when matplotlib is
+missing, 4 when the --stdin data ends early (roterr stopped).
 """
 import argparse
 import csv
-import math
 import multiprocessing
 import os
+import signal
 import sys
 
 try:
@@ -36,13 +39,41 @@ COLORS = {"A": "#d62728", "B": "#1f77b4", "C": "#2ca02c", "D": "#8c564b",
 STYLES = {"B": (0, (5, 2)), "E": "-"}  # B and E coincide in exp. 1
 
 
+import numpy as np  # noqa: E402  (a dependency of matplotlib)
+
+# The columns the figures use, in the order roterr sends them (--stdin).
+COLUMNS = ["time_s", "x_m", "y_m", "z_m", "roll_deg", "eR_x", "eR_y", "eR_z"]
+# Runs received on stdin: {experiment key: {letter: {column: array}}}.
+RECEIVED = {}
+ARGS_STDIN = [False]  # whether the data came from roterr on stdin
+
+
 def read_run(path, every=5):
     """The run's columns, every `every`-th sample (5 ms at the 1 ms log)."""
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     header, data = rows[0], rows[1::every]
-    cols = {name: [float(r[i]) for r in data] for i, name in enumerate(header)}
-    return cols
+    index = {name: i for i, name in enumerate(header)}
+    return {name: np.array([float(r[index[name]]) for r in data]) for name in COLUMNS}
+
+
+def read_stdin():
+    """The runs roterr reproduce sends; False if the data ends early."""
+    stream = sys.stdin.buffer
+    while True:
+        line = stream.readline()
+        if not line:
+            return False
+        if line == b"END\n":
+            return True
+        key, letter, n = line.decode().split()
+        size = int(n) * len(COLUMNS) * 8
+        raw = stream.read(size)
+        if len(raw) != size:
+            return False
+        table = np.frombuffer(raw, dtype="<f8").reshape(int(n), len(COLUMNS))
+        RECEIVED.setdefault(key, {})[letter] = {
+            name: table[:, k] for k, name in enumerate(COLUMNS)}
 
 
 def style(letter, key):
@@ -53,7 +84,25 @@ def style(letter, key):
                 alpha=1.0 if in_paper else 0.7)
 
 
+# The process that started this script (in workers too: set at import in
+# the main process, before the pool forks).
+PARENT = os.getppid()
+
+
+def parent_gone():
+    try:
+        os.kill(PARENT, 0)
+        return False
+    except ProcessLookupError:
+        return True
+    except PermissionError:
+        return False
+
+
 def save(fig, out_dir, name):
+    if ARGS_STDIN[0] and parent_gone():
+        plt.close(fig)  # roterr is gone (interrupted): leave its folder alone
+        return
     for ext in ("png", "svg"):
         fig.savefig(os.path.join(out_dir, name + "." + ext), dpi=130)
     plt.close(fig)
@@ -64,6 +113,8 @@ def label(letter, name):
 
 
 def read_experiment(run_dir, key, metrics):
+    if key in RECEIVED:
+        return {letter: RECEIVED[key][letter] for letter, _ in metrics}
     return {letter: read_run(os.path.join(run_dir, "runs", f"{key}_{letter}.csv"))
             for letter, _ in metrics}
 
@@ -72,7 +123,8 @@ def fig2(run_dir, out_dir, metrics):
     """Side view (y-z) and roll over time."""
     key = "exp1_direction_change"
     runs = read_experiment(run_dir, key, metrics)
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7.5, 8), constrained_layout=True)
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7.5, 8))
+    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.07, top=0.92, hspace=0.3)
     for letter, name in metrics:
         r = runs[letter]
         ax1.plot(r["y_m"], r["z_m"], label=label(letter, name), **style(letter, key))
@@ -97,7 +149,8 @@ def fig3(run_dir, out_dir, metrics):
     """Side view (y-z), top view (x-y) and x over time."""
     key = "exp2_yaw_step"
     runs = read_experiment(run_dir, key, metrics)
-    fig, axes = plt.subplots(3, 1, figsize=(7.5, 10), constrained_layout=True)
+    fig, axes = plt.subplots(3, 1, figsize=(7.5, 10))
+    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.05, top=0.96, hspace=0.35)
     for letter, name in metrics:
         r = runs[letter]
         axes[0].plot(r["y_m"], r["z_m"], label=label(letter, name), **style(letter, key))
@@ -122,7 +175,8 @@ def fig4(run_dir, out_dir, metrics):
     """Top view of the diagonal step."""
     key = "exp3_diagonal"
     runs = read_experiment(run_dir, key, metrics)
-    fig, ax = plt.subplots(figsize=(7, 7), constrained_layout=True)
+    fig, ax = plt.subplots(figsize=(7, 7))
+    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.08, top=0.94)
     ax.plot([0, 3], [0, 3], color="k", lw=0.8, ls="--", label="straight line")
     for letter, name in metrics:
         r = runs[letter]
@@ -139,11 +193,11 @@ def fig4(run_dir, out_dir, metrics):
 def fig_error(run_dir, out_dir, metrics, key, title):
     """|e_R| over time for one experiment."""
     runs = read_experiment(run_dir, key, metrics)
-    fig, ax = plt.subplots(figsize=(7.5, 4), constrained_layout=True)
+    fig, ax = plt.subplots(figsize=(7.5, 4))
+    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.13, top=0.9)
     for letter, name in metrics:
         r = runs[letter]
-        norm = [math.sqrt(x * x + y * y + z * z)
-                for x, y, z in zip(r["eR_x"], r["eR_y"], r["eR_z"])]
+        norm = np.sqrt(r["eR_x"] ** 2 + r["eR_y"] ** 2 + r["eR_z"] ** 2)
         ax.plot(r["time_s"], norm, label=label(letter, name), **style(letter, key))
     ax.set_xlabel("time (s)")
     ax.set_ylabel("|e_R| (metric's own units)")
@@ -167,13 +221,28 @@ def main():
                     help="comma-separated LETTER:name pairs, in plot order")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
                     help="figures drawn at once (default: the core count)")
+    ap.add_argument("--stdin", action="store_true",
+                    help="read the runs from standard input (roterr reproduce)")
     args = ap.parse_args()
+    if args.stdin:
+        ARGS_STDIN[0] = True
+        # roterr handles Ctrl-C; its end closes our input.
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        if not read_stdin():
+            return 4
     metrics = [tuple(p.split(":", 1)) for p in args.names.split(",")]
     out_dir = os.path.join(args.dir, "figures")
     os.makedirs(out_dir, exist_ok=True)
 
-    # Each figure reads its own runs and renders on its own: drawing is
-    # most of the time, and the figures are independent.
+    # Fixed margins instead of a layout engine (which measured every text
+    # element again and took a third of the time). Fonts are loaded once
+    # here, before the workers fork, rather than once in each worker.
+    warm = plt.figure(figsize=(1, 1))
+    warm.text(0.5, 0.5, "warm-up $x$")
+    warm.canvas.draw()
+    plt.close(warm)
+    # Each figure renders on its own: drawing is most of the time, and the
+    # figures are independent.
     common = (args.dir, out_dir, metrics)
     jobs = [(fig2, common), (fig3, common), (fig4, common)]
     jobs += [(fig_error, common + (key, title)) for key, title in EXPERIMENTS]

@@ -75,4 +75,101 @@ void RunPlotScript(const std::string& script_name,
                              written);
 }
 
+namespace {
+[[noreturn]] void ThrowPlotFailure(int code, const std::string& script,
+                                   const std::string& written) {
+  if (code == kPlotExitNoMatplotlib)
+    throw std::runtime_error(std::string("cannot draw the figures: the Python "
+                                         "package matplotlib is missing for ") +
+                             kPython +
+                             "; install the Debian package python3-matplotlib "
+                             "(scripts/install-deps.sh does). " + written);
+  throw std::runtime_error("cannot draw the figures: " + script + " failed (exit code " +
+                           std::to_string(code) + "). " + written);
+}
+}  // namespace
+
+PlotProcess::PlotProcess(const std::string& script_name, const std::vector<std::string>& args,
+                         const std::string& written) {
+  if (access(kPython, X_OK) != 0)
+    throw std::runtime_error(std::string("cannot draw the figures: ") + kPython +
+                             " not found; install the Debian packages python3 "
+                             "and python3-matplotlib (scripts/install-deps.sh "
+                             "does). " + written);
+  script_ = FindToolScript(script_name);
+  std::vector<std::string> all = {kPython, script_};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (const auto& a : all) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  int fds[2];
+  if (pipe(fds) != 0)
+    throw std::runtime_error(std::string("cannot start ") + script_name + ": " +
+                             std::strerror(errno));
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
+  posix_spawn_file_actions_addclose(&actions, fds[0]);
+  posix_spawn_file_actions_addclose(&actions, fds[1]);
+  std::fflush(stdout);
+  std::fflush(stderr);
+  pid_t pid = 0;
+  const int err = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(fds[0]);
+  if (err != 0) {
+    ::close(fds[1]);
+    throw std::runtime_error("cannot run " + all[0] + ": " + std::strerror(err));
+  }
+  pid_ = pid;
+  input_fd_ = fds[1];
+}
+
+PlotProcess::~PlotProcess() {
+  CloseInput();
+  try {
+    if (pid_ > 0) Reap();
+  } catch (const std::exception&) {
+    // Already failing (this runs while an exception unwinds): nothing to add.
+  }
+}
+
+void PlotProcess::Send(const std::string& bytes) {
+  size_t done = 0;
+  while (input_fd_ >= 0 && done < bytes.size()) {
+    const ssize_t n = ::write(input_fd_, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {  // EPIPE: the script has exited; Wait says why
+      CloseInput();
+      return;
+    }
+    done += static_cast<size_t>(n);
+  }
+}
+
+void PlotProcess::CloseInput() {
+  if (input_fd_ < 0) return;
+  ::close(input_fd_);
+  input_fd_ = -1;
+}
+
+int PlotProcess::Reap() {
+  int status = 0;
+  while (waitpid(pid_, &status, 0) < 0) {
+    if (errno != EINTR) {
+      pid_ = -1;
+      throw std::runtime_error("waiting for " + script_ + ": " + std::strerror(errno));
+    }
+  }
+  pid_ = -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+void PlotProcess::Wait(const std::string& written) {
+  CloseInput();
+  if (pid_ <= 0) return;
+  const int code = Reap();
+  if (code != 0) ThrowPlotFailure(code, script_, written);
+}
+
 }  // namespace roterr::cli

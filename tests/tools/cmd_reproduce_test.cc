@@ -199,6 +199,16 @@ TEST(ReproduceErrorTest, AFailedRunIsNamed) {
     }
     testing::WriteFile(dir / "paper" / (e.key + ".json"), text);
   }
+  // With the figures on, the plot script has started before the runs and
+  // waits for data: the failure must end it too, not hang.
+  for (const char* plot : {"--no-plot", ""}) {
+    SCOPED_TRACE(std::string("'") + plot + "'");
+    const Result r = Roterr(dir, std::string("reproduce --plant rigid_body ") + plot +
+                                     " --diagrams paper --out out");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_THAT(r.err, ::testing::HasSubstr("paper/exp2_yaw_step.json (metric metric_"));
+    EXPECT_FALSE(fs::exists(dir / "out/figures"));
+  }
   const Result r = Roterr(dir, "reproduce --plant rigid_body --no-plot --diagrams paper --out out");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.err, ::testing::HasSubstr("paper/exp2_yaw_step.json (metric metric_"));
@@ -222,6 +232,26 @@ TEST(ReproduceFiguresTest, DrawsEveryFigure) {
   EXPECT_EQ(png, svg);
   for (const char* f : {"fig2_direction_change.png", "fig3_yaw_step.png", "fig4_diagonal.png"})
     EXPECT_TRUE(fs::exists(dir / "out/figures" / f)) << f;
+}
+
+// A matplotlib that cannot be imported (first on PYTHONPATH): the plot
+// script, started before the runs, exits at once; reproduce still writes
+// the CSVs and the summaries, then names the Debian package and exits 1.
+TEST(ReproduceFiguresTest, MissingMatplotlibIsReported) {
+  const fs::path dir = WorkDir();
+  fs::create_directories(dir / "fake" / "matplotlib");
+  testing::WriteFile(dir / "fake" / "matplotlib" / "__init__.py",
+                     "raise ImportError('no matplotlib in this test')\n");
+  const Result r = testing::RunRoterr(dir, "reproduce --plant rigid_body --out out", "",
+                             "PYTHONPATH='" + (dir / "fake").string() + "'", dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, ::testing::HasSubstr("the Python package matplotlib is missing for "
+                                          "/usr/bin/python3; install the Debian package "
+                                          "python3-matplotlib"));
+  EXPECT_TRUE(fs::exists(dir / "out/summary.md"));
+  EXPECT_TRUE(fs::exists(dir / "out/runs/exp3_diagonal_E.csv"));
+  EXPECT_FALSE(fs::exists(dir / "out/run.json"));
+  EXPECT_TRUE(fs::exists(dir / "out/INCOMPLETE"));
 }
 
 }  // namespace
