@@ -90,37 +90,105 @@ def main():
 
     pl = bench(pl_cmd)
     rows = ["| benchmark | steps/s |", "|---|---|"]
-    for name, reps in pl.items():
+    plant_names = ["BM_RigidBodyPlant", "BM_SimbodyPlantForces", "BM_SimbodyPlantBodies",
+                   "BM_RawSimbodyLoop", "BM_Cascade/0", "BM_Cascade/1"]
+    for name in plant_names:
+        reps = pl[name]
         label = reps[0].get("label", "")
         rows.append(f"| `{name}`{' (' + label + ')' if label else ''} | "
                     f"{spread([r['steps_per_s'] for r in reps], rate)} |")
-    mean = {n: statistics.mean(r["steps_per_s"] for r in reps) for n, reps in pl.items()}
+    mean = {n: statistics.mean(r["steps_per_s"] for r in reps)
+            for n, reps in pl.items() if "steps_per_s" in reps[0]}
     forces, raw, rigid = (mean["BM_SimbodyPlantForces"], mean["BM_RawSimbodyLoop"],
                           mean["BM_RigidBodyPlant"])
     overhead = raw / forces - 1
+    paths = pl["BM_SimbodyDerivativePaths"]
+    speedups = [r["speedup"] for r in paths]
     goals = [
-        f"- Simbody plant in a diagram against the raw Simbody loop: "
-        f"{rate(forces)} vs {rate(raw)} steps/s, an overhead of {100 * overhead:.0f} % "
-        f"(goal: at most 15 %): **{'met' if overhead <= 0.15 else 'not met'}**.",
+        f"- Simbody plant in a diagram against the raw Simbody loop (which realizes "
+        f"Stage::Acceleration): {rate(forces)} vs {rate(raw)} steps/s, an overhead of "
+        f"{100 * overhead:.0f} % (goal: at most 15 %): "
+        f"**{'met' if overhead <= 0.15 else 'not met'}**.",
         f"- Rigid-body plant against the Simbody plant: {rigid / forces:.0f}x faster "
         f"(goal: at least 100x): **{'met' if rigid / forces >= 100 else 'not met'}**.",
+        f"- `BM_SimbodyDerivativePaths`, the Simbody plant's operator path against realizing "
+        f"Stage::Acceleration in the same run: "
+        f"{rate(statistics.mean(r['operators_steps_per_s'] for r in paths))} vs "
+        f"{rate(statistics.mean(r['realize_steps_per_s'] for r in paths))} steps/s, "
+        f"{' / '.join(f'{v:.2f}x' for v in speedups)} in the 3 repetitions "
+        f"(goal: at least 1.5x): **{'met' if min(speedups) >= 1.5 else 'not met'}**.",
     ]
     blocks["plants"] = (f"Measured at {where} with "
                         f"`{pl_cmd.relative_to(ROOT)} --benchmark_repetitions=3`: mean "
                         "(lowest-highest) of the 3 repetitions.\n\n" + "\n".join(rows) +
                         "\n\n" + "\n".join(goals) + "\n")
 
+    # The cascade against hand-written code, ratios measured in one run.
+    hw0, hw1 = pl["BM_CascadeVsHandWritten/0"], pl["BM_CascadeVsHandWritten/1"]
+    hover = pl["BM_CascadeVsHover"]
+    build_us = [r["real_time"] for r in pl["BM_CascadeBuild"]]  # in the unit reported
+    unit = pl["BM_CascadeBuild"][0]["time_unit"]
+
+    def reps_of(runs, key, fmt="{:.2f}"):
+        return " / ".join(fmt.format(r[key]) for r in runs)
+
+    rows = ["| benchmark | framework steps/s | baseline steps/s | ratio in each repetition |",
+            "|---|---|---|---|",
+            f"| `BM_CascadeVsHandWritten/0`: no logger, monitor every step | "
+            f"{spread([r['framework_steps_per_s'] for r in hw0], rate)} | "
+            f"{spread([r['hand_steps_per_s'] for r in hw0], rate)} (hand-written) | "
+            f"{reps_of(hw0, 'ratio')} |",
+            f"| `BM_CascadeVsHandWritten/1`: logger every 1 ms | "
+            f"{spread([r['framework_steps_per_s'] for r in hw1], rate)} | "
+            f"{spread([r['hand_steps_per_s'] for r in hw1], rate)} (hand-written) | "
+            f"{reps_of(hw1, 'ratio')} |",
+            f"| `BM_CascadeVsHover`: speed as a fraction of the hover loop's | "
+            f"cascade {reps_of(hover, 'cascade_vs_hover')} | "
+            f"{spread([r['hover_steps_per_s'] for r in hover], rate)} (hover loop) | "
+            f"hand-written cascade {reps_of(hover, 'hand_vs_hover')} |"]
+    r0 = max(r["ratio"] for r in hw0)
+    r1 = max(r["ratio"] for r in hw1)
+    h = min(r["cascade_vs_hover"] for r in hover)
+    goals = [
+        f"- Framework / hand-written, no logger, with the monitor: at most {r0:.2f} "
+        f"(goal: at most 1.5 in every repetition): **{'met' if r0 <= 1.5 else 'not met'}**.",
+        f"- Framework / hand-written, logging every 1 ms: at most {r1:.2f} "
+        f"(goal: at most 2.5): **{'met' if r1 <= 2.5 else 'not met'}**.",
+        f"- Full cascade against the simple hover loop: at least {h:.2f} of its speed "
+        f"(goal: at least 0.4): **{'met' if h >= 0.4 else 'not met'}**.",
+        f"- Building the cascade and its first context (`BM_CascadeBuild`, paid once per "
+        f"diagram, not per run): {spread(build_us, lambda v: f'{v:.1f}')} {unit}.",
+    ]
+    blocks["cascade"] = (f"Measured at {where} with "
+                         f"`{pl_cmd.relative_to(ROOT)} --benchmark_repetitions=3`: each "
+                         "iteration runs the baseline and the framework back to back on the "
+                         "same 5 s run (experiment 3, metric E, rigid-body plant, diagram "
+                         "built once).\n\n" + "\n".join(rows) + "\n\n" + "\n".join(goals) +
+                         "\n")
+
     rows = ["| command | simulations (s) | whole job (s) |", "|---|---|---|"]
     with tempfile.TemporaryDirectory() as work:
-        for extra in (["--plant", "simbody"], ["--plant", "rigid_body", "--no-plot"]):
+        for extra in (["--plant", "simbody"], ["--plant", "rigid_body"],
+                      ["--plant", "simbody", "--no-plot"], ["--plant", "rigid_body", "--no-plot"]):
             out = pathlib.Path(work) / extra[1]
             subprocess.run([str(roterr), "reproduce", *extra, "--out", str(out)],
                            check=True, capture_output=True)
             j = json.loads((out / "run.json").read_text())
             rows.append(f"| `roterr reproduce {' '.join(extra)}` ({j['jobs']} threads) | "
                         f"{j['simulation_wall_time_s']:.2f} | {j['total_wall_time_s']:.2f} |")
+    totals = {tuple(r.split("`")[1].split()[2:]): float(r.rsplit("|", 2)[1])
+              for r in rows[2:]}
+    simbody, rigid = totals[("--plant", "simbody")], totals[("--plant", "rigid_body")]
+    goals = [
+        f"- With the Simbody plant and the figures: {simbody:.2f} s (goal: under 8 s on "
+        "the 2.0 GHz Xeon, a machine 3-5 times slower than a desktop): "
+        f"**{'met' if simbody < 8 else 'not met'} on this machine**.",
+        f"- With the rigid-body plant and the figures: {rigid:.2f} s (goal: under 2 s on "
+        f"that Xeon): **{'met' if rigid < 2 else 'not met'} on this machine**.",
+    ]
     blocks["reproduce"] = (f"Measured at {where}, after the build; the times `roterr "
-                           "reproduce` writes to its run.json.\n\n" + "\n".join(rows) + "\n")
+                           "reproduce` writes to its run.json.\n\n" + "\n".join(rows) +
+                           "\n\n" + "\n".join(goals) + "\n")
 
     doc_path = pathlib.Path(args.doc)
     doc = doc_path.read_text()
