@@ -47,12 +47,11 @@ AttitudeCommand::AttitudeCommand(const AttitudeCommandParams& params) {
   SetInputDefault(*s_, Eigen::Vector3d::Zero());
   SetInputDefault(*a_ref_, Eigen::Vector3d::Zero());
   command_ = DeclareCacheEntry(15, &AttitudeCommand::CalcCommand);
-  DeclareRotationOutputPort("R_WD", &AttitudeCommand::CalcAttitude);
-  DeclareScalarOutputPort("thrust_N", &AttitudeCommand::CalcThrust);
-  DeclareVectorOutputPort("w_des_B", 3, &AttitudeCommand::CalcRate,
-                          PortDeps::All(), xyz);
-  DeclareVectorOutputPort("alpha_des_B", 3, &AttitudeCommand::CalcAccel,
-                          PortDeps::All(), xyz);
+  // Hot ports: the calc methods as template arguments (one call fewer).
+  DeclareRotationOutputPort<&AttitudeCommand::CalcAttitude>("R_WD");
+  DeclareScalarOutputPort<&AttitudeCommand::CalcThrust>("thrust_N");
+  DeclareVectorOutputPort<&AttitudeCommand::CalcRate>("w_des_B", 3, PortDeps::All(), xyz);
+  DeclareVectorOutputPort<&AttitudeCommand::CalcAccel>("alpha_des_B", 3, PortDeps::All(), xyz);
 }
 
 void AttitudeCommand::CalcCommand(const LeafContext& c, VectorOut command) const {

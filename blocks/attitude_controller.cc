@@ -37,8 +37,8 @@ AttitudeController::AttitudeController(const AttitudeControllerParams& params) {
   alpha_des_ = &DeclareVectorInputPort("alpha_des_B", 3, xyz);
   SetInputDefault(*w_des_, Eigen::Vector3d::Zero());
   SetInputDefault(*alpha_des_, Eigen::Vector3d::Zero());
-  DeclareVectorOutputPort("torque_Nm_B", 3, &AttitudeController::CalcTorque,
-                          PortDeps::All(), xyz);
+  DeclareVectorOutputPort<&AttitudeController::CalcTorque>("torque_Nm_B", 3, PortDeps::All(),
+                                                           xyz);
 }
 
 void AttitudeController::CalcTorque(const LeafContext& c, VectorOut tau) const {

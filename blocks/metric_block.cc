@@ -35,8 +35,8 @@ RotationErrorMetric::RotationErrorMetric(MetricId id,
   DeclareParameters(params);
   R_WB_ = &DeclareRotationInputPort("R_WB");
   R_WD_ = &DeclareRotationInputPort("R_WD");
-  DeclareVectorOutputPort("e_R_B", 3, &RotationErrorMetric::CalcErrorB,
-                          PortDeps::All(), {"x", "y", "z"});
+  DeclareVectorOutputPort<&RotationErrorMetric::CalcErrorB>("e_R_B", 3, PortDeps::All(),
+                                                            {"x", "y", "z"});
 }
 
 std::string RotationErrorMetric::type_name() const {

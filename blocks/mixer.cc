@@ -15,8 +15,8 @@ Mixer::Mixer(const QuadrotorParams& vehicle, MixerParams::Mode mode) {
   A_inv_ = A_.inverse();
   thrust_ = &DeclareScalarInputPort("thrust_N");
   torque_ = &DeclareVectorInputPort("torque_Nm_B", 3, {"x", "y", "z"});
-  DeclareVectorOutputPort("rotor_thrust_cmd_N", 4, &Mixer::CalcRotors,
-                          PortDeps::All(), {"0", "1", "2", "3"});
+  DeclareVectorOutputPort<&Mixer::CalcRotors>("rotor_thrust_cmd_N", 4, PortDeps::All(),
+                                              {"0", "1", "2", "3"});
   DeclareVectorOutputPort("achieved_wrench", 4, &Mixer::CalcWrench,
                           PortDeps::All(), {"thrust", "tau_x", "tau_y", "tau_z"});
 }

@@ -24,8 +24,7 @@ PositionController::PositionController(const PositionControllerParams& params) {
   a_ff_ = &DeclareVectorInputPort("a_ff_W", 3, xyz);
   SetInputDefault(*v_des_, Eigen::Vector3d::Zero());
   SetInputDefault(*a_ff_, Eigen::Vector3d::Zero());
-  DeclareVectorOutputPort("a_des_W", 3, &PositionController::CalcAccel,
-                          PortDeps::All(), xyz);
+  DeclareVectorOutputPort<&PositionController::CalcAccel>("a_des_W", 3, PortDeps::All(), xyz);
 }
 
 void PositionController::CalcAccel(const LeafContext& context,

@@ -82,6 +82,16 @@ void ValidateDYaw(DYawTerm d_yaw) {
 // SO(3) helpers
 // ---------------------------------------------------------------------------
 
+namespace {
+// sqrt(x^2 + y^2) for the entries of rotations (|x|, |y| <= ~1): the plain
+// form where the squares cannot underflow, std::hypot (several times
+// slower in glibc) only where they could, below 1e-150.
+inline double Hypot2(double x, double y) {
+  const double s = x * x + y * y;
+  return s > 1e-300 ? std::sqrt(s) : std::hypot(x, y);
+}
+}  // namespace
+
 Eigen::Matrix3d Hat(const Eigen::Vector3d& v) {
   Eigen::Matrix3d S;
   S << 0.0, -v.z(), v.y(),
@@ -221,7 +231,7 @@ Tilt TiltOf(const Eigen::Matrix3d& R_e) {
   // Desired body z in the body frame, R_e^T e3 = R_BD e3: the third row of
   // R_e, so no arithmetic (and no rounding) is involved.
   const double zx = R_e(2, 0), zy = R_e(2, 1), zz = R_e(2, 2);
-  t.y = std::hypot(zx, zy);
+  t.y = Hypot2(zx, zy);
   t.x = zz;
   // eqs. (5)-(6). The cross product z_des_B x e3 = (z_y, -z_x, 0) is
   // exactly zero only when the z axes are parallel (rho_tv = 0: n_tv is
@@ -229,7 +239,7 @@ Tilt TiltOf(const Eigen::Matrix3d& R_e) {
   // horizontal axis is a shortest tilt). The body x axis is chosen in both
   // cases, so n_tv is always a unit vector with n_tv.z() == 0 exactly.
   if (t.y > 0.0) t.n = Eigen::Vector3d(zy / t.y, -zx / t.y, 0.0);
-  const double r = std::hypot(t.y, t.x);
+  const double r = Hypot2(t.y, t.x);
   if (!(r > 0.0)) return t;  // not a rotation; the identity tilt
   t.sin_rho = t.y / r;
   t.cos_rho = t.x / r;
@@ -343,7 +353,7 @@ Eigen::Vector3d MetricE(const Eigen::Matrix3d& R_WB,
   if (c >= 0.0) {
     // |psi| <= pi/2: 2 sin(psi / 2) = 2 sin(psi) / sqrt(2 (1 + cos psi)),
     // with sin psi = s / h, cos psi = c / h; its sign is psi's (n_yaw).
-    const double h = std::hypot(s, c);
+    const double h = Hypot2(s, c);
     if (h > 0.0) e_R.z() += 2.0 * s / std::sqrt(2.0 * h * (h + c));
   } else {
     // Near pi the sign of psi decides n_yaw: the angle itself, as in
