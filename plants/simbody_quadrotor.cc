@@ -74,7 +74,7 @@ struct SimbodyQuadrotorModel::Impl {
   double frame_mass_kg = 0, rotor_mass_kg = 0;
   SimTK::Vec3 frame_com_in_B{0};
   SimTK::Vector_<SimTK::SpatialVec> body_forces;
-  SimTK::Vector mobility_forces, udot;
+  SimTK::Vector mobility_forces, udot, zero_udot, residual;
   SimTK::Vector_<SimTK::SpatialVec> A_GB;
 
   SimTK::MultibodySystem system;
@@ -331,9 +331,9 @@ void SimbodyQuadrotorModel::CalcDerivativesByOperators(
   Impl& m = *impl_;
   State& s = m.state;
   const QuadrotorParams& p = m.params;
-  // Kinematics only: the forces below need R_WB and v_W, the operator the
-  // velocity-dependent terms; no force element runs at Dynamics.
-  m.system.realize(s, Stage::Dynamics);
+  // Kinematics only (Stage::Velocity): the operators below need positions
+  // and velocities; there are no force elements to run.
+  m.system.realize(s, Stage::Velocity);
   // R_WB and v_W straight from the state vector (the same values Simbody
   // holds; asking the State for them costs cache lookups).
   const double* x = s.getY().getContiguousScalarData();
@@ -383,8 +383,15 @@ void SimbodyQuadrotorModel::CalcDerivativesByOperators(
           gain * (RotorRateForThrust(p, i, thrust_N(i)) - omega);
     }
   }
-  m.matter.calcAccelerationIgnoringConstraints(s, m.mobility_forces, m.body_forces, m.udot,
-                                               m.A_GB);
+  // M udot = f_applied - f_inertial: inverse dynamics at udot = 0 gives
+  // the residual f_inertial - f_applied, and M^-1 of its negative is udot.
+  // Both operators need only Stage::Velocity, so Dynamics is never realized.
+  m.zero_udot.resize(num_u_);
+  m.zero_udot.setToZero();
+  m.matter.calcResidualForceIgnoringConstraints(s, m.mobility_forces, m.body_forces,
+                                                m.zero_udot, m.residual);
+  m.residual.negateInPlace();
+  m.matter.multiplyByMInv(s, m.residual, m.udot);
   const Vector& qdot = s.getQDot();
   std::memcpy(xdot, qdot.getContiguousScalarData(), num_q_ * sizeof(double));
   for (int i = 0; i < num_u_; ++i) xdot[num_q_ + i] = m.udot[i];

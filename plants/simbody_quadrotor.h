@@ -61,10 +61,12 @@ class SimbodyQuadrotorModel {
   enum class DerivativePath {
     /// The model computes the applied forces itself (in the body forces
     /// and mobility forces Simbody's operators take), realizes only
-    /// Stage::Dynamics of a system that has no force elements, and calls
-    /// calcAccelerationIgnoringConstraints (there are no constraints).
-    /// The default: it skips Simbody's force-subsystem and input-measure
-    /// bookkeeping.
+    /// Stage::Velocity of a system that has no force elements, and solves
+    /// M udot = f_applied - f_inertial with two operators that need no
+    /// more: calcResidualForceIgnoringConstraints at udot = 0 (there are no
+    /// constraints) and multiplyByMInv. The default: it skips Simbody's
+    /// Dynamics and Acceleration stages, its force subsystem and the input
+    /// measures' bookkeeping.
     kOperators,
     /// Gravity, the rotors and the external force as Simbody force
     /// elements reading the inputs from the State; realize
