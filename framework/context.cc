@@ -132,7 +132,7 @@ void Context::Init() {
     if (s.default_params()) params_[i] = s.default_params()->Clone();
     if (s.default_abstract_state())
       abstract_[i] = s.default_abstract_state()->Clone();
-    lc.abstract_feeds_outputs_ = s.num_output_ports() > 0;
+    lc.abstract_feeds_outputs_ = s.num_output_ports() > 0 || s.num_cache_entries() > 0;
     lc.time_independent_ = s.time_independent();
     scratch_[i] = s.MakeScratch();
   }
@@ -201,7 +201,10 @@ void Context::Init() {
       if (port.state_view() != OutputPort::StateView::kNone) continue;
       const int leaf = f.outputs[g].leaf;
       uint8_t d = out_deps_[g];
-      if (port.deps().all) {
+      // An output of a block with cache entries may read any of them, and
+      // they may read any input: it depends on all the block's inputs,
+      // whatever its PortDeps say.
+      if (port.deps().all || f.leaves[leaf].system->num_cache_entries() > 0) {
         const int n_in = f.leaves[leaf].system->num_input_ports();
         for (int i = 0; i < n_in; ++i) d |= input_deps(leaf, i);
       } else {

@@ -81,9 +81,9 @@ class LeafContext {
     return *static_cast<const T*>(abstract_);
   }
   /// The same, for writing. Invalidates the context's cache of output
-  /// values when this leaf has outputs (they may read the abstract state);
-  /// a leaf without outputs, such as a logger, invalidates nothing, since
-  /// no cached value can depend on its abstract state.
+  /// values when this leaf has outputs or cache entries (they may read the
+  /// abstract state); a leaf without either, such as a logger, invalidates
+  /// nothing, since no cached value can depend on its abstract state.
   template <typename T>
   T& mutable_abstract_state() {
     if (abstract_ == nullptr) ThrowNoAbstractState();

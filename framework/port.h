@@ -26,7 +26,11 @@ std::string_view PortTypeName(PortType type);
 
 /// Which inputs an output depends on directly (feedthrough). Outputs that
 /// depend on state only (integrators, plants, holds) declare None(), which
-/// is what lets a feedback loop through them be non-algebraic.
+/// is what lets a feedback loop through them be non-algebraic. The context
+/// also keeps an output's cached value until one of these inputs (or the
+/// block's state, or time) changes, so an output must name every input its
+/// calc reads. (Outputs of blocks with cache entries count as depending on
+/// all inputs.)
 struct PortDeps {
   static PortDeps All() { return PortDeps{true, {}}; }
   static PortDeps None() { return PortDeps{false, {}}; }

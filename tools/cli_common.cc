@@ -60,6 +60,7 @@ OutputFolder::OutputFolder(const std::string& dir, const std::string& command) :
          << "). While this file is here the folder's files are partial: the command is "
             "still running, or it was interrupted or failed. run.json is written last, "
             "when everything is complete.\n";
+    mark.close();
     if (!mark) throw InputError("cannot write '" + dir + "/INCOMPLETE'");
   }
   std::error_code ec;

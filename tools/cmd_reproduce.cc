@@ -214,15 +214,23 @@ void Reproduce(const ReproduceOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   // The figures' Python starts now, so that its start-up (importing
   // matplotlib) overlaps the simulations; it draws once the data arrives.
+  // If it cannot start (no python3), the runs and files are still
+  // written and the error comes at the end, as for a missing matplotlib.
+  const std::string written = "The CSV files are written in '" + o.out + "'.";
   std::optional<PlotProcess> plot;
+  std::string plot_error;
   if (o.plot) {
     std::string names;
     for (MetricId id : metrics)
       names += (names.empty() ? "" : ",") + std::string(MetricLetter(id)) + ":" +
                std::string(MetricName(id));
-    plot.emplace("plot_paper.py",
-                 std::vector<std::string>{"--dir", o.out, "--names", names, "--stdin"},
-                 "Nothing was written.");
+    try {
+      plot.emplace("plot_paper.py",
+                   std::vector<std::string>{"--dir", o.out, "--names", names, "--stdin"},
+                   written);
+    } catch (const std::runtime_error& e) {
+      plot_error = e.what();
+    }
   }
   const std::vector<CascadeRun> runs = RunAllCascadeDiagrams(specs, jobs);
   const double sim_wall =
@@ -339,7 +347,8 @@ void Reproduce(const ReproduceOptions& o) {
   }
   j["runs"] = jr;
 
-  if (plot) plot->Wait("The CSV files are written in '" + o.out + "'.");
+  if (!plot_error.empty()) throw std::runtime_error(plot_error);
+  if (plot) plot->Wait(written);
   j["total_wall_time_s"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   WriteFileAtomically(o.out + "/run.json", j.dump(2) + "\n");

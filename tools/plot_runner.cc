@@ -1,5 +1,7 @@
 #include "roterr/tools/plot_runner.h"
 
+#include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -102,20 +104,42 @@ PlotProcess::PlotProcess(const std::string& script_name, const std::vector<std::
   std::vector<char*> argv;
   for (const auto& a : all) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  // Close-on-exec, so that no other program started meanwhile keeps the
+  // write end open (the script would never see the end of its input); and
+  // above 2, so that dup2 onto the child's stdin is never a no-op (roterr
+  // may itself run with a standard stream closed).
   int fds[2];
-  if (pipe(fds) != 0)
+  if (pipe2(fds, O_CLOEXEC) != 0)
     throw std::runtime_error(std::string("cannot start ") + script_name + ": " +
                              std::strerror(errno));
+  for (int& fd : fds) {
+    if (fd > STDERR_FILENO) continue;
+    const int high = fcntl(fd, F_DUPFD_CLOEXEC, STDERR_FILENO + 1);
+    ::close(fd);
+    fd = high;
+  }
+  if (fds[0] < 0 || fds[1] < 0) {
+    for (int fd : fds)
+      if (fd >= 0) ::close(fd);
+    throw std::runtime_error(std::string("cannot start ") + script_name + ": " +
+                             std::strerror(errno));
+  }
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
-  posix_spawn_file_actions_addclose(&actions, fds[0]);
-  posix_spawn_file_actions_addclose(&actions, fds[1]);
+  // Its own process group: Ctrl-C at the terminal goes to roterr, which
+  // cleans up and exits; the script then sees its input end (or roterr
+  // gone) and stops without writing.
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attr, 0);
   std::fflush(stdout);
   std::fflush(stderr);
   pid_t pid = 0;
-  const int err = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  const int err = posix_spawn(&pid, argv[0], &actions, &attr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attr);
   ::close(fds[0]);
   if (err != 0) {
     ::close(fds[1]);
@@ -127,6 +151,8 @@ PlotProcess::PlotProcess(const std::string& script_name, const std::vector<std::
 
 PlotProcess::~PlotProcess() {
   CloseInput();
+  // Not waited for: the job failed, so the figures must not be drawn.
+  if (pid_ > 0) ::kill(pid_, SIGTERM);
   try {
     if (pid_ > 0) Reap();
   } catch (const std::exception&) {

@@ -1049,5 +1049,20 @@ TEST(MetricETest, HalfAngleFormsEqualTheAngleForm) {
   EXPECT_LT(worst, 1e-14);
 }
 
+// The tilt rotation is built from the tilt's sine and cosine, not from the
+// angle: it must equal Rot(n_tv, rho_tv) as eq. (5)-(6) define it.
+TEST(DecomposeTest, TiltRotationIsTheAxisAngleRotation) {
+  std::mt19937 rng(11);
+  double worst = 0;
+  for (double magnitude : {1e-8, 0.5, 2.0, 3.1, 3.14159265}) {
+    for (int i = 0; i < 200; ++i) {
+      const Eigen::Matrix3d R_e = ExpSO3(magnitude * RandomUnitVector(rng));
+      const TiltYawDecomposition d = Decompose(R_e);
+      worst = std::max(worst, (d.R_tv - RotationFromAxisAngle(d.n_tv, d.rho_tv)).norm());
+    }
+  }
+  EXPECT_LT(worst, 1e-14);
+}
+
 }  // namespace
 }  // namespace roterr

@@ -191,3 +191,108 @@ TEST(AbstractPortTest, CarriesAnyTypeAndChecksIt) {
 
 }  // namespace
 }  // namespace roterr
+
+namespace roterr {
+namespace {
+
+// y = u0 + 10 u1 through a cache entry that reads both inputs, while the
+// output declares that it depends on input 0 only: the context must still
+// see changes of input 1 (outputs of blocks with cache entries count as
+// depending on every input). Counts its cache computations.
+class CachedSum final : public LeafSystem {
+ public:
+  CachedSum() {
+    DeclareTimeIndependent();
+    u0_ = &DeclareVectorInputPort("u0", 1);
+    u1_ = &DeclareVectorInputPort("u1", 1);
+    sum_ = DeclareCacheEntry(1, &CachedSum::CalcSum);
+    DeclareVectorOutputPort("y", 1, &CachedSum::CalcY, PortDeps::On({0}));
+  }
+  mutable int computed = 0;
+
+ private:
+  void CalcSum(const LeafContext& c, VectorOut s) const {
+    ++computed;
+    s[0] = u0_->Eval(c)[0] + 10 * u1_->Eval(c)[0];
+  }
+  void CalcY(const LeafContext& c, VectorOut y) const { y[0] = c.EvalCache(sum_)[0]; }
+  const InputPort *u0_, *u1_;
+  int sum_ = -1;
+};
+
+// Reads the time although it said it would not.
+class LyingClock final : public LeafSystem {
+ public:
+  LyingClock() {
+    DeclareTimeIndependent();
+    DeclareVectorOutputPort("t", 1, &LyingClock::CalcT, PortDeps::None());
+  }
+
+ private:
+  void CalcT(const LeafContext& c, VectorOut y) const { y[0] = c.time(); }
+};
+
+TEST(CacheEntryTest, OutputsSeeEveryInputTheirEntriesRead) {
+  DiagramBuilder b;
+  auto* x = b.AddSystem("x", std::make_unique<Integrator>(1));  // x' = 1 (fixed below)
+  b.AddSystem("hold", std::make_unique<ZeroOrderHold>(1, 1.0));
+  auto* sum = b.AddSystem("sum", std::make_unique<CachedSum>());
+  b.Connect("hold.y", "sum.u0");
+  b.Connect("x.y", "sum.u1");
+  b.Connect("x.y", "hold.u");
+  b.ExportInput(x->get_input_port(0), "rate");
+  b.ExportOutput(sum->get_output_port(0), "y");
+  auto d = b.Build();
+  auto c = d->CreateDefaultContext();
+  c->FixInput(d->get_input_port(0), 1.0);
+  const OutputPort& y = d->get_output_port(0);
+  c->SetContinuousState(Eigen::VectorXd::Constant(1, 2.0));
+  EXPECT_EQ(y.Eval(*c)[0], 20.0);  // hold 0, x 2
+  EXPECT_EQ(y.Eval(*c)[0], 20.0);
+  EXPECT_EQ(sum->computed, 1);  // kept while nothing changed
+  c->SetContinuousState(Eigen::VectorXd::Constant(1, 3.0));  // only input 1 sees it
+  EXPECT_EQ(y.Eval(*c)[0], 30.0);
+  c->SetDiscreteState(Eigen::VectorXd::Constant(1, 1.0));  // input 0 changes
+  EXPECT_EQ(y.Eval(*c)[0], 31.0);
+  EXPECT_EQ(sum->computed, 3);
+}
+
+TEST(CacheEntryTest, ATimeIndependentBlockThatReadsTimeIsAnError) {
+  LyingClock clock;
+  auto c = clock.CreateDefaultContext();
+  try {
+    clock.get_output_port(0).Eval(*c);
+    FAIL() << "no error";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("declared itself independent of time"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// The mixer-behind-the-holds case: a time-independent block fed only by a
+// hold is computed once per hold update, not at every RK4 stage.
+TEST(CacheEntryTest, BlocksBehindHoldsAreComputedOncePerUpdate) {
+  DiagramBuilder b;
+  b.AddSystem("x", std::make_unique<Integrator>(1));
+  b.AddSystem("hold", std::make_unique<ZeroOrderHold>(1, 0.01));
+  auto* sum = b.AddSystem("sum", std::make_unique<CachedSum>());
+  auto* sink = b.AddSystem("gain", std::make_unique<Gain>(1, -1.0));
+  b.Connect("x.y", "hold.u");
+  b.Connect("hold.y", "sum.u0");
+  b.Connect("hold.y", "sum.u1");
+  b.Connect("sum.y", "gain.u");
+  b.Connect("gain.y", "x.u");
+  (void)sink;
+  auto d = b.Build();
+  SimulatorOptions opt;
+  opt.step_s = 0.001;  // 10 RK4 steps (40 stages) per hold period
+  Simulator sim(*d, nullptr, opt);
+  sim.AdvanceTo(0.1);
+  EXPECT_EQ(sim.num_steps(), 100);
+  EXPECT_LE(sum->computed, 11);  // once per update (t = 0, 0.01, ..., 0.1)
+  EXPECT_GE(sum->computed, 10);
+}
+
+}  // namespace
+}  // namespace roterr
