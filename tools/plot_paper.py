@@ -103,8 +103,11 @@ def save(fig, out_dir, name):
     if ARGS_STDIN[0] and parent_gone():
         plt.close(fig)  # roterr is gone (interrupted): leave its folder alone
         return
-    for ext in ("png", "svg"):
-        fig.savefig(os.path.join(out_dir, name + "." + ext), dpi=130)
+    # zlib level 1 for the PNGs: the same pixels (PNG is lossless), some
+    # 15 % larger, written faster than at the default level 6.
+    fig.savefig(os.path.join(out_dir, name + ".png"), dpi=130,
+                pil_kwargs={"compress_level": 1})
+    fig.savefig(os.path.join(out_dir, name + ".svg"), dpi=130)
     plt.close(fig)
 
 
