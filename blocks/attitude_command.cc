@@ -47,9 +47,9 @@ AttitudeCommand::AttitudeCommand(const AttitudeCommandParams& params) {
   SetInputDefault(*s_, Eigen::Vector3d::Zero());
   SetInputDefault(*a_ref_, Eigen::Vector3d::Zero());
   command_ = DeclareCacheEntry(15, &AttitudeCommand::CalcCommand);
-  // Hot ports: the calc methods as template arguments (one call fewer).
-  DeclareRotationOutputPort<&AttitudeCommand::CalcAttitude>("R_WD");
-  DeclareScalarOutputPort<&AttitudeCommand::CalcThrust>("thrust_N");
+  // The vector ports pass their calc methods as template arguments.
+  DeclareRotationOutputPort("R_WD", &AttitudeCommand::CalcAttitude);
+  DeclareScalarOutputPort("thrust_N", &AttitudeCommand::CalcThrust);
   DeclareVectorOutputPort<&AttitudeCommand::CalcRate>("w_des_B", 3, PortDeps::All(), xyz);
   DeclareVectorOutputPort<&AttitudeCommand::CalcAccel>("alpha_des_B", 3, PortDeps::All(), xyz);
 }

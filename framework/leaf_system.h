@@ -146,26 +146,6 @@ class LeafSystem : public System {
                                      std::vector<std::string> components = {});
   OutputPort& DeclareDiscreteStateOutputPort(std::string name, int offset, int size,
                                              std::vector<std::string> components = {});
-  /// Scalar and rotation outputs with the calc method as a template
-  /// argument, like the vector form above.
-  template <auto Calc>
-  OutputPort& DeclareScalarOutputPort(std::string name, PortDeps deps = PortDeps::All()) {
-    OutputCalc c;
-    c.fn = &DirectScalarTrampoline<Calc>;
-    c.self = this;
-    c.size = 1;
-    return AddOutput(std::move(name), PortType::kScalar, 1, {}, typeid(void), std::move(deps),
-                     c);
-  }
-  template <auto Calc>
-  OutputPort& DeclareRotationOutputPort(std::string name, PortDeps deps = PortDeps::All()) {
-    OutputCalc c;
-    c.fn = &DirectRotationTrampoline<Calc>;
-    c.self = this;
-    c.size = 9;
-    return AddOutput(std::move(name), PortType::kRotation, 9, {}, typeid(void),
-                     std::move(deps), c);
-  }
   template <typename S>
   OutputPort& DeclareScalarOutputPort(
       std::string name, double (S::*calc)(const LeafContext&) const,
@@ -333,31 +313,6 @@ class LeafSystem : public System {
                                      double* out) {
     using S = typename MemberClass<decltype(Calc)>::type;
     (static_cast<const S*>(c.self)->*Calc)(ctx, VectorOut(out, c.size));
-  }
-  template <typename M>
-  struct ScalarMemberClass;
-  template <typename S>
-  struct ScalarMemberClass<double (S::*)(const LeafContext&) const> {
-    using type = S;
-  };
-  template <auto Calc>
-  static void DirectScalarTrampoline(const OutputCalc& c, const LeafContext& ctx,
-                                     double* out) {
-    using S = typename ScalarMemberClass<decltype(Calc)>::type;
-    *out = (static_cast<const S*>(c.self)->*Calc)(ctx);
-  }
-  template <typename M>
-  struct RotationMemberClass;
-  template <typename S>
-  struct RotationMemberClass<void (S::*)(const LeafContext&, Eigen::Map<Eigen::Matrix3d>)
-                                 const> {
-    using type = S;
-  };
-  template <auto Calc>
-  static void DirectRotationTrampoline(const OutputCalc& c, const LeafContext& ctx,
-                                       double* out) {
-    using S = typename RotationMemberClass<decltype(Calc)>::type;
-    (static_cast<const S*>(c.self)->*Calc)(ctx, Eigen::Map<Eigen::Matrix3d>(out));
   }
   template <typename S>
   static void ScalarTrampoline(const OutputCalc& c, const LeafContext& ctx,

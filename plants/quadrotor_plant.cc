@@ -53,7 +53,7 @@ QuadrotorPlant::QuadrotorPlant(const QuadrotorParams& params, int engine_states,
     DeclareVectorOutputPort("velocity_W", 3, &QuadrotorPlant::CalcVelocity,
                             PortDeps::None(), xyz);
   }
-  DeclareRotationOutputPort<&QuadrotorPlant::CalcAttitude>("R_WB", PortDeps::None());
+  DeclareRotationOutputPort("R_WB", &QuadrotorPlant::CalcAttitude, PortDeps::None());
   if (stored.w_B >= 0) {
     DeclareStateOutputPort("w_B", stored.w_B, 3, xyz);
   } else {

@@ -53,31 +53,15 @@ int RunProgram(const std::vector<std::string>& args) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-void RunPlotScript(const std::string& script_name,
-                   const std::vector<std::string>& args,
-                   const std::string& written) {
+namespace {
+void RequirePython(const std::string& written) {
   if (access(kPython, X_OK) != 0)
     throw std::runtime_error(std::string("cannot draw the figures: ") + kPython +
                              " not found; install the Debian packages python3 "
                              "and python3-matplotlib (scripts/install-deps.sh "
                              "does). " + written);
-  const std::string script = FindToolScript(script_name);
-  std::vector<std::string> argv = {kPython, script};
-  argv.insert(argv.end(), args.begin(), args.end());
-  const int code = RunProgram(argv);
-  if (code == kPlotExitNoMatplotlib)
-    throw std::runtime_error(std::string("cannot draw the figures: the Python "
-                                         "package matplotlib is missing for ") +
-                             kPython +
-                             "; install the Debian package python3-matplotlib "
-                             "(scripts/install-deps.sh does). " + written);
-  if (code != 0)
-    throw std::runtime_error("cannot draw the figures: " + script +
-                             " failed (exit code " + std::to_string(code) + "). " +
-                             written);
 }
 
-namespace {
 [[noreturn]] void ThrowPlotFailure(int code, const std::string& script,
                                    const std::string& written) {
   if (code == kPlotExitNoMatplotlib)
@@ -91,13 +75,20 @@ namespace {
 }
 }  // namespace
 
+void RunPlotScript(const std::string& script_name,
+                   const std::vector<std::string>& args,
+                   const std::string& written) {
+  RequirePython(written);
+  const std::string script = FindToolScript(script_name);
+  std::vector<std::string> argv = {kPython, script};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const int code = RunProgram(argv);
+  if (code != 0) ThrowPlotFailure(code, script, written);
+}
+
 PlotProcess::PlotProcess(const std::string& script_name, const std::vector<std::string>& args,
                          const std::string& written) {
-  if (access(kPython, X_OK) != 0)
-    throw std::runtime_error(std::string("cannot draw the figures: ") + kPython +
-                             " not found; install the Debian packages python3 "
-                             "and python3-matplotlib (scripts/install-deps.sh "
-                             "does). " + written);
+  RequirePython(written);
   script_ = FindToolScript(script_name);
   std::vector<std::string> all = {kPython, script_};
   all.insert(all.end(), args.begin(), args.end());

@@ -4,6 +4,7 @@
 // positions, so a reordered or extended log section gave wrong tables
 // without a word.
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include <gmock/gmock.h>
@@ -89,6 +90,36 @@ TEST_F(LogColumnsTest, ColumnNamesMustMatchTheRows) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "a test: the run has 32 column names for rows of 33 values");
+  }
+}
+
+}  // namespace
+}  // namespace roterr
+
+namespace roterr {
+namespace {
+
+// log_period_s 0 builds the cascade without a logger (runs that keep only
+// what a monitor computes); a negative or non-finite one is an error that
+// names the field and the value.
+TEST(CascadeWithoutLoggerTest, ZeroPeriodMeansNoLoggerAndNegativeIsAnError) {
+  CascadeConfig c = PaperConfig(PaperExperiments()[2], MetricId::kE, PlantType::kRigidBody);
+  c.log_period_s = 0;
+  const Cascade cascade = BuildCascade(c);
+  EXPECT_EQ(cascade.logger, nullptr);
+  const CascadeRun run = RunCascade(c);
+  EXPECT_EQ(run.steps, 5000);
+  EXPECT_TRUE(run.columns.empty());
+  EXPECT_EQ(run.log.num_samples(), 0);
+  for (double bad : {-0.001, std::nan("")}) {
+    c.log_period_s = bad;
+    try {
+      BuildCascade(c);
+      ADD_FAILURE() << "no error for " << bad;
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("CascadeConfig: log_period_s ("));
+      EXPECT_THAT(e.what(), HasSubstr("must be finite and >= 0 (0: no logger)"));
+    }
   }
 }
 

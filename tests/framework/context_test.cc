@@ -270,6 +270,37 @@ TEST(CacheEntryTest, ATimeIndependentBlockThatReadsTimeIsAnError) {
   }
 }
 
+// A fixed-size read of a port of another size names the port and both sizes.
+class WrongSizeReader final : public LeafSystem {
+ public:
+  WrongSizeReader() {
+    u_ = &DeclareVectorInputPort("u", 2);
+    DeclareVectorOutputPort("y", 1, &WrongSizeReader::CalcY);
+  }
+
+ private:
+  void CalcY(const LeafContext& c, VectorOut y) const { y[0] = u_->EvalFixed<3>(c)[0]; }
+  const InputPort* u_;
+};
+
+TEST(CacheEntryTest, AFixedSizeReadOfAnotherSizeIsAnError) {
+  DiagramBuilder b;
+  auto* reader = b.AddSystem("reader", std::make_unique<WrongSizeReader>());
+  b.ExportInput(reader->get_input_port(0), "u");
+  b.ExportOutput(reader->get_output_port(0), "y");
+  auto d = b.Build();
+  auto c = d->CreateDefaultContext();
+  c->FixInput(d->get_input_port(0), Eigen::Vector2d(1, 2));
+  try {
+    d->get_output_port(0).Eval(*c);
+    FAIL() << "no error";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("input port 'reader.u' has 2 components, read as 3"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // The mixer-behind-the-holds case: a time-independent block fed only by a
 // hold is computed once per hold update, not at every RK4 stage.
 TEST(CacheEntryTest, BlocksBehindHoldsAreComputedOncePerUpdate) {
