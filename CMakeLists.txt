@@ -64,7 +64,7 @@ target_compile_options(roterr_warnings INTERFACE -Wall -Wextra)
 # "framework/diagram.h" resolves neither here nor from the installed package.
 set(ROTERR_INCLUDE_DIR "${PROJECT_BINARY_DIR}/include")
 file(MAKE_DIRECTORY "${ROTERR_INCLUDE_DIR}/roterr")
-foreach(entry framework blocks plants diagrams tools roterr.h)
+foreach(entry framework blocks plants diagrams sweep tools roterr.h)
   file(CREATE_LINK "${PROJECT_SOURCE_DIR}/${entry}"
        "${ROTERR_INCLUDE_DIR}/roterr/${entry}" SYMBOLIC)
 endforeach()
@@ -83,6 +83,7 @@ add_subdirectory(framework)
 add_subdirectory(blocks)
 add_subdirectory(plants)
 add_subdirectory(diagrams)
+add_subdirectory(sweep)
 add_subdirectory(tools)
 
 if(ROTERR_BUILD_TESTS)

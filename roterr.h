@@ -4,7 +4,8 @@
 /// roterr's common API in one include, for programs that would rather not
 /// pick headers one by one: the systems framework and its primitive blocks,
 /// the quadrotor control blocks and rotational error metrics, the plants,
-/// the cascade builder, the paper's experiments and the diagram-file loader.
+/// the cascade builder, the paper's experiments, the diagram-file loader and
+/// sweeps.
 /// Link `roterr::roterr` (all libraries) to use it.
 ///
 ///     #include "roterr/roterr.h"
@@ -58,5 +59,10 @@
 #include "roterr/diagrams/diagram_loader.h"
 #include "roterr/diagrams/diagram_spec.h"
 #include "roterr/diagrams/mass_spring_damper.h"
+
+// Sweeps: sweep files, per-run measures, running many runs.
+#include "roterr/sweep/measures.h"
+#include "roterr/sweep/sweep_runner.h"
+#include "roterr/sweep/sweep_spec.h"
 #include "roterr/diagrams/paper_diagrams.h"
 #include "roterr/diagrams/paper_experiments.h"

@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libsimbody-dev libspdlog-dev libgtest-dev
   nlohmann-json3-dev libcli11-dev libbenchmark-dev
   python3 python3-matplotlib python3-jsonschema graphviz
+  libopenmpi-dev openmpi-bin
 )
 # clang and its sanitizer runtime build the fuzz target; scripts/test.sh
 # skips fuzzing without them, everything else builds with g++.

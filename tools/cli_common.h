@@ -36,6 +36,12 @@ class OutputFolder {
 /// main() then ends quietly with exit 0, as the reader wanted no more.
 struct OutputClosed {};
 
+/// Thrown to end the program with `code` after the command has said why
+/// (an interrupted sweep: 130, as for Ctrl-C).
+struct ExitWith {
+  int code;
+};
+
 /// Writes `text` to standard output and flushes it. Throws OutputClosed on
 /// EPIPE and std::runtime_error naming the system's reason on any other
 /// failure (a full disk), so that no command reports success for output it

@@ -15,5 +15,7 @@ void AddMetricsCommand(CLI::App& app);
 void AddDiagramCommands(CLI::App& app);
 /// `roterr blocks` (tools/cmd_blocks.cc).
 void AddBlocksCommand(CLI::App& app);
+/// `roterr sweep` and `roterr sweep merge` (tools/cmd_sweep.cc).
+void AddSweepCommand(CLI::App& app);
 
 }  // namespace roterr::cli

@@ -67,12 +67,15 @@ int main(int argc, char** argv) {
   roterr::cli::AddMetricsCommand(app);
   roterr::cli::AddDiagramCommands(app);
   roterr::cli::AddBlocksCommand(app);
+  roterr::cli::AddSweepCommand(app);
 
   try {
     app.parse(argc, argv);
     roterr::cli::FinishStdout();
   } catch (const roterr::cli::OutputClosed&) {
     return 0;
+  } catch (const roterr::cli::ExitWith& e) {
+    return e.code;
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;

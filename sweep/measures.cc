@@ -1,0 +1,113 @@
+#include "roterr/sweep/measures.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace roterr {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// Angle in degrees of a rotation with trace `trace` (from the cosine; the
+// maxima the measures report are far from 0, where acos is imprecise).
+double AngleDegFromCos(double c) { return std::acos(std::clamp(c, -1.0, 1.0)) / kDeg; }
+
+double YawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
+double YawErrorDeg(double a, double b) {
+  double d = std::remainder(a - b, 2 * M_PI);
+  return std::abs(d) / kDeg;
+}
+
+std::string Cell(double v) { return std::isfinite(v) ? FormatDouble(v) : std::string(); }
+
+}  // namespace
+
+const std::vector<std::string>& RunMeasures::Columns() {
+  static const std::vector<std::string> c = {
+      "converged", "settling_time_s", "max_attitude_error_deg", "max_tilt_error_deg",
+      "max_path_error_m", "min_altitude_m", "final_position_error_m", "final_yaw_error_deg",
+      "saturated_fraction", "diverged", "diverged_time_s", "diverged_reason",
+      "initial_attitude_error_deg", "initial_tilt_error_deg", "initial_yaw_error_deg"};
+  return c;
+}
+
+std::vector<std::string> RunMeasures::Cells() const {
+  return {converged ? "1" : "0", Cell(settling_time_s), Cell(max_attitude_error_deg),
+          Cell(max_tilt_error_deg), Cell(max_path_error_m), Cell(min_altitude_m),
+          Cell(final_position_error_m), Cell(final_yaw_error_deg), Cell(saturated_fraction),
+          diverged ? "1" : "0", Cell(diverged_time_s), diverged_reason,
+          Cell(initial_attitude_error_deg), Cell(initial_tilt_error_deg),
+          Cell(initial_yaw_error_deg)};
+}
+
+MeasureAccumulator::MeasureAccumulator(const MeasureSettings& settings,
+                                       const Eigen::Vector3d& goal_W, double goal_yaw_rad)
+    : settings_(settings), goal_W_(goal_W), goal_yaw_rad_(goal_yaw_rad) {
+  cos_tilt_tolerance_ = std::cos(settings.tilt_tolerance_deg * kDeg);
+  position_tolerance2_ = settings.position_tolerance_m * settings.position_tolerance_m;
+  bound2_ = settings.bound_m * settings.bound_m;
+}
+
+bool MeasureAccumulator::Add(const MeasureSample& s) {
+  if (m_.diverged) return false;
+  const bool finite = s.p_W.allFinite() && s.R_WB.allFinite() && s.R_WD.allFinite();
+  if (!finite) {
+    Diverge("a sample at t = " + FormatDouble(s.t) + " s is not finite");
+    return false;
+  }
+  // cos of the attitude error angle: (tr(R_WD^T R_WB) - 1) / 2, and of the
+  // tilt error: z_D . z_B.
+  const double cos_attitude = 0.5 * ((s.R_WD.array() * s.R_WB.array()).sum() - 1.0);
+  const double cos_tilt = s.R_WD.col(2).dot(s.R_WB.col(2));
+  const double e2 = (s.p_W - goal_W_).squaredNorm();
+  if (m_.samples == 0) {
+    start_W_ = s.p_W;
+    const Eigen::Vector3d d = goal_W_ - start_W_;
+    if (d.norm() > 1e-9) line_W_ = d.normalized();
+    m_.initial_attitude_error_deg = AngleDegFromCos(cos_attitude);
+    m_.initial_tilt_error_deg = AngleDegFromCos(cos_tilt);
+    m_.initial_yaw_error_deg = YawErrorDeg(YawOf(s.R_WB), YawOf(s.R_WD));
+  }
+  ++m_.samples;
+  last_ = s;
+  min_cos_attitude_ = std::min(min_cos_attitude_, cos_attitude);
+  min_cos_tilt_ = std::min(min_cos_tilt_, cos_tilt);
+  min_z_ = std::min(min_z_, s.p_W.z());
+  const Eigen::Vector3d r = s.p_W - start_W_;
+  max_line2_ = std::max(max_line2_, (r - r.dot(line_W_) * line_W_).squaredNorm());
+  saturated_ += s.saturated;
+  const bool inside = e2 < position_tolerance2_ && cos_tilt > cos_tilt_tolerance_;
+  if (inside && !inside_) inside_since_ = s.t;
+  inside_ = inside;
+  if (e2 > bound2_) {
+    Diverge("left the bound: " + FormatDouble(std::sqrt(e2)) + " m from the goal (bound_m " +
+            FormatDouble(settings_.bound_m) + ") at t = " + FormatDouble(s.t) + " s");
+    return false;
+  }
+  return true;
+}
+
+void MeasureAccumulator::Diverge(const std::string& reason) {
+  if (m_.diverged) return;
+  m_.diverged = true;
+  m_.diverged_time_s = m_.samples > 0 ? last_.t : 0.0;
+  m_.diverged_reason = reason;
+}
+
+RunMeasures MeasureAccumulator::Finish() const {
+  RunMeasures m = m_;
+  if (m.samples == 0) return m;
+  m.max_attitude_error_deg = AngleDegFromCos(min_cos_attitude_);
+  m.max_tilt_error_deg = AngleDegFromCos(min_cos_tilt_);
+  m.max_path_error_m = std::sqrt(max_line2_);
+  m.min_altitude_m = min_z_;
+  m.final_position_error_m = (last_.p_W - goal_W_).norm();
+  m.final_yaw_error_deg = YawErrorDeg(YawOf(last_.R_WB), goal_yaw_rad_);
+  m.saturated_fraction = static_cast<double>(saturated_) / static_cast<double>(m.samples);
+  m.converged = !m.diverged && inside_;
+  m.settling_time_s = m.converged ? inside_since_ : NAN;
+  return m;
+}
+
+}  // namespace roterr

@@ -1,0 +1,93 @@
+#pragma once
+
+// What a sweep keeps of a run instead of its trajectory: measures updated
+// from one sample per integration step (MeasureAccumulator), and the
+// simulator monitor that feeds it from a cascade diagram (RunMeasured).
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "roterr/sweep/sweep_spec.h"
+
+namespace roterr {
+
+/// The measures of one run. Angles in degrees, lengths in metres.
+struct RunMeasures {
+  /// Within the position and tilt tolerances from settling_time_s to the end.
+  bool converged = false;
+  /// The first sample time from which every later sample is within the
+  /// tolerances; NaN when the run did not converge.
+  double settling_time_s = NAN;
+  /// Largest rotation angle of R_WD^T R_WB, and largest angle between the
+  /// body z axis and the commanded one.
+  double max_attitude_error_deg = 0;
+  double max_tilt_error_deg = 0;
+  /// Largest distance from the straight line through the start position
+  /// and the goal (from the start position when they coincide).
+  double max_path_error_m = 0;
+  double min_altitude_m = NAN;
+  /// At the last sample: distance to the goal, |yaw - goal yaw| (yaw as
+  /// atan2(R_WB(1,0), R_WB(0,0)), the difference wrapped to [0, 180]).
+  double final_position_error_m = NAN;
+  double final_yaw_error_deg = NAN;
+  /// Share of the samples at which the thrust clamp, the torque limit or
+  /// the mixer's rotor limits were active.
+  double saturated_fraction = 0;
+  /// The run stopped: a value was no longer finite, or the vehicle left the
+  /// bound. diverged_time_s is the time of the last good sample.
+  bool diverged = false;
+  double diverged_time_s = NAN;
+  std::string diverged_reason;
+  /// At t = 0: the attitude error's angle, its tilt, and the yaw error.
+  double initial_attitude_error_deg = NAN;
+  double initial_tilt_error_deg = NAN;
+  double initial_yaw_error_deg = NAN;
+  int64_t samples = 0;
+
+  /// The CSV columns of the measures, and this run's cells (NaN empty).
+  static const std::vector<std::string>& Columns();
+  std::vector<std::string> Cells() const;
+};
+
+/// One sample of a run.
+struct MeasureSample {
+  double t = 0;
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d R_WD = Eigen::Matrix3d::Identity();
+  bool saturated = false;
+};
+
+/// Updates the measures sample by sample. Cheap per sample: it keeps
+/// monotonic stand-ins (cosines, squared distances) and converts them once
+/// in Finish().
+class MeasureAccumulator {
+ public:
+  MeasureAccumulator(const MeasureSettings& settings, const Eigen::Vector3d& goal_W,
+                     double goal_yaw_rad);
+  /// Adds a sample; returns false (and marks the run diverged) when the
+  /// vehicle is beyond the bound or the sample is not finite.
+  bool Add(const MeasureSample& s);
+  /// Marks the run diverged at the last sample with `reason`.
+  void Diverge(const std::string& reason);
+  RunMeasures Finish() const;
+
+ private:
+  MeasureSettings settings_;
+  Eigen::Vector3d goal_W_, start_W_, line_W_ = Eigen::Vector3d::Zero();
+  double goal_yaw_rad_;
+  double cos_tilt_tolerance_, position_tolerance2_, bound2_;
+  double min_cos_attitude_ = 1, min_cos_tilt_ = 1, max_line2_ = 0;
+  double min_z_ = INFINITY;
+  int64_t saturated_ = 0;
+  bool inside_ = false;
+  double inside_since_ = NAN;
+  MeasureSample last_;
+  RunMeasures m_;
+};
+
+}  // namespace roterr

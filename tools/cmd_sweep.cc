@@ -1,0 +1,786 @@
+// `roterr sweep`: many runs of one diagram over axes of settings, on
+// threads, MPI ranks or shards, with per-run measures, a summary, the worst
+// runs re-run with full logs, and figures.
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "roterr/framework/csv_writer.h"
+#include "roterr/sweep/sweep_runner.h"
+#include "roterr/sweep/sweep_spec.h"
+#include "roterr/version.h"
+#include "roterr/tools/cli_common.h"
+#include "roterr/tools/commands.h"
+#include "roterr/tools/plot_runner.h"
+#include "roterr/tools/sweep_mpi.h"
+
+namespace roterr::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using ojson = nlohmann::ordered_json;
+using Clock = std::chrono::steady_clock;
+
+constexpr const char* kPartial = "sweep.partial.csv";
+constexpr const char* kResultFormat = "roterr-sweep-result";
+
+std::atomic<bool> g_stop{false};
+extern "C" void OnSweepInterrupt(int) {
+  g_stop = true;
+  // A second Ctrl-C ends the program at once (the main handler's way).
+  struct sigaction action = {};
+  action.sa_handler = SIG_DFL;
+  sigaction(SIGINT, &action, nullptr);
+}
+
+// While a sweep runs, the first Ctrl-C (or SIGTERM) asks the threads to
+// finish their current run; the handlers are restored afterwards.
+class InterruptScope {
+ public:
+  InterruptScope() {
+    for (int i = 0; i < 2; ++i) {
+      struct sigaction action = {};
+      action.sa_handler = OnSweepInterrupt;
+      sigemptyset(&action.sa_mask);
+      sigaction(kSignals[i], nullptr, &old_[i]);
+      if (old_[i].sa_handler != SIG_IGN) sigaction(kSignals[i], &action, nullptr);
+    }
+  }
+  ~InterruptScope() {
+    for (int i = 0; i < 2; ++i) sigaction(kSignals[i], &old_[i], nullptr);
+  }
+
+ private:
+  static constexpr int kSignals[2] = {SIGINT, SIGTERM};
+  struct sigaction old_[2] = {};
+};
+
+// ------------------------------------------------------------------ CSV
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> cells(1);
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cells.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cells.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      cells.emplace_back();
+    } else if (c != '\n' && c != '\r') {
+      cells.back() += c;
+    }
+  }
+  return cells;
+}
+
+// Rows by run index, each kept as its exact line.
+struct Table {
+  std::string header;
+  std::map<int64_t, std::string> lines;
+};
+
+// Reads a sweep CSV (sweep.csv or the partial file). A last line without
+// its newline (the run was killed while writing it) is dropped.
+Table ReadTable(const std::string& path, bool partial) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read");
+  Table t;
+  std::string line;
+  bool first = true;
+  int64_t number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    const bool complete = !in.eof();
+    if (!complete && partial) break;
+    line += '\n';
+    if (first) {
+      t.header = line;
+      first = false;
+      continue;
+    }
+    const size_t comma = line.find(',');
+    int64_t index = -1;
+    try {
+      index = std::stoll(line.substr(0, comma));
+    } catch (const std::exception&) {
+    }
+    if (index < 0) throw InputError(path + ":" + std::to_string(number) + ": not a sweep row");
+    if (t.lines.count(index))
+      throw InputError(path + ":" + std::to_string(number) + ": run " + std::to_string(index) +
+                       " appears twice");
+    t.lines[index] = line;
+  }
+  if (first) throw InputError(path + ": empty (no header line)");
+  return t;
+}
+
+// ------------------------------------------------------------------ summary
+
+struct Parsed {
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> rows;
+  int Column(const std::string& name) const {
+    for (size_t i = 0; i < columns.size(); ++i)
+      if (columns[i] == name) return static_cast<int>(i);
+    return -1;
+  }
+};
+
+Parsed Parse(const Table& t) {
+  Parsed p;
+  p.columns = SplitCsv(t.header);
+  for (const auto& [i, line] : t.lines) p.rows.push_back(SplitCsv(line));
+  return p;
+}
+
+double Num(const std::string& s) { return s.empty() ? NAN : std::stod(s); }
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t rank = static_cast<size_t>(std::ceil(q * static_cast<double>(v.size())));
+  return v[std::clamp<size_t>(rank, 1, v.size()) - 1];
+}
+
+std::string Cell(double v) { return std::isfinite(v) ? FormatDouble(v) : std::string(); }
+
+// Rounded for the Markdown table (the CSV keeps every digit).
+std::string Short(double v, int digits = 3) {
+  if (!std::isfinite(v)) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+
+struct GroupStats {
+  std::string name;
+  int64_t runs = 0, converged = 0, diverged = 0;
+  std::vector<double> settling;
+  double worst_path_m = 0, worst_attitude_deg = 0;
+  // Worst first: diverged, then not converged (largest final error), then
+  // the slowest to settle.
+  std::vector<std::pair<std::tuple<int, double>, int64_t>> ranking;
+};
+
+std::vector<GroupStats> Summarize(const Parsed& p, const std::vector<int>& group_columns) {
+  const int conv = p.Column("converged"), settle = p.Column("settling_time_s"),
+            path = p.Column("max_path_error_m"), div = p.Column("diverged"),
+            fin = p.Column("final_position_error_m"), att = p.Column("max_attitude_error_deg"),
+            dtime = p.Column("diverged_time_s");
+  if (conv < 0 || settle < 0 || path < 0 || div < 0 || fin < 0 || att < 0 || dtime < 0)
+    throw InputError("the sweep CSV lacks the measure columns");
+  std::map<std::string, GroupStats> groups;
+  std::vector<std::string> order;
+  for (const auto& r : p.rows) {
+    std::string name;
+    for (int c : group_columns) name += (name.empty() ? "" : " ") + r[c];
+    if (group_columns.empty()) name = "all";
+    if (!groups.count(name)) order.push_back(name);
+    GroupStats& g = groups[name];
+    g.name = name;
+    ++g.runs;
+    const bool converged = r[conv] == "1", diverged = r[div] == "1";
+    g.converged += converged;
+    g.diverged += diverged;
+    if (converged) g.settling.push_back(Num(r[settle]));
+    if (!r[path].empty()) g.worst_path_m = std::max(g.worst_path_m, Num(r[path]));
+    if (!r[att].empty()) g.worst_attitude_deg = std::max(g.worst_attitude_deg, Num(r[att]));
+    const int64_t index = std::stoll(r[0]);
+    std::tuple<int, double> key =
+        diverged ? std::make_tuple(0, Num(r[dtime]))
+        : !converged ? std::make_tuple(1, -Num(r[fin]))
+                     : std::make_tuple(2, -Num(r[settle]));
+    g.ranking.push_back({key, index});
+  }
+  std::vector<GroupStats> out;
+  for (const std::string& n : order) {
+    GroupStats g = groups[n];
+    std::sort(g.ranking.begin(), g.ranking.end());
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
+void WriteSummary(const std::string& dir, const std::string& group_label,
+                  const std::vector<GroupStats>& groups, const std::string& sweep_file,
+                  int64_t num_runs) {
+  std::string csv = CsvLine({group_label, "runs", "converged", "failure_rate", "diverged",
+                             "settling_median_s", "settling_p90_s", "settling_worst_s",
+                             "worst_path_error_m", "worst_attitude_error_deg"});
+  std::string md = "# Sweep summary\n\n`" + sweep_file + "`: " + std::to_string(num_runs) +
+                   " runs; roterr " + ROTERR_VERSION + " (" + ROTERR_GIT_REVISION + ") on " +
+                   CpuModelName() +
+                   ".\n\nFailure: not converged by the end (diverged runs included). Settling "
+                   "times over the converged runs.\n\n| " + group_label +
+                   " | runs | failure rate | diverged | settling median [s] | settling p90 [s] "
+                   "| settling worst [s] | worst path error [m] |\n|---|---:|---:|---:|---:|---:"
+                   "|---:|---:|\n";
+  for (const GroupStats& g : groups) {
+    const double failure = 1.0 - static_cast<double>(g.converged) / static_cast<double>(g.runs);
+    const double med = Percentile(g.settling, 0.5), p90 = Percentile(g.settling, 0.9),
+                 worst = g.settling.empty() ? NAN
+                                            : *std::max_element(g.settling.begin(),
+                                                                g.settling.end());
+    csv += CsvLine({g.name, std::to_string(g.runs), std::to_string(g.converged), Cell(failure),
+                    std::to_string(g.diverged), Cell(med), Cell(p90), Cell(worst),
+                    Cell(g.worst_path_m), Cell(g.worst_attitude_deg)});
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%.2f %%", 100 * failure);
+    md += "| " + g.name + " | " + std::to_string(g.runs) + " | " + rate + " | " +
+          std::to_string(g.diverged) + " | " + Short(med) + " | " + Short(p90) + " | " +
+          Short(worst) + " | " + Short(g.worst_path_m) + " |\n";
+  }
+  WriteFileAtomically(dir + "/summary.csv", csv);
+  WriteFileAtomically(dir + "/summary.md", md);
+}
+
+std::string SafeName(const std::string& s) {
+  std::string out;
+  for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) || c == '-' ? c : '_';
+  return out.empty() ? "all" : out;
+}
+
+// ------------------------------------------------------------------ options
+
+struct SweepOptions {
+  std::string file, out;
+  std::vector<std::string> sets;
+  int jobs = 0;
+  std::string group_by;
+  bool resume = false;
+  std::string shard;
+  int64_t only = -1;
+  int64_t limit = 0;
+  int worst = 5;
+  bool no_plot = false;
+  std::string progress = "auto";
+};
+
+struct MergeOptions {
+  std::vector<std::string> dirs;
+  std::string out;
+  std::string group_by;
+  int worst = 5;
+  bool no_plot = false;
+};
+
+std::vector<DiagramOverride> ParseSets(const std::vector<std::string>& sets) {
+  std::vector<DiagramOverride> o;
+  for (const std::string& s : sets) o.push_back(DiagramOverride::Parse(s));
+  return o;
+}
+
+// "K/N" with 1 <= K <= N.
+std::pair<int, int> ParseShard(const std::string& s) {
+  const size_t slash = s.find('/');
+  int k = 0, n = 0;
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("");
+    size_t used = 0;
+    k = std::stoi(s.substr(0, slash), &used);
+    if (used != slash) throw std::invalid_argument("");
+    n = std::stoi(s.substr(slash + 1), &used);
+    if (used != s.size() - slash - 1) throw std::invalid_argument("");
+  } catch (const std::exception&) {
+    throw InputError("--shard: '" + s + "' is not K/N (for example 1/4)");
+  }
+  if (n < 1 || k < 1 || k > n)
+    throw InputError("--shard " + s + ": needs 1 <= K <= N");
+  return {k, n};
+}
+
+// The columns a summary groups by: the named axis's, or metric.type's when
+// swept, or none.
+std::vector<int> GroupColumns(const Parsed& p, const std::string& group_by,
+                              std::string* label) {
+  std::vector<int> cols;
+  auto add_prefix = [&](const std::string& name) {
+    for (size_t i = 0; i < p.columns.size(); ++i)
+      if (p.columns[i] == name || p.columns[i].rfind(name + ".", 0) == 0)
+        cols.push_back(static_cast<int>(i));
+  };
+  if (!group_by.empty()) {
+    add_prefix(group_by);
+    if (cols.empty()) {
+      std::vector<std::string> axes;
+      const int first_measure = p.Column("converged");
+      for (int i = 1; i < first_measure; ++i) axes.push_back(p.columns[i]);
+      throw InputError("--group-by " + group_by + ": no such axis; the axes' columns are: " +
+                       JoinNames(axes));
+    }
+    *label = group_by;
+    return cols;
+  }
+  add_prefix("metric.type");
+  *label = cols.empty() ? "group" : "metric.type";
+  return cols;
+}
+
+uint64_t Fnv1a(const std::string& s, uint64_t h = 1469598103934665603ull) {
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+// Identifies a sweep: its file, its base and the --sets (not the folder).
+std::string SweepId(const SweepSpec& spec, const std::vector<std::string>& sets) {
+  uint64_t h = Fnv1a(spec.base_text);
+  std::ifstream in(spec.file, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  h = Fnv1a(s.str(), h);
+  for (const std::string& x : sets) h = Fnv1a(x + "\n", h);
+  char b[24];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
+  return b;
+}
+
+ojson ResolvedAxes(const SweepSpec& spec) {
+  ojson axes = ojson::array();
+  for (const SweepAxis& a : spec.axes) {
+    ojson j;
+    j["where"] = a.where;
+    j["paths"] = a.paths;
+    j["kind"] = a.kind;
+    j["columns"] = a.columns;
+    j["count"] = a.size();
+    j["values"] = a.cells;
+    axes.push_back(j);
+  }
+  return axes;
+}
+
+// The progress of a sweep: a bar on a terminal, else a line every 10 s.
+class Progress {
+ public:
+  Progress(int64_t total, int64_t already, const std::string& mode)
+      : total_(total), done_(already), start_done_(already), start_(Clock::now()) {
+    bar_ = mode == "always" || (mode == "auto" && isatty(STDERR_FILENO) &&
+                                spdlog::get_level() <= spdlog::level::info);
+    quiet_ = mode == "never" || spdlog::get_level() > spdlog::level::info;
+    last_ = start_;
+  }
+  void Add() {
+    ++done_;
+    const auto now = Clock::now();
+    if (bar_) {
+      if (now - last_ < std::chrono::milliseconds(100) && done_ < total_) return;
+      Draw(now);
+    } else if (!quiet_ && now - last_ >= std::chrono::seconds(10)) {
+      spdlog::info("{} of {} runs ({})", done_, total_, Rate(now));
+      last_ = now;
+    }
+  }
+  void Finish() {
+    if (bar_ && drawn_) std::fputc('\n', stderr);
+  }
+
+ private:
+  std::string Rate(Clock::time_point now) const {
+    const double s = std::chrono::duration<double>(now - start_).count();
+    const double rate = s > 0 ? static_cast<double>(done_ - start_done_) / s : 0;
+    const double eta = rate > 0 ? static_cast<double>(total_ - done_) / rate : NAN;
+    char b[96];
+    std::snprintf(b, sizeof b, "%.0f runs/s, ETA %s", rate,
+                  std::isfinite(eta) ? (eta < 120 ? (std::to_string(static_cast<int>(eta)) + " s")
+                                                  : (std::to_string(static_cast<int>(eta / 60)) +
+                                                     " min"))
+                                           .c_str()
+                                     : "-");
+    return b;
+  }
+  void Draw(Clock::time_point now) {
+    constexpr int kWidth = 30;
+    const double f = total_ > 0 ? static_cast<double>(done_) / static_cast<double>(total_) : 1;
+    const int full = static_cast<int>(f * kWidth);
+    std::string bar(full, '=');
+    if (full < kWidth) bar += '>' + std::string(kWidth - full - 1, ' ');
+    std::fprintf(stderr, "\r[%s] %lld/%lld runs  %s   ", bar.c_str(),
+                 static_cast<long long>(done_), static_cast<long long>(total_),
+                 Rate(now).c_str());
+    std::fflush(stderr);
+    drawn_ = true;
+    last_ = now;
+  }
+  int64_t total_, done_, start_done_;
+  Clock::time_point start_, last_;
+  bool bar_ = false, quiet_ = false, drawn_ = false;
+};
+
+// Writes the folder's summary, the worst runs' logs and the figures, from
+// its sweep.csv. `runner` is null when the sweep cannot be re-run (merge
+// without the sweep file): then no worst runs.
+void Finalize(const std::string& dir, const Table& table, const SweepRunner* runner,
+              const std::string& group_by, int worst, bool plot, const std::string& sweep_file,
+              int64_t num_runs, std::vector<std::string>* written) {
+  const Parsed p = Parse(table);
+  std::string label;
+  const std::vector<int> cols = GroupColumns(p, group_by, &label);
+  const std::vector<GroupStats> groups = Summarize(p, cols);
+  WriteSummary(dir, label, groups, sweep_file, num_runs);
+  written->push_back("summary.csv");
+  written->push_back("summary.md");
+  if (runner != nullptr && worst > 0) {
+    std::error_code ec;
+    fs::remove_all(dir + "/runs", ec);
+    int64_t n = 0;
+    for (const GroupStats& g : groups)
+      for (size_t k = 0; k < g.ranking.size() && k < static_cast<size_t>(worst); ++k) {
+        const int64_t index = g.ranking[k].second;
+        runner->RunLogged(index, dir + "/runs/" + SafeName(g.name) + "-worst" +
+                                     std::to_string(k + 1) + "-run" + std::to_string(index));
+        ++n;
+      }
+    written->push_back("runs/ (" + std::to_string(n) + " worst runs with full logs)");
+  }
+  if (plot) {
+    RunPlotScript("plot_sweep.py",
+                  {dir + "/sweep.csv", "--out", dir, "--group", label},
+                  JoinNames(*written) + " in " + dir);
+    written->push_back("figures (PNG + SVG)");
+  }
+}
+
+void WriteResultJson(const std::string& dir, ojson j) {
+  WriteFileAtomically(dir + "/sweep.json", j.dump(2) + "\n");
+}
+
+void Sweep(const SweepOptions& o) {
+  int rank = 0;
+  const int ranks = MpiStart(&rank);
+  struct MpiGuard {
+    ~MpiGuard() { MpiStop(); }
+  } mpi_guard;
+  if (ranks > 1 && (!o.shard.empty() || o.resume || o.only >= 0))
+    throw InputError("--shard, --resume and --only are for runs without mpirun");
+
+  const SweepSpec spec = LoadSweepFile(o.file, ParseSets(o.sets));
+  const SweepRunner runner(spec);
+  const int jobs = o.jobs > 0 ? o.jobs : CoreCount();
+  if (o.jobs < 0) throw InputError("--jobs: must be at least 1, got " + std::to_string(o.jobs));
+
+  if (o.only >= 0) {
+    if (o.only >= spec.num_runs)
+      throw InputError("--only " + std::to_string(o.only) + ": the sweep has runs 0 to " +
+                       std::to_string(spec.num_runs - 1));
+    CheckWritableFolder(o.out);
+    const std::string dir = o.out + "/run" + std::to_string(o.only);
+    const RunMeasures m = runner.RunLogged(o.only, dir);
+    spdlog::info("run {}: {}; wrote log.csv and measures.json in {}", o.only,
+                 m.diverged ? "diverged: " + m.diverged_reason
+                 : m.converged ? "converged at " + FormatDouble(m.settling_time_s) + " s"
+                               : std::string("did not converge"),
+                 dir);
+    return;
+  }
+
+  int shard_k = 0, shard_n = 1;
+  if (!o.shard.empty()) {
+    const auto [k, n] = ParseShard(o.shard);
+    shard_k = k - 1;
+    shard_n = n;
+  }
+  int64_t num_runs = spec.num_runs;
+  if (o.limit > 0) num_runs = std::min(num_runs, o.limit);
+  if (o.limit < 0) throw InputError("--limit: must be positive");
+  std::vector<int64_t> indices = ShardIndices(num_runs, shard_k, shard_n);
+  const std::string id = SweepId(spec, o.sets);
+  const std::string header = runner.HeaderLine();
+
+  if (rank != 0) {
+    RunOverRanks(runner, indices, jobs, nullptr);
+    return;
+  }
+
+  // The folder: fresh, or resumed from its partial rows.
+  const std::string partial = o.out + "/" + kPartial;
+  std::map<int64_t, std::string> lines;
+  if (o.resume) {
+    if (!fs::exists(partial)) {
+      if (fs::exists(o.out + "/sweep.json") && fs::exists(o.out + "/sweep.csv"))
+        throw InputError("--resume: " + o.out + " holds a complete sweep (sweep.json); nothing "
+                         "to resume");
+      throw InputError("--resume: " + partial + " does not exist; start without --resume");
+    }
+    std::ifstream idf(o.out + "/sweep.id");
+    std::string old_id;
+    std::getline(idf, old_id);
+    if (old_id != id + " " + std::to_string(num_runs) + " " + o.shard)
+      throw InputError("--resume: " + o.out + " holds another sweep (a different sweep file, "
+                       "base, --set, --limit or --shard); start it in a new folder");
+    Table t = ReadTable(partial, true);
+    if (t.header != header)
+      throw InputError("--resume: " + partial + " has other columns than this sweep");
+    lines = std::move(t.lines);
+    // Rewrite it without a torn last line.
+    std::string text = header;
+    for (const auto& [i, l] : lines) text += l;
+    WriteFileAtomically(partial, text);
+  } else {
+    EnsureDirectory(o.out);
+  }
+  std::error_code ec;
+  fs::remove(o.out + "/sweep.json", ec);  // its presence means complete
+  OutputFolder folder(o.out, "roterr sweep " + o.file);
+  if (!o.resume) {
+    fs::remove(o.out + "/sweep.csv", ec);
+    WriteFileAtomically(partial, header);
+    WriteFileAtomically(o.out + "/sweep.id",
+                        id + " " + std::to_string(num_runs) + " " + o.shard + "\n");
+  }
+  std::vector<int64_t> todo;
+  for (int64_t i : indices)
+    if (!lines.count(i)) todo.push_back(i);
+  if (o.resume)
+    spdlog::info("resuming: {} of {} runs done, {} to go", indices.size() - todo.size(),
+                 indices.size(), todo.size());
+
+  std::FILE* out = std::fopen(partial.c_str(), "ab");
+  if (out == nullptr) throw std::runtime_error("cannot append to " + partial);
+  Progress progress(static_cast<int64_t>(indices.size()),
+                    static_cast<int64_t>(indices.size() - todo.size()), o.progress);
+  auto on_line = [&](int64_t i, const std::string& line) {
+    if (std::fputs(line.c_str(), out) < 0 || std::fflush(out) != 0)
+      throw std::runtime_error("cannot write " + partial + " (disk full?)");
+    lines[i] = line;
+    progress.Add();
+  };
+  const auto t0 = Clock::now();
+  g_stop = false;
+  {
+    InterruptScope interrupts;
+    if (ranks > 1) {
+      RunOverRanks(runner, todo, jobs, on_line);
+    } else {
+      RunParallel(runner, todo, jobs, &g_stop,
+                  [&](int64_t i, const RunMeasures& m) { on_line(i, runner.RowLine(i, m)); });
+    }
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  progress.Finish();
+  std::fclose(out);
+  const int64_t ran = static_cast<int64_t>(todo.size()) -
+                      static_cast<int64_t>(indices.size() - lines.size());
+  if (g_stop) {
+    spdlog::warn("interrupted: {} of {} runs done, kept in {}; continue with the same command "
+                 "and --resume",
+                 lines.size(), indices.size(), partial);
+    throw ExitWith{130};
+  }
+
+  // Complete: sweep.csv sorted by run index, then the rest, sweep.json last.
+  Table table;
+  table.header = header;
+  table.lines = lines;
+  std::string text = header;
+  for (const auto& [i, l] : lines) text += l;
+  WriteFileAtomically(o.out + "/sweep.csv", text);
+  fs::remove(partial, ec);
+  std::vector<std::string> written = {"sweep.csv (" + std::to_string(lines.size()) + " runs)"};
+  const bool shard = !o.shard.empty();
+  if (!shard)
+    Finalize(o.out, table, &runner, o.group_by, o.worst, !o.no_plot, o.file, num_runs,
+             &written);
+
+  const double steps = static_cast<double>(ran) * static_cast<double>(runner.steps_per_run());
+  const int cores_used = std::min(jobs, CoreCount()) * ranks;
+  ojson j;
+  j["format"] = kResultFormat;
+  j["roterr_version"] = ROTERR_VERSION;
+  j["git_revision"] = ROTERR_GIT_REVISION;
+  j["machine"] = CpuModelName();
+  j["sweep_file"] = fs::absolute(o.file).lexically_normal().string();
+  j["sweep_id"] = id;
+  j["sets"] = o.sets;
+  j["base_file"] = spec.base_file;
+  j["description"] = spec.description;
+  j["combine"] = spec.combine;
+  j["measures"] = {{"position_tolerance_m", spec.measures.position_tolerance_m},
+                   {"tilt_tolerance_deg", spec.measures.tilt_tolerance_deg},
+                   {"bound_m", spec.measures.bound_m}};
+  j["group_by"] = o.group_by;
+  j["num_runs"] = num_runs;
+  j["runs_in_file"] = lines.size();
+  j["shard"] = shard ? o.shard : "";
+  j["processes"] = ranks;
+  j["threads_per_process"] = jobs;
+  j["runs_this_time"] = ran;
+  j["wall_time_s"] = wall;
+  j["runs_per_s"] = wall > 0 ? ran / wall : 0.0;
+  j["steps_per_s"] = wall > 0 ? steps / wall : 0.0;
+  j["steps_per_s_per_core"] = wall > 0 ? steps / wall / cores_used : 0.0;
+  j["axes"] = ResolvedAxes(spec);
+  WriteResultJson(o.out, j);
+  fs::remove(o.out + "/sweep.id", ec);
+  folder.MarkComplete();
+  written.push_back("sweep.json");
+  spdlog::info("{} runs in {:.1f} s on {} process(es) x {} thread(s): {:.0f} runs/s, {:.3g} "
+               "steps/s ({:.3g} per core)",
+               ran, wall, ranks, jobs, ran / std::max(wall, 1e-9), steps / std::max(wall, 1e-9),
+               steps / std::max(wall, 1e-9) / cores_used);
+  spdlog::info("wrote {} in {}", JoinNames(written), o.out);
+}
+
+void Merge(const MergeOptions& o) {
+  if (o.dirs.empty()) throw InputError("sweep merge: name the shard folders");
+  Table all;
+  ojson first;
+  std::set<std::string> shards;
+  for (const std::string& dir : o.dirs) {
+    const std::string jpath = dir + "/sweep.json";
+    std::ifstream in(jpath);
+    if (!in)
+      throw InputError(dir + ": no sweep.json (not a finished sweep or shard folder)");
+    ojson j;
+    try {
+      j = ojson::parse(in);
+    } catch (const std::exception& e) {
+      throw InputError(jpath + ": not JSON: " + e.what());
+    }
+    if (!j.is_object() || j.value("format", "") != kResultFormat)
+      throw InputError(jpath + ": not a sweep result (format " + kResultFormat + ")");
+    if (first.is_null()) {
+      first = j;
+    } else if (j["sweep_id"] != first["sweep_id"] || j["num_runs"] != first["num_runs"]) {
+      throw InputError(dir + ": another sweep than " + o.dirs[0] +
+                       " (a different sweep file, base, --set or --limit)");
+    }
+    const std::string shard = j.value("shard", "");
+    if (!shard.empty() && !shards.insert(shard).second)
+      throw InputError(dir + ": shard " + shard + " given twice");
+    Table t = ReadTable(dir + "/sweep.csv", false);
+    if (all.header.empty()) all.header = t.header;
+    if (t.header != all.header) throw InputError(dir + "/sweep.csv: other columns than the rest");
+    for (auto& [i, l] : t.lines)
+      if (!all.lines.emplace(i, l).second)
+        throw InputError(dir + "/sweep.csv: run " + std::to_string(i) + " is in two folders");
+  }
+  const int64_t num_runs = first["num_runs"].get<int64_t>();
+  if (static_cast<int64_t>(all.lines.size()) != num_runs) {
+    int64_t missing = -1;
+    for (int64_t i = 0; i < num_runs; ++i)
+      if (!all.lines.count(i)) {
+        missing = i;
+        break;
+      }
+    throw InputError("sweep merge: " + std::to_string(num_runs - all.lines.size()) + " of " +
+                     std::to_string(num_runs) + " runs are missing (the first: run " +
+                     std::to_string(missing) + "); merge every shard");
+  }
+  EnsureDirectory(o.out);
+  std::error_code ec;
+  fs::remove(o.out + "/sweep.json", ec);
+  OutputFolder folder(o.out, "roterr sweep merge");
+  std::string text = all.header;
+  for (const auto& [i, l] : all.lines) text += l;
+  WriteFileAtomically(o.out + "/sweep.csv", text);
+  std::vector<std::string> written = {"sweep.csv (" + std::to_string(num_runs) + " runs)"};
+  // The worst runs need the sweep file, where the shards found it.
+  std::unique_ptr<SweepSpec> spec;
+  std::unique_ptr<SweepRunner> runner;
+  const std::string file = first["sweep_file"].get<std::string>();
+  try {
+    spec = std::make_unique<SweepSpec>(
+        LoadSweepFile(file, ParseSets(first["sets"].get<std::vector<std::string>>())));
+    if (SweepId(*spec, first["sets"].get<std::vector<std::string>>()) != first["sweep_id"])
+      throw InputError("it changed since the shards ran");
+    runner = std::make_unique<SweepRunner>(*spec);
+  } catch (const std::exception& e) {
+    spdlog::warn("not re-running the worst runs: the sweep file {}: {}", file, e.what());
+    runner.reset();
+  }
+  const std::string group_by =
+      o.group_by.empty() ? first.value("group_by", std::string()) : o.group_by;
+  Finalize(o.out, all, runner.get(), group_by, o.worst, !o.no_plot, file, num_runs, &written);
+  ojson j = first;
+  j["shard"] = "";
+  j["merged_from"] = o.dirs;
+  j["runs_in_file"] = num_runs;
+  j["group_by"] = group_by;
+  WriteResultJson(o.out, j);
+  folder.MarkComplete();
+  written.push_back("sweep.json");
+  spdlog::info("merged {} folders; wrote {} in {}", o.dirs.size(), JoinNames(written), o.out);
+}
+
+}  // namespace
+
+void AddSweepCommand(CLI::App& app) {
+  static SweepOptions s;
+  static MergeOptions m;
+  auto* cmd = app.add_subcommand(
+      "sweep",
+      "Run a sweep file (docs/sweeps.md): every combination of its axes, measured while it "
+      "runs; writes sweep.csv, sweep.json, summary.csv/.md, the worst runs and figures");
+  cmd->add_option("file", s.file, "sweep file (JSON, \"format\": \"roterr-sweep\")");
+  cmd->add_option("--out", s.out, "output folder");
+  cmd->add_option("--set", s.sets,
+                  "override on the base diagram, after the file's \"set\": block.param=value; "
+                  "repeatable")
+      ->type_name("BLOCK.PARAM=VALUE");
+  cmd->add_option("-j,--jobs", s.jobs, "threads (default: every core)");
+  cmd->add_option("--group-by", s.group_by,
+                  "axis the summary groups by (default: metric.type when it is swept)");
+  cmd->add_flag("--resume", s.resume,
+                "continue an interrupted sweep in --out without repeating its finished runs");
+  cmd->add_option("--shard", s.shard,
+                  "run only shard K of N (every N-th chunk of 64 runs from the K-th, 1 <= K <= "
+                  "N); join the folders with `roterr sweep merge`")
+      ->type_name("K/N");
+  cmd->add_option("--only", s.only,
+                  "run only this run index, with the base diagram's full log, into "
+                  "--out/run<index>/")
+      ->type_name("INDEX");
+  cmd->add_option("--limit", s.limit, "run only the first N runs (a quick look)")
+      ->type_name("N");
+  cmd->add_option("--worst", s.worst, "re-run this many worst runs per group with full logs")
+      ->capture_default_str();
+  cmd->add_flag("--no-plot", s.no_plot, "skip the figures");
+  cmd->add_option("--progress", s.progress, "auto (a bar on a terminal), always, never")
+      ->capture_default_str();
+  auto* merge = cmd->add_subcommand(
+      "merge", "Join the folders of a sharded sweep (--shard K/N) into one, as one run writes it");
+  merge->add_option("dirs", m.dirs, "the shard folders")->required();
+  merge->add_option("--out", m.out, "output folder")->required();
+  merge->add_option("--group-by", m.group_by, "axis the summary groups by");
+  merge->add_option("--worst", m.worst, "re-run this many worst runs per group")
+      ->capture_default_str();
+  merge->add_flag("--no-plot", m.no_plot, "skip the figures");
+  merge->callback([]() { Merge(m); });
+  cmd->callback([cmd, merge]() {
+    if (merge->parsed()) return;
+    if (s.file.empty()) throw InputError("sweep: name the sweep file (or use `sweep merge`)");
+    if (s.out.empty()) throw InputError("sweep: --out is required");
+    if (s.progress != "auto" && s.progress != "always" && s.progress != "never")
+      throw InputError("--progress: '" + s.progress + "' is not one of: auto, always, never");
+    (void)cmd;
+    Sweep(s);
+  });
+}
+
+}  // namespace roterr::cli

@@ -1,0 +1,32 @@
+#pragma once
+
+// Sweeps across MPI ranks (tools/sweep_mpi.cc, built when CMake finds MPI;
+// tools/sweep_mpi_none.cc otherwise).
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "roterr/sweep/sweep_runner.h"
+
+namespace roterr::cli {
+
+/// True when this roterr was built with MPI.
+bool MpiBuilt();
+/// Initializes MPI when the process was started by mpirun (its environment
+/// says so); otherwise does nothing. Returns the world size (1 without
+/// MPI) and sets *rank.
+int MpiStart(int* rank);
+void MpiStop();
+
+/// Runs `indices` over every rank: rank 0 hands out chunks of kSweepChunk
+/// runs on request and runs chunks itself on `jobs - 1` threads (at least
+/// one); each other rank runs its chunks on `jobs` threads and sends the
+/// CSV lines back. On rank 0, `on_line(index, line)` is called for every
+/// run, from rank 0's main thread or under a lock; on the others never.
+void RunOverRanks(const SweepRunner& runner, const std::vector<int64_t>& indices, int jobs,
+                  const std::function<void(int64_t, const std::string&)>& on_line);
+
+}  // namespace roterr::cli
