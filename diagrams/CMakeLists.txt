@@ -27,7 +27,7 @@ roterr_add_library(diagrams
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 # The paper's experiments and the examples as diagram files, found by
 # `roterr reproduce` under <prefix>/share/roterr/paper.
-install(DIRECTORY paper examples DESTINATION ${CMAKE_INSTALL_DATADIR}/roterr
+install(DIRECTORY paper examples sweeps DESTINATION ${CMAKE_INSTALL_DATADIR}/roterr
         FILES_MATCHING PATTERN "*.json")
 
 # roterr::roterr: every library, for programs that include the umbrella

@@ -154,10 +154,11 @@ RunMeasures SweepRunner::RunImpl(int64_t index, const std::string& log_dir) cons
     if (!acc.Add(s)) throw StopRun{};
   };
   try {
-    sim.Initialize();
-    sample(sim);
+    // The monitor runs before each step (after the events of its start
+    // time): samples at 0, h, ..., T - h; the one at T follows the run.
     sim.set_monitor(sample, 1);
     sim.AdvanceTo(d.simulation.duration_s);
+    sample(sim);
   } catch (const StopRun&) {
   } catch (const InputError&) {
     throw;
@@ -174,8 +175,24 @@ RunMeasures SweepRunner::RunImpl(int64_t index, const std::string& log_dir) cons
     j["run"] = index;
     const std::vector<std::string> axes = spec_.AxisColumns(), cells = spec_.AxisCells(index);
     for (size_t i = 0; i < axes.size(); ++i) j["axes"][axes[i]] = cells[i];
-    const std::vector<std::string> mc = m.Cells();
-    for (size_t i = 0; i < mc.size(); ++i) j["measures"][RunMeasures::Columns()[i]] = mc[i];
+    auto number = [](double v) {
+      return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+    };
+    j["measures"] = {{"converged", m.converged},
+                     {"settling_time_s", number(m.settling_time_s)},
+                     {"max_attitude_error_deg", number(m.max_attitude_error_deg)},
+                     {"max_tilt_error_deg", number(m.max_tilt_error_deg)},
+                     {"max_path_error_m", number(m.max_path_error_m)},
+                     {"min_altitude_m", number(m.min_altitude_m)},
+                     {"final_position_error_m", number(m.final_position_error_m)},
+                     {"final_yaw_error_deg", number(m.final_yaw_error_deg)},
+                     {"saturated_fraction", number(m.saturated_fraction)},
+                     {"diverged", m.diverged},
+                     {"diverged_time_s", number(m.diverged_time_s)},
+                     {"diverged_reason", m.diverged_reason},
+                     {"initial_attitude_error_deg", number(m.initial_attitude_error_deg)},
+                     {"initial_tilt_error_deg", number(m.initial_tilt_error_deg)},
+                     {"initial_yaw_error_deg", number(m.initial_yaw_error_deg)}};
     j["overrides"] = nlohmann::json::array();
     for (const DiagramOverride& o : spec_.Overrides(index))
       j["overrides"].push_back(o.block + "." + o.key + "=" + o.value);

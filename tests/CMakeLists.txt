@@ -137,3 +137,30 @@ add_executable(docs_example_own_metric ${PROJECT_SOURCE_DIR}/docs/examples/own_m
 target_link_libraries(docs_example_own_metric PRIVATE roterr::diagrams roterr_warnings)
 add_test(NAME docs_example_own_metric
   COMMAND docs_example_own_metric ${PROJECT_SOURCE_DIR}/diagrams/paper)
+
+# Sweeps: sweep files, the measures, the runner.
+roterr_add_test(sweep_test sweep/sweep_spec_test.cc sweep/measures_test.cc
+  sweep/sweep_runner_test.cc
+  LIBS roterr::sweep)
+target_compile_definitions(sweep_test PRIVATE
+  ROTERR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/sweep")
+
+# `roterr sweep` and `sweep merge`, run as programs.
+roterr_add_test(sweep_cli_test tools/cmd_sweep_test.cc)
+target_compile_definitions(sweep_cli_test PRIVATE
+  ROTERR_EXE="$<TARGET_FILE:roterr>"
+  ROTERR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/sweep_cli")
+add_dependencies(sweep_cli_test roterr)
+
+# The same sweep under mpirun on 2 ranks gives the threaded run's bytes.
+if(ROTERR_HAVE_MPI)
+  add_test(NAME sweep_mpi
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/sweep_mpi_test.sh $<TARGET_FILE:roterr>
+            ${PROJECT_SOURCE_DIR}/diagrams/sweeps/so3_recovery.json
+            ${CMAKE_CURRENT_BINARY_DIR}/sweep_mpi)
+  set_tests_properties(sweep_mpi PROPERTIES TIMEOUT 600)
+else()
+  message(STATUS "roterr: MPI not found; the sweep_mpi test is skipped")
+endif()

@@ -5,9 +5,12 @@ Reads sweep.csv and writes into --out, as PNG and SVG:
   sweep_settling_vs_angle: settling time against the initial attitude error
       angle per group (median of the converged runs in 10 deg bins, with the
       10-90 % band), and the failure rate per bin below;
-  sweep_map: per group, every run at its initial (tilt error, yaw error),
-      coloured by settling time, failures as red crosses;
-  sweep_settling_cdf: per group, the share of all runs settled by time t.
+  sweep_map: per group, 10 deg cells of the initial (tilt error, yaw
+      error) coloured by their median settling time, cells with failures
+      outlined in red with the percentage failed;
+  sweep_settling_cdf: per group, the share of all runs settled by time t;
+  sweep_by_<axis>: for each numeric axis of 2 to 200 values, the path
+      error and the settling time against it, per group.
 Groups are the values of the --group column(s) (a prefix: metric.type).
 Exits 3 when matplotlib cannot be imported, 2 for a bad or missing CSV.
 """
@@ -36,7 +39,7 @@ def read_rows(path, group):
         fail(f"{path} has no runs")
     header = rows[0]
     need = ["converged", "settling_time_s", "initial_attitude_error_deg",
-            "initial_tilt_error_deg", "initial_yaw_error_deg"]
+            "initial_tilt_error_deg", "initial_yaw_error_deg", "max_path_error_m"]
     for n in need:
         if n not in header:
             fail(f"{path} has no column {n}")
@@ -56,8 +59,20 @@ def read_rows(path, group):
             settling=num("settling_time_s"),
             angle=num("initial_attitude_error_deg"),
             tilt=num("initial_tilt_error_deg"),
-            yaw=num("initial_yaw_error_deg")))
-    return runs
+            yaw=num("initial_yaw_error_deg"),
+            path=num("max_path_error_m")))
+    # Numeric axis columns with 2 to 200 distinct values.
+    axis_columns = {}
+    for i in range(1, header.index("converged")):
+        if i in gcols:
+            continue
+        try:
+            values = [float(r[i]) for r in rows[1:]]
+        except ValueError:
+            continue
+        if 2 <= len(set(values)) <= 200:
+            axis_columns[header[i]] = values
+    return runs, axis_columns
 
 
 def quantile(sorted_values, q):
@@ -80,11 +95,12 @@ def main():
     parser.add_argument("--out", required=True)
     parser.add_argument("--group", default="metric.type")
     args = parser.parse_args()
-    runs = read_rows(args.csv, args.group)
+    runs, axis_columns = read_rows(args.csv, args.group)
     try:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
+        import numpy
     except ImportError as e:
         print(f"plot_sweep.py: cannot import matplotlib ({e}); install the "
               "Debian package python3-matplotlib", file=sys.stderr)
@@ -134,7 +150,9 @@ def main():
     save(fig, args.out, "sweep_settling_vs_angle")
     plt.close(fig)
 
-    # Failure / settling map over (tilt, yaw).
+    # Failure / settling map over (tilt, yaw): 10 deg cells, coloured by
+    # the median settling time of the cell's converged runs; cells with
+    # failures carry their failure percentage in red.
     n = len(groups)
     cols = min(4, n)
     rows_n = int(math.ceil(n / cols))
@@ -142,20 +160,45 @@ def main():
     vmax = max(settled) if settled else 1.0
     fig, axes = plt.subplots(rows_n, cols, figsize=(3.6 * cols, 3.3 * rows_n + 0.6),
                              squeeze=False, sharex=True, sharey=True)
+    cell = 10.0
+    ncell = int(180 / cell)
     mappable = None
+    cmap = plt.get_cmap("viridis").copy()
+    cmap.set_bad("white")
     for k, g in enumerate(groups):
         a = axes[k // cols][k % cols]
-        ok = [r for r in runs if r["group"] == g and r["converged"]]
-        bad = [r for r in runs if r["group"] == g and not r["converged"]]
-        mappable = a.scatter([r["tilt"] for r in ok], [r["yaw"] for r in ok],
-                             c=[r["settling"] for r in ok], s=3, cmap="viridis",
-                             vmin=0, vmax=vmax, linewidths=0)
-        if bad:
-            a.scatter([r["tilt"] for r in bad], [r["yaw"] for r in bad], s=12,
-                      marker="x", color="red", linewidths=0.8,
-                      label=f"failed ({len(bad)})")
-            a.legend(fontsize="x-small", loc="upper left", frameon=False)
-        a.set_title(f"{label} {g}".strip(), fontsize="medium")
+        settle = [[[] for _ in range(ncell)] for _ in range(ncell)]
+        count = [[0] * ncell for _ in range(ncell)]
+        failed = [[0] * ncell for _ in range(ncell)]
+        for r in runs:
+            if r["group"] != g or not (math.isfinite(r["tilt"]) and math.isfinite(r["yaw"])):
+                continue
+            i = min(ncell - 1, int(r["yaw"] / cell))
+            j = min(ncell - 1, int(r["tilt"] / cell))
+            count[i][j] += 1
+            if r["converged"]:
+                settle[i][j].append(r["settling"])
+            else:
+                failed[i][j] += 1
+        grid = [[quantile(sorted(settle[i][j]), 0.5) if settle[i][j] else math.nan
+                 for j in range(ncell)] for i in range(ncell)]
+        edges = [cell * e for e in range(ncell + 1)]
+        mappable = a.pcolormesh(edges, edges, numpy.ma.masked_invalid(numpy.array(grid)),
+                                cmap=cmap, vmin=0, vmax=vmax, shading="flat")
+        total_failed = 0
+        for i in range(ncell):
+            for j in range(ncell):
+                if failed[i][j]:
+                    total_failed += failed[i][j]
+                    a.add_patch(plt.Rectangle((edges[j], edges[i]), cell, cell, fill=False,
+                                              edgecolor="red", linewidth=1.2))
+                    a.text(edges[j] + cell / 2, edges[i] + cell / 2,
+                           f"{100 * failed[i][j] / count[i][j]:.0f}", color="red",
+                           fontsize=5.5, ha="center", va="center")
+        title = f"{label} {g}".strip()
+        if total_failed:
+            title += f" ({total_failed} failed)"
+        a.set_title(title, fontsize="medium")
         a.set_xlim(0, 180)
         a.set_ylim(0, 180)
     for k in range(n, rows_n * cols):
@@ -164,13 +207,37 @@ def main():
         a.set_xlabel("initial tilt error [deg]")
     for row in axes:
         row[0].set_ylabel("initial yaw error [deg]")
+    fig.suptitle("Median settling time over the initial tilt and yaw errors "
+                 "(red: cells with failures, % failed)")
     fig.tight_layout(rect=(0, 0, 0.92, 0.95))
     if mappable is not None:
         cax = fig.add_axes((0.935, 0.15, 0.015, 0.7))
         fig.colorbar(mappable, cax=cax, label="settling time [s]")
-    fig.suptitle("Settling time and failures over the initial tilt and yaw errors")
     save(fig, args.out, "sweep_map")
     plt.close(fig)
+
+    # Each numeric axis with a few values (a yaw step, a gain scale):
+    # the path error and the settling time against it, per group.
+    for name, values in axis_columns.items():
+        fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
+        for g in groups:
+            pts = sorted((v, r) for v, r in zip(values, runs) if r["group"] == g)
+            xs = [v for v, _ in pts]
+            ax1.plot(xs, [r["path"] for _, r in pts], color=color[g], marker="o",
+                     markersize=3, linewidth=1.3, label=f"{label} {g}".strip())
+            ax2.plot(xs, [r["settling"] for _, r in pts], color=color[g], marker="o",
+                     markersize=3, linewidth=1.3)
+        ax1.set_xlabel(name)
+        ax1.set_ylabel("largest distance from the start-goal line [m]")
+        ax2.set_xlabel(name)
+        ax2.set_ylabel("settling time [s] (gaps: not converged)")
+        for a in (ax1, ax2):
+            a.grid(True, alpha=0.3)
+        ax1.legend(ncol=2, fontsize="small", frameon=False)
+        fig.suptitle(f"Path error and settling time against {name}")
+        fig.tight_layout()
+        save(fig, args.out, "sweep_by_" + "".join(c if c.isalnum() else "_" for c in name))
+        plt.close(fig)
 
     # CDF of the settling time.
     fig, ax = plt.subplots(figsize=(8, 4.8))

@@ -378,8 +378,10 @@ void ExpectSameLog(const LogData& a, const LogData& b, const std::string& what) 
 
 std::vector<fs::path> ShippedDiagrams() {
   std::vector<fs::path> files;
+  // diagrams/sweeps/ holds sweep files, not diagrams (tests/sweep/).
   for (const auto& e : fs::recursive_directory_iterator(fs::path(ROTERR_SOURCE_DIR) / "diagrams"))
-    if (e.path().extension() == ".json") files.push_back(e.path());
+    if (e.path().extension() == ".json" && e.path().parent_path().filename() != "sweeps")
+      files.push_back(e.path());
   std::sort(files.begin(), files.end());
   return files;
 }

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Validates every diagram file shipped in diagrams/ against
-docs/diagram.schema.json, checks that deliberately bad files fail, and that
+docs/diagram.schema.json (and every sweep file against
+docs/sweep.schema.json), checks that deliberately bad files fail, and that
 the schema's block types are the tool's (`roterr blocks --json`).
 
 Usage: diagram_schema_test.py SOURCE_DIR ROTERR_EXE
@@ -30,8 +31,30 @@ validator = jsonschema.Draft7Validator(schema)
 
 
 
-files = sorted((source / "diagrams").rglob("*.json"))
+sweeps_dir = source / "diagrams" / "sweeps"
+files = sorted(f for f in (source / "diagrams").rglob("*.json") if sweeps_dir not in f.parents)
 check(len(files) >= 5, f"at least 5 shipped diagram files, found {len(files)}")
+
+# Sweep files against docs/sweep.schema.json.
+sweep_schema = json.loads((source / "docs/sweep.schema.json").read_text())
+jsonschema.Draft7Validator.check_schema(sweep_schema)
+sweep_validator = jsonschema.Draft7Validator(sweep_schema)
+sweeps = sorted(sweeps_dir.glob("*.json"))
+check(len(sweeps) >= 3, f"at least 3 shipped sweep files, found {len(sweeps)}")
+for f in sweeps:
+    errors = [f"{'/'.join(map(str, e.path))}: {e.message}"
+              for e in sweep_validator.iter_errors(json.loads(f.read_text()))]
+    check(not errors, f"{f.relative_to(source)} is valid: {errors}")
+good_sweep = json.loads(sweeps[0].read_text())
+for name, edit in [
+        ("unknown key", lambda d: d.update(axis=[])),
+        ("two value kinds", lambda d: d["axes"][0].update(values=[1], linspace={})),
+        ("a path without a dot", lambda d: d["axes"][0].update(path="metric")),
+        ("zero count", lambda d: d["axes"][0].update(so3_uniform={"count": 0, "seed": 1})),
+        ("other combine", lambda d: d.update(combine="cross"))]:
+    doc = copy.deepcopy(good_sweep)
+    edit(doc)
+    check(not sweep_validator.is_valid(doc), f"bad sweep file '{name}' is rejected")
 for f in files:
     errors = [f"{'/'.join(map(str, e.path))}: {e.message}"
               for e in validator.iter_errors(json.loads(f.read_text()))]

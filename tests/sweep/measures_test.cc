@@ -1,0 +1,157 @@
+// Each sweep measure against values derived by hand from a few samples.
+
+#include <cmath>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "roterr/sweep/measures.h"
+
+namespace roterr {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+Eigen::Matrix3d Rot(double deg, const Eigen::Vector3d& axis) {
+  return Eigen::AngleAxisd(deg * kDeg, axis.normalized()).toRotationMatrix();
+}
+
+MeasureSample At(double t, Eigen::Vector3d p, Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity(),
+                 Eigen::Matrix3d R_WD = Eigen::Matrix3d::Identity(), bool sat = false) {
+  MeasureSample s;
+  s.t = t;
+  s.p_W = p;
+  s.R_WB = R_WB;
+  s.R_WD = R_WD;
+  s.saturated = sat;
+  return s;
+}
+
+const Eigen::Vector3d kGoal(3, 0, 0);
+
+TEST(MeasuresTest, SettlingTimeIsTheStartOfTheLastStretchInside) {
+  MeasureAccumulator acc({}, kGoal, 0);
+  acc.Add(At(0, {0, 0, 0}));        // 3 m away
+  acc.Add(At(1, {3.05, 0, 0}));     // inside
+  acc.Add(At(2, {3.2, 0, 0}));      // outside again (0.2 m)
+  acc.Add(At(3, {3.0, 0.05, 0}));   // inside
+  acc.Add(At(4, {3.0, 0, 0.01}));   // inside
+  const RunMeasures m = acc.Finish();
+  EXPECT_TRUE(m.converged);
+  EXPECT_EQ(m.settling_time_s, 3);
+  EXPECT_EQ(m.samples, 5);
+  EXPECT_NEAR(m.final_position_error_m, 0.01, 1e-15);
+}
+
+TEST(MeasuresTest, TiltOutsideTheToleranceIsNotSettled) {
+  MeasureAccumulator acc({}, kGoal, 0);
+  acc.Add(At(0, kGoal, Rot(4, Eigen::Vector3d::UnitX())));  // 4 deg: inside
+  acc.Add(At(1, kGoal, Rot(6, Eigen::Vector3d::UnitX())));  // 6 deg: outside
+  RunMeasures m = acc.Finish();
+  EXPECT_FALSE(m.converged);
+  EXPECT_TRUE(std::isnan(m.settling_time_s));
+  EXPECT_NEAR(m.max_tilt_error_deg, 6, 1e-9);
+  // A yaw error alone is not a tilt error.
+  MeasureAccumulator yaw({}, kGoal, 0);
+  yaw.Add(At(0, kGoal, Rot(40, Eigen::Vector3d::UnitZ())));
+  m = yaw.Finish();
+  EXPECT_TRUE(m.converged);
+  EXPECT_EQ(m.settling_time_s, 0);
+  EXPECT_NEAR(m.max_attitude_error_deg, 40, 1e-9);
+  EXPECT_NEAR(m.max_tilt_error_deg, 0, 1e-6);
+  EXPECT_NEAR(m.final_yaw_error_deg, 40, 1e-12);
+}
+
+TEST(MeasuresTest, AttitudeAndTiltErrorsAreRelativeToTheCommand) {
+  // Commanded: 30 deg roll. Body: 30 deg roll then... the same: no error.
+  // Body: 30 deg pitch: error angle between Rx(30) and Ry(30), tilt error
+  // the angle between their z axes.
+  const Eigen::Matrix3d R_WD = Rot(30, Eigen::Vector3d::UnitX());
+  const Eigen::Matrix3d R_WB = Rot(30, Eigen::Vector3d::UnitY());
+  MeasureAccumulator acc({}, kGoal, 0);
+  acc.Add(At(0, kGoal, R_WD, R_WD));
+  acc.Add(At(1, kGoal, R_WB, R_WD));
+  const RunMeasures m = acc.Finish();
+  // z_D = (0, -sin 30, cos 30), z_B = (sin 30, 0, cos 30): cos = cos^2 30 = 0.75.
+  EXPECT_NEAR(m.max_tilt_error_deg, std::acos(0.75) / kDeg, 1e-9);
+  // tr(Rx(30)^T Ry(30)) = cos30 + cos30 + cos30 cos30 ... by hand:
+  // Rx^T Ry has trace c + c*c + c with c = cos 30 (sin terms cancel in the
+  // diagonal), so cos(angle) = (2c + c^2 - 1) / 2.
+  const double c = std::cos(30 * kDeg);
+  EXPECT_NEAR(m.max_attitude_error_deg, std::acos((2 * c + c * c - 1) / 2) / kDeg, 1e-9);
+  EXPECT_NEAR(m.initial_attitude_error_deg, 0, 1e-6);
+}
+
+TEST(MeasuresTest, PathErrorIsTheDistanceFromTheStartGoalLine) {
+  MeasureAccumulator acc({}, kGoal, 0);
+  acc.Add(At(0, {0, 0, 0}));
+  acc.Add(At(1, {1, 0.5, 0}));    // 0.5 m off the x axis
+  acc.Add(At(2, {2, 0.3, -0.4}));  // 0.5 m too
+  acc.Add(At(3, {4, 0, 0.2}));    // beyond the goal, 0.2 m off
+  const RunMeasures m = acc.Finish();
+  EXPECT_NEAR(m.max_path_error_m, 0.5, 1e-15);
+  EXPECT_EQ(m.min_altitude_m, -0.4);
+}
+
+TEST(MeasuresTest, PathErrorWhenTheGoalIsTheStartIsTheDistanceFromIt) {
+  MeasureAccumulator acc({}, Eigen::Vector3d(1, 1, 1), 0);
+  acc.Add(At(0, {1, 1, 1}));
+  acc.Add(At(1, {1, 1, 0}));  // fell by 1 m
+  acc.Add(At(2, {1.6, 1.8, 1}));  // 1 m aside
+  EXPECT_NEAR(acc.Finish().max_path_error_m, 1.0, 1e-15);
+}
+
+TEST(MeasuresTest, FinalYawErrorWrapsAroundPi) {
+  MeasureAccumulator acc({}, kGoal, -170 * kDeg);
+  acc.Add(At(0, kGoal, Rot(170, Eigen::Vector3d::UnitZ())));
+  EXPECT_NEAR(acc.Finish().final_yaw_error_deg, 20, 1e-9);
+}
+
+TEST(MeasuresTest, SaturatedFractionCountsSamples) {
+  MeasureAccumulator acc({}, kGoal, 0);
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  acc.Add(At(0, kGoal, I, I, true));
+  for (int i = 1; i < 4; ++i) acc.Add(At(i, kGoal, I, I, false));
+  EXPECT_EQ(acc.Finish().saturated_fraction, 0.25);
+}
+
+TEST(MeasuresTest, LeavingTheBoundDivergesAndStops) {
+  MeasureSettings s;
+  s.bound_m = 10;
+  MeasureAccumulator acc(s, kGoal, 0);
+  EXPECT_TRUE(acc.Add(At(0, {0, 0, 0})));
+  EXPECT_TRUE(acc.Add(At(0.5, {3, 0, -9.9})));
+  EXPECT_FALSE(acc.Add(At(1.0, {3, 0, -10.5})));
+  EXPECT_FALSE(acc.Add(At(1.5, kGoal)));  // ignored: the run has ended
+  const RunMeasures m = acc.Finish();
+  EXPECT_TRUE(m.diverged);
+  EXPECT_FALSE(m.converged);
+  EXPECT_EQ(m.diverged_time_s, 1.0);
+  EXPECT_NE(m.diverged_reason.find("bound"), std::string::npos) << m.diverged_reason;
+  EXPECT_EQ(m.samples, 3);
+  EXPECT_EQ(m.min_altitude_m, -10.5);
+}
+
+TEST(MeasuresTest, ANonFiniteSampleDiverges) {
+  MeasureAccumulator acc({}, kGoal, 0);
+  acc.Add(At(0, kGoal));
+  EXPECT_FALSE(acc.Add(At(0.25, {NAN, 0, 0})));
+  const RunMeasures m = acc.Finish();
+  EXPECT_TRUE(m.diverged);
+  EXPECT_EQ(m.diverged_time_s, 0);  // the last good sample
+  EXPECT_NE(m.diverged_reason.find("not finite"), std::string::npos);
+  EXPECT_TRUE(std::isfinite(m.final_position_error_m));
+}
+
+TEST(MeasuresTest, CellsLeaveUndefinedValuesEmpty) {
+  MeasureAccumulator acc({}, kGoal, 0);
+  acc.Add(At(0, {0, 0, 0}));
+  const std::vector<std::string> c = acc.Finish().Cells();
+  ASSERT_EQ(c.size(), RunMeasures::Columns().size());
+  EXPECT_EQ(c[0], "0");  // converged
+  EXPECT_EQ(c[1], "");   // settling time
+  EXPECT_EQ(c[6], "3");  // final position error
+}
+
+}  // namespace
+}  // namespace roterr

@@ -1,0 +1,157 @@
+// Running sweeps: a run's measures against its own full log, divergence as
+// a result, the same rows on any number of threads, shards that partition.
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "roterr/sweep/sweep_runner.h"
+
+namespace roterr {
+namespace {
+
+const std::string kBase = std::string(ROTERR_SOURCE_DIR) + "/diagrams/paper/exp3_diagonal.json";
+
+SweepSpec Load(const std::string& axes, const std::string& set = "") {
+  return LoadSweepString(R"({"format": "roterr-sweep", "version": 1, "base": ")" + kBase +
+                             R"(", "set": {"plant.type": "rigid_body_quadrotor_plant",
+                             "simulation.duration_s": 3)" + set + R"(}, "axes": )" + axes + "}",
+                         "test.json");
+}
+
+TEST(SweepRunnerTest, MeasuresMatchTheRunsOwnLog) {
+  const SweepSpec spec = Load(R"([{"path": "metric.type", "values": ["E"]}])");
+  const SweepRunner runner(spec);
+  EXPECT_EQ(runner.steps_per_run(), 3000);
+  const std::string dir = std::string(TEST_WORK_DIR) + "/logged";
+  const RunMeasures m = runner.RunLogged(0, dir);
+  EXPECT_EQ(runner.Run(0).Cells(), m.Cells());  // the log does not change the run
+  // Experiment 3 settles well within 3 s on metric E.
+  EXPECT_TRUE(m.converged);
+  EXPECT_GT(m.settling_time_s, 0.5);
+  EXPECT_LT(m.settling_time_s, 3.0);
+  EXPECT_FALSE(m.diverged);
+  EXPECT_EQ(m.samples, 3001);
+  // The final position and the lowest altitude from log.csv's state.
+  std::ifstream in(dir + "/log.csv");
+  std::string line, last;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  {
+    std::stringstream h(line);
+    std::string c;
+    while (std::getline(h, c, ',')) header.push_back(c);
+  }
+  int x = -1;
+  for (size_t i = 0; i < header.size(); ++i)
+    if (header[i] == "state.px") {
+      x = static_cast<int>(i);
+      break;
+    }
+  ASSERT_GE(x, 0) << line;
+  double min_z = INFINITY;
+  std::vector<double> v;
+  while (std::getline(in, line)) {
+    std::stringstream r(line);
+    std::string c;
+    v.clear();
+    while (std::getline(r, c, ',')) v.push_back(std::stod(c));
+    min_z = std::min(min_z, v[x + 2]);
+  }
+  const double final_error = std::hypot(v[x] - 3, v[x + 1] - 3, v[x + 2]);
+  EXPECT_NEAR(m.final_position_error_m, final_error, 1e-12);
+  EXPECT_NEAR(m.min_altitude_m, min_z, 1e-12);
+  std::ifstream measures(dir + "/measures.json");
+  EXPECT_TRUE(measures.good());
+}
+
+TEST(SweepRunnerTest, ADivergingRunIsARowNotTheEnd) {
+  // Gains far beyond RK4's stability at 1 ms: the run blows up.
+  const SweepSpec spec = Load(
+      R"([{"path": "attitude_controller.kR_per_s2", "scale": [1, 1e6]}])",
+      R"(, "metric.type": "E", "attitude_controller.max_torque_norm_Nm": 1e9)");
+  const SweepRunner runner(spec);
+  std::map<int64_t, RunMeasures> rows;
+  RunParallel(runner, {0, 1}, 2, nullptr,
+              [&](int64_t i, const RunMeasures& m) { rows[i] = m; });
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_FALSE(rows[0].diverged);
+  EXPECT_TRUE(rows[1].diverged);
+  EXPECT_FALSE(rows[1].converged);
+  EXPECT_FALSE(rows[1].diverged_reason.empty());
+  EXPECT_LT(rows[1].diverged_time_s, 3.0);
+  // Its row is complete CSV: the reason quoted if it holds a comma.
+  const std::string line = runner.RowLine(1, rows[1]);
+  EXPECT_EQ(line.back(), '\n');
+  EXPECT_NE(line.find(",1,"), std::string::npos);
+}
+
+TEST(SweepRunnerTest, RowsDoNotDependOnTheThreadCount) {
+  const SweepSpec spec = Load(R"([
+      {"path": "plant.initial_R_WB", "so3_uniform": {"count": 6, "seed": 11}},
+      {"path": "metric.type", "values": ["A", "G"]}])");
+  const SweepRunner runner(spec);
+  std::vector<int64_t> all;
+  for (int64_t i = 0; i < spec.num_runs; ++i) all.push_back(i);
+  auto rows = [&](int jobs) {
+    std::map<int64_t, std::string> r;
+    RunParallel(runner, all, jobs, nullptr,
+                [&](int64_t i, const RunMeasures& m) { r[i] = runner.RowLine(i, m); });
+    return r;
+  };
+  const auto one = rows(1);
+  ASSERT_EQ(one.size(), 12u);
+  EXPECT_EQ(rows(2), one);
+  EXPECT_EQ(rows(5), one);
+}
+
+TEST(SweepRunnerTest, StopEndsTheRunsEarly) {
+  const SweepSpec spec = Load(R"([{"path": "metric.type", "values": ["A", "B", "C", "D"]}])");
+  const SweepRunner runner(spec);
+  std::atomic<bool> stop{true};
+  int n = 0;
+  RunParallel(runner, {0, 1, 2, 3}, 1, &stop, [&](int64_t, const RunMeasures&) { ++n; });
+  EXPECT_EQ(n, 0);
+}
+
+TEST(SweepRunnerTest, AnInputErrorOfARunNamesIt) {
+  // A base without the blocks the measures read is refused up front.
+  const std::string msd = std::string(ROTERR_SOURCE_DIR) + "/diagrams/examples/mass_spring_damper.json";
+  const SweepSpec spec = LoadSweepString(
+      R"({"format": "roterr-sweep", "version": 1, "base": ")" + msd +
+          R"(", "axes": [{"path": "simulation.duration_s", "values": [1, 2]}]})",
+      "msd.json");
+  try {
+    SweepRunner runner(spec);
+    FAIL() << "accepted a diagram without a quadrotor";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("setpoint_reference"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ShardIndicesTest, ShardsPartitionTheRunsInChunks) {
+  const int64_t n = 1000;
+  std::set<int64_t> seen;
+  for (int k = 0; k < 3; ++k) {
+    const std::vector<int64_t> s = ShardIndices(n, k, 3);
+    for (int64_t i : s) {
+      EXPECT_EQ((i / kSweepChunk) % 3, k);
+      EXPECT_TRUE(seen.insert(i).second) << i;
+    }
+  }
+  EXPECT_EQ(seen.size(), static_cast<size_t>(n));
+  EXPECT_EQ(*seen.rbegin(), n - 1);
+  EXPECT_EQ(ShardIndices(10, 1, 2).size(), 0u);  // one chunk: all in shard 0
+}
+
+TEST(CsvLineTest, QuotesCellsThatNeedIt) {
+  EXPECT_EQ(CsvLine({"a", "b,c", "say \"hi\"", ""}), "a,\"b,c\",\"say \"\"hi\"\"\",\n");
+}
+
+}  // namespace
+}  // namespace roterr

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# A small sweep on 2 MPI ranks (mpirun, oversubscribed so that it runs on
+# any machine, as root too) must write the threaded run's sweep.csv byte
+# for byte. Arguments: the roterr program, a sweep file, a work folder.
+set -euo pipefail
+roterr=$1 sweep=$2 work=$3
+rm -rf "$work"
+mkdir -p "$work"
+args=(sweep "$sweep" --set simulation.duration_s=2 --limit 300 --no-plot --worst 0
+      --progress never)
+"$roterr" "${args[@]}" --jobs 2 --out "$work/threads"
+mpirun --oversubscribe --allow-run-as-root -np 2 "$roterr" "${args[@]}" --jobs 1 \
+  --out "$work/mpi"
+cmp "$work/threads/sweep.csv" "$work/mpi/sweep.csv"
+grep -q '"processes": 2' "$work/mpi/sweep.json"
+echo "sweep_mpi: 2 ranks wrote the threaded run's sweep.csv ($(wc -l < "$work/mpi/sweep.csv") lines)"
