@@ -164,3 +164,9 @@ if(ROTERR_HAVE_MPI)
 else()
   message(STATUS "roterr: MPI not found; the sweep_mpi test is skipped")
 endif()
+# docs/sweeps.md's yaw-step and gain tables against a fresh run of those
+# sweeps (a few seconds; so3_recovery is too long for ctest).
+add_test(NAME sweeps_doc
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/update_sweeps_doc.py
+          --roterr $<TARGET_FILE:roterr> --check yaw_step gains)
+set_tests_properties(sweeps_doc PROPERTIES TIMEOUT 600)
