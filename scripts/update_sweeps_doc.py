@@ -249,9 +249,13 @@ def main():
                    {"speed": block("speed", speed_table(work, commands))}, False)
     figures = ROOT / "docs/figures/sweeps"
     figures.mkdir(parents=True, exist_ok=True)
-    for name in ("so3_recovery", "yaw_step", "gains"):
-        for png in sorted((work / name).glob("sweep_*.png")):
-            shutil.copy(png, figures / f"{name}_{png.name[len('sweep_'):]}")
+    # The figures docs/sweeps.md shows (the attitude maps say nothing for
+    # the sweeps that start from one attitude).
+    shown = {"so3_recovery": ["settling_vs_angle", "map", "settling_cdf"],
+             "yaw_step": ["by_yaw_step_yaw_deg"], "gains": ["by_attitude_gains_scale"]}
+    for name, pictures in shown.items():
+        for p in pictures:
+            shutil.copy(work / name / f"sweep_{p}.png", figures / f"{name}_{p}.png")
     print("updated docs/sweeps.md, docs/performance.md and docs/figures/sweeps/")
     return 0
 

@@ -253,7 +253,7 @@ def main():
     ax.set_ylabel("runs settled [%] (of all runs)")
     ax.set_ylim(0, 101)
     ax.grid(True, alpha=0.3)
-    ax.legend(ncol=4, fontsize="small", frameon=False, loc="lower right")
+    ax.legend(ncol=2, fontsize="small", frameon=False, loc="upper left")
     ax.set_title("Share of runs settled by time t")
     fig.tight_layout()
     save(fig, args.out, "sweep_settling_cdf")
