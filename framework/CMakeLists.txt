@@ -4,7 +4,8 @@ roterr_add_library(framework
     leaf_system.cc parameters.cc port.cc simulator.cc system.cc
     primitives/adder.cc primitives/constant.cc primitives/gain.cc
     primitives/integrator.cc primitives/logger.cc
-    primitives/zero_order_hold.cc
+    primitives/zero_order_hold.cc primitives/saturation.cc primitives/first_order_lag.cc
+    primitives/discrete_delay.cc primitives/mux.cc primitives/random_source.cc
     block_registry.cc
   HEADERS
     abstract_value.h context.h csv_writer.h diagram.h diagram_builder.h
@@ -13,5 +14,7 @@ roterr_add_library(framework
     simulator.h system.h
     primitives/adder.h primitives/constant.h primitives/gain.h
     primitives/integrator.h primitives/logger.h primitives/zero_order_hold.h
+    primitives/saturation.h primitives/first_order_lag.h primitives/discrete_delay.h
+    primitives/mux.h primitives/random_source.h
     block_registry.h
   PUBLIC_DEPS Eigen3::Eigen)
