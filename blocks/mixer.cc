@@ -9,7 +9,7 @@ Mixer::Mixer(const QuadrotorParams& vehicle, MixerParams::Mode mode) {
   vehicle.Validate();
   params_.mode = mode;
   params_.rotor_thrust_min_N = vehicle.rotor_thrust_min_N;
-  params_.rotor_thrust_max_N = vehicle.rotor_thrust_max_N;
+  params_.rotor_thrust_max_N = vehicle.RotorThrustMaxN();
   params_.Validate();
   A_ = AllocationMatrix(vehicle);
   A_inv_ = A_.inverse();

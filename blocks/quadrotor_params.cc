@@ -154,9 +154,15 @@ void QuadrotorParams::Validate() const {
   CheckNonNegative("motor_time_constant_s", motor_time_constant_s);
   CheckFinite("rotor_thrust_min_N", rotor_thrust_min_N);
   CheckFinite("rotor_thrust_max_N", rotor_thrust_max_N);
-  if (rotor_thrust_min_N > rotor_thrust_max_N) {
+  CheckFinite("thrust_to_weight", thrust_to_weight);
+  if (thrust_to_weight != 0 && thrust_to_weight < 1)
+    Fail("thrust_to_weight", Str(thrust_to_weight),
+         "must be 0 (use rotor_thrust_max_N) or at least 1 (the vehicle must lift itself)");
+  if (rotor_thrust_min_N > RotorThrustMaxN()) {
     Fail("rotor_thrust_min_N", Str(rotor_thrust_min_N),
-         "must be <= rotor_thrust_max_N (" + Str(rotor_thrust_max_N) + ")");
+         std::string("must be <= ") +
+             (thrust_to_weight > 0 ? "thrust_to_weight m g / 4 (" : "rotor_thrust_max_N (") +
+             Str(RotorThrustMaxN()) + ")");
   }
   CheckPositive("rotor_spin_inertia_kgm2", rotor_spin_inertia_kgm2);
   CheckPositive("rotor_thrust_coefficient", rotor_thrust_coefficient);
@@ -229,6 +235,14 @@ const ParamSchema& QuadrotorParams::Schema() {
                 "translational drag force -c v_W", NonNegative())
           .Real("gravity_mps2", &Q::gravity_mps2, "m/s^2",
                 "magnitude of gravity, along -z_W", NonNegative())
+          .Choice("motor_model", &Q::motor_model,
+                  {{"thrust_lag", MotorModel::kThrustLag},
+                   {"rotor_speed", MotorModel::kRotorSpeed}},
+                  "thrust_lag: the thrust lags its command; rotor_speed: the rotor speed "
+                  "lags sqrt(T_cmd / k) within the thrust limits, thrust k omega^2")
+          .Real("thrust_to_weight", &Q::thrust_to_weight, "-",
+                "0: rotor_thrust_max_N applies; >= 1: each rotor's limit is "
+                "thrust_to_weight m g / 4", NonNegative())
           .Rule([](const Q& p) { p.Validate(); })
           .Build();
   return schema;

@@ -35,6 +35,18 @@ namespace roterr {
 /// aerodynamic drag reacts on the frame as a torque
 /// -spin * rotor_drag_torque_ratio_m * thrust along z_B, so more thrust on
 /// the clockwise rotors (0, 2) yaws the vehicle counter-clockwise (+z).
+/// How a rotor's thrust follows its command (QuadrotorParams::motor_model).
+enum class MotorModel {
+  /// The thrust itself lags the command: T' = (T_cmd - T) / tau.
+  kThrustLag,
+  /// The rotor speed lags: omega' = (omega_cmd - omega) / tau with
+  /// omega_cmd = sqrt(T_cmd / k) (what a speed-controlled motor given a
+  /// thrust map does), omega within [sqrt(T_min / k), sqrt(T_max / k)],
+  /// and T = k omega^2. The thrust then rises and falls at different
+  /// rates, as real rotors do.
+  kRotorSpeed,
+};
+
 struct QuadrotorParams {
   /// Rotor positions in B for the given arm geometry, in the numbering
   /// above (columns are rotors 0..3; z = 0).
@@ -120,6 +132,21 @@ struct QuadrotorParams {
 
   /// Magnitude of gravity, acting along -z_W.
   double gravity_mps2 = 9.81;
+
+  /// How the rotors follow their commands (with motor_time_constant_s).
+  MotorModel motor_model = MotorModel::kThrustLag;
+
+  /// 0: rotor_thrust_max_N limits each rotor. Above 0 (at least 1): each
+  /// rotor's limit is thrust_to_weight * mass_kg * gravity_mps2 / 4, the
+  /// ratio of the vehicle's full thrust to its weight (2.0 is a sluggish
+  /// vehicle, 4 an agile one), replacing rotor_thrust_max_N.
+  double thrust_to_weight = 0.0;
+
+  /// The upper rotor thrust limit in effect (see thrust_to_weight).
+  double RotorThrustMaxN() const {
+    return thrust_to_weight > 0 ? thrust_to_weight * mass_kg * gravity_mps2 / 4.0
+                                : rotor_thrust_max_N;
+  }
 };
 
 /// Maps the four rotor thrusts (N) to the body wrench

@@ -17,6 +17,12 @@
 #include "roterr/framework/primitives/adder.h"
 #include "roterr/framework/primitives/constant.h"
 #include "roterr/framework/primitives/gain.h"
+#include "roterr/blocks/environment.h"
+#include "roterr/framework/primitives/discrete_delay.h"
+#include "roterr/framework/primitives/first_order_lag.h"
+#include "roterr/framework/primitives/mux.h"
+#include "roterr/framework/primitives/random_source.h"
+#include "roterr/framework/primitives/saturation.h"
 #include "roterr/framework/primitives/integrator.h"
 #include "roterr/framework/primitives/logger.h"
 #include "roterr/framework/primitives/zero_order_hold.h"
@@ -104,6 +110,115 @@ const ParamSchema& GainBlockParams::Schema() {
           .Int("size", &P::size, "-", "number of components of u and y", PortSize())
           .Vector("k", &P::k, "-", "gain per component, or one gain for all (size 1)")
           .Rule([](const P& p) { CheckBroadcast("GainBlockParams", "k", p.k, p.size); })
+          .Build();
+  return s;
+}
+
+const ParamSchema& SaturationBlockParams::Schema() {
+  using P = SaturationBlockParams;
+  static const ParamSchema s =
+      ParamSchemaBuilder<P>("SaturationBlockParams")
+          .Int("size", &P::size, "-", "number of components of u and y", PortSize())
+          .Vector("lower", &P::lower, "-", "lower limit per component, or one for all (size 1)",
+                  Finite())
+          .Vector("upper", &P::upper, "-", "upper limit per component, or one for all (size 1)",
+                  Finite())
+          .Rule([](const P& p) {
+            CheckBroadcast("SaturationBlockParams", "lower", p.lower, p.size);
+            CheckBroadcast("SaturationBlockParams", "upper", p.upper, p.size);
+            const Eigen::VectorXd lo = Broadcast(p.lower, p.size), hi = Broadcast(p.upper, p.size);
+            for (int i = 0; i < p.size; ++i)
+              if (lo[i] > hi[i])
+                throw InputError(ParamErrorMessage(
+                    "SaturationBlockParams", "upper", p.upper,
+                    "must be >= lower in every component (component " + std::to_string(i) +
+                        ": lower " + FormatParamValue(lo[i]) + ", upper " + FormatParamValue(hi[i]) +
+                        ")"));
+          })
+          .Build();
+  return s;
+}
+
+const ParamSchema& FirstOrderLagBlockParams::Schema() {
+  using P = FirstOrderLagBlockParams;
+  static const ParamSchema s =
+      ParamSchemaBuilder<P>("FirstOrderLagBlockParams")
+          .Int("size", &P::size, "-", "number of components of u and y", PortSize())
+          .Real("time_constant_s", &P::time_constant_s, "s", "tau in tau y' = u - y", Positive())
+          .Vector("initial_value", &P::initial_value, "-",
+                  "y(0): per component, or one for all (size 1)")
+          .Rule([](const P& p) {
+            CheckBroadcast("FirstOrderLagBlockParams", "initial_value", p.initial_value, p.size);
+          })
+          .Build();
+  return s;
+}
+
+const ParamSchema& DiscreteDelayBlockParams::Schema() {
+  using P = DiscreteDelayBlockParams;
+  static const ParamSchema s =
+      ParamSchemaBuilder<P>("DiscreteDelayBlockParams")
+          .Int("size", &P::size, "-", "number of components of u and y", PortSize())
+          .Real("period_s", &P::period_s, "s", "sample period", Positive())
+          .Int("delay_steps", &P::delay_steps, "-",
+               "samples between taking u and putting it out (0: a zero-order hold)",
+               InRange(0, 1000000))
+          .Real("offset_s", &P::offset_s, "s", "time of the first sample", NonNegative())
+          .Vector("initial_value", &P::initial_value, "-",
+                  "y until the first sample comes out: per component or one for all")
+          .Rule([](const P& p) {
+            CheckBroadcast("DiscreteDelayBlockParams", "initial_value", p.initial_value, p.size);
+            if (static_cast<double>(p.delay_steps + 1) * p.size > 1e6)
+              throw InputError(ParamErrorMessage(
+                  "DiscreteDelayBlockParams", "delay_steps", p.delay_steps,
+                  "makes (delay_steps + 1) * size above 1e6 numbers of state"));
+          })
+          .Build();
+  return s;
+}
+
+const ParamSchema& MuxBlockParams::Schema() {
+  using P = MuxBlockParams;
+  static const ParamSchema s =
+      ParamSchemaBuilder<P>("MuxBlockParams")
+          .Vector("sizes", &P::sizes, "-", "size of each part, in order",
+                  [](const ParamValue& v) {
+                    const auto& x = std::get<Eigen::VectorXd>(v);
+                    if (x.size() < 1 || x.size() > Demux::kMaxParts)
+                      return "must have 1 to " + std::to_string(Demux::kMaxParts) + " entries";
+                    for (int i = 0; i < x.size(); ++i)
+                      if (x[i] != std::floor(x[i]) || x[i] < 1 || x[i] > kMaxPortSize)
+                        return std::string("must be whole numbers from 1 to ") +
+                               std::to_string(kMaxPortSize);
+                    return std::string();
+                  })
+          .Build();
+  return s;
+}
+
+const ParamSchema& RandomSourceBlockParams::Schema() {
+  using P = RandomSourceBlockParams;
+  static const ParamSchema s =
+      ParamSchemaBuilder<P>("RandomSourceBlockParams")
+          .Int("size", &P::size, "-", "number of components of y", PortSize())
+          .Choice("distribution", &P::distribution,
+                  {{"gaussian", RandomDistribution::kGaussian},
+                   {"uniform", RandomDistribution::kUniform}},
+                  "gaussian: mean + stddev N(0, 1); uniform: in [low, high)")
+          .Real("mean", &P::mean, "-", "gaussian mean")
+          .Real("stddev", &P::stddev, "-", "gaussian standard deviation", NonNegative())
+          .Real("low", &P::low, "-", "uniform lower bound")
+          .Real("high", &P::high, "-", "uniform upper bound")
+          .Int("seed", &P::seed, "-", "seed: the same seed gives the same numbers in every run",
+               InRange(0, 2147483647))
+          .Real("period_s", &P::period_s, "s", "a new sample every period_s", Positive())
+          .Real("offset_s", &P::offset_s, "s", "time of the first sample", NonNegative())
+          .Rule([](const P& p) {
+            if (p.distribution == RandomDistribution::kUniform && !(p.low < p.high))
+              throw InputError(ParamErrorMessage("RandomSourceBlockParams", "high", p.high,
+                                                 "must be above low (" + FormatParamValue(p.low) +
+                                                     ")"));
+          })
           .Build();
   return s;
 }
@@ -329,6 +444,61 @@ void AddPrimitives(BlockRegistry& r) {
                                                Broadcast(p.initial_value, p.size));
       });
   r.AddAlias("zero_order_hold", "ZeroOrderHold");
+  r.Add<SaturationBlockParams>(
+      "saturation", "y = min(max(u, lower), upper), component by component.",
+      [](const SaturationBlockParams& p) {
+        return std::make_unique<Saturation>(Broadcast(p.lower, p.size), Broadcast(p.upper, p.size));
+      });
+  r.AddAlias("saturation", "Saturation");
+  r.Add<FirstOrderLagBlockParams>(
+      "first_order_lag",
+      "tau y' = u - y: a unit-gain low-pass with time constant tau. y depends on the state "
+      "only.",
+      [](const FirstOrderLagBlockParams& p) {
+        return std::make_unique<FirstOrderLag>(p.time_constant_s,
+                                               Broadcast(p.initial_value, p.size));
+      });
+  r.AddAlias("first_order_lag", "FirstOrderLag");
+  r.Add<DiscreteDelayBlockParams>(
+      "discrete_delay",
+      "u sampled every period_s and put out delay_steps samples later (a transport delay "
+      "of delay_steps * period_s). y depends on the state only.",
+      [](const DiscreteDelayBlockParams& p) {
+        return std::make_unique<DiscreteDelay>(p.period_s, p.delay_steps,
+                                               Broadcast(p.initial_value, p.size), p.offset_s);
+      });
+  r.AddAlias("discrete_delay", "DiscreteDelay");
+  auto sizes_of = [](const MuxBlockParams& p) {
+    std::vector<int> v;
+    for (int i = 0; i < p.sizes.size(); ++i) v.push_back(static_cast<int>(p.sizes[i]));
+    return v;
+  };
+  r.Add<MuxBlockParams>(
+      "mux", "Stacks inputs u0, u1, ... (of the given sizes) into one vector y.",
+      [sizes_of](const MuxBlockParams& p) { return std::make_unique<Mux>(sizes_of(p)); });
+  r.AddAlias("mux", "Mux");
+  r.Add<MuxBlockParams>(
+      "demux", "Splits u into outputs y0, y1, ... of the given sizes.",
+      [sizes_of](const MuxBlockParams& p) { return std::make_unique<Demux>(sizes_of(p)); });
+  r.AddAlias("demux", "Demux");
+  r.Add<RandomSourceBlockParams>(
+      "random_source",
+      "Seeded noise held between samples: every period_s a new Gaussian (mean, stddev) or "
+      "uniform [low, high) number per component; the same seed gives the same run.",
+      [](const RandomSourceBlockParams& p) {
+        RandomSource::Options o;
+        o.size = p.size;
+        o.distribution = p.distribution;
+        o.mean = p.mean;
+        o.stddev = p.stddev;
+        o.low = p.low;
+        o.high = p.high;
+        o.seed = static_cast<uint64_t>(p.seed);
+        o.period_s = p.period_s;
+        o.offset_s = p.offset_s;
+        return std::make_unique<RandomSource>(o);
+      });
+  r.AddAlias("random_source", "RandomSource");
   r.Add<LoggerBlockParams>(
       "logger",
       "Records its vector inputs u0, u1, ... every period_s; `roterr run` writes "
@@ -421,6 +591,28 @@ void AddReferences(BlockRegistry& r) {
   r.AddAlias("minimum_jerk_trajectory", "MinimumJerkTrajectory");
 }
 
+void AddEnvironment(BlockRegistry& r) {
+  r.Add<RotorDragParams>(
+      "rotor_drag",
+      "Linear rotor drag in the body frame, F_W = -R_WB diag(d) R_WB^T (v_W - wind_W); "
+      "wire force_N_W to the plant's external_force_N_W. wind_W is optional (zero).",
+      [](const RotorDragParams& p) { return std::make_unique<RotorDrag>(p); });
+  r.AddAlias("rotor_drag", "RotorDrag");
+  r.Add<WindParams>(
+      "wind",
+      "Mean wind plus seeded turbulence, each axis a first-order Gauss-Markov process "
+      "(the Dryden spectrum's first-order form) with its standard deviation and length "
+      "scale.",
+      [](const WindParams& p) { return std::make_unique<Wind>(p); });
+  r.AddAlias("wind", "Wind");
+  r.Add<StateEstimateParams>(
+      "state_estimate",
+      "The state the controllers see: position, velocity, attitude and body rate sampled "
+      "every period_s with seeded Gaussian noise and put out delay_steps samples later.",
+      [](const StateEstimateParams& p) { return std::make_unique<StateEstimate>(p); });
+  r.AddAlias("state_estimate", "StateEstimate");
+}
+
 void AddPlants(BlockRegistry& r) {
   BlockType& rigid = r.Add<QuadrotorPlantBlockParams>(
       "rigid_body_quadrotor_plant",
@@ -452,6 +644,7 @@ void AddProjectBlocks(BlockRegistry* registry) {
   AddMetrics(*registry);
   AddControllers(*registry);
   AddReferences(*registry);
+  AddEnvironment(*registry);
   AddPlants(*registry);
 }
 

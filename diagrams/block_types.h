@@ -8,6 +8,7 @@
 #include "roterr/blocks/quadrotor_params.h"
 #include "roterr/framework/block_registry.h"
 #include "roterr/framework/parameters.h"
+#include "roterr/framework/primitives/random_source.h"
 #include "roterr/plants/quadrotor_plant.h"
 
 namespace roterr {
@@ -66,6 +67,52 @@ struct ZeroOrderHoldBlockParams {
   double offset_s = 0.0;
   /// Held value before the first sample: per component or one for all.
   Eigen::VectorXd initial_value = Eigen::VectorXd::Zero(1);
+  static const ParamSchema& Schema();
+};
+
+/// Saturation(lower, upper) of `size` components.
+struct SaturationBlockParams {
+  int size = 1;
+  /// Limits per component, or one for all (size 1); lower <= upper.
+  Eigen::VectorXd lower = Eigen::VectorXd::Constant(1, -1.0);
+  Eigen::VectorXd upper = Eigen::VectorXd::Constant(1, 1.0);
+  static const ParamSchema& Schema();
+};
+
+/// FirstOrderLag(time_constant_s, initial_value) of `size` components.
+struct FirstOrderLagBlockParams {
+  int size = 1;
+  double time_constant_s = 0.03;
+  /// y(0): per component or one for all (size 1).
+  Eigen::VectorXd initial_value = Eigen::VectorXd::Zero(1);
+  static const ParamSchema& Schema();
+};
+
+/// DiscreteDelay(period_s, delay_steps, initial_value, offset_s).
+struct DiscreteDelayBlockParams {
+  int size = 1;
+  double period_s = 0.001;
+  int delay_steps = 1;
+  double offset_s = 0.0;
+  Eigen::VectorXd initial_value = Eigen::VectorXd::Zero(1);
+  static const ParamSchema& Schema();
+};
+
+/// Mux(sizes) / Demux(sizes).
+struct MuxBlockParams {
+  /// The size of each input u0, u1, ... (Mux) or output y0, y1, ... (Demux).
+  Eigen::VectorXd sizes = Eigen::VectorXd::Constant(2, 1.0);
+  static const ParamSchema& Schema();
+};
+
+/// RandomSource(options).
+struct RandomSourceBlockParams {
+  int size = 1;
+  RandomDistribution distribution = RandomDistribution::kGaussian;
+  double mean = 0.0, stddev = 1.0, low = 0.0, high = 1.0;
+  int seed = 0;
+  double period_s = 0.001;
+  double offset_s = 0.0;
   static const ParamSchema& Schema();
 };
 

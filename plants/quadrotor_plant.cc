@@ -1,5 +1,6 @@
 #include "roterr/plants/quadrotor_plant.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Geometry>
@@ -79,14 +80,19 @@ Eigen::VectorXd QuadrotorPlant::InitialVector(const PlantInitialState& s) const 
   const int n = engine_states_ + (has_motor_state() ? 4 : 0);
   Eigen::VectorXd x(n);
   EngineInitialState(s, thrust, x.data());
-  if (has_motor_state()) x.tail<4>() = thrust;
+  if (has_motor_state())
+    x.tail<4>() = rotor_speed_motors()
+                      ? Eigen::Vector4d((thrust / params_.rotor_thrust_coefficient).cwiseSqrt())
+                      : thrust;
   return x;
 }
 
 void QuadrotorPlant::Init(const PlantInitialState& initial) {
   std::vector<std::string> names = engine_state_names_;
   if (has_motor_state())
-    for (int i = 0; i < 4; ++i) names.push_back("rotor_thrust_" + std::to_string(i));
+    for (int i = 0; i < 4; ++i)
+      names.push_back((rotor_speed_motors() ? "rotor_speed_" : "rotor_thrust_") +
+                      std::to_string(i));
   DeclareContinuousState(InitialVector(initial), names);
 }
 
@@ -96,17 +102,30 @@ void QuadrotorPlant::SetInitialState(LeafContext& context,
 }
 
 Eigen::Vector4d QuadrotorPlant::ActualThrust(const LeafContext& c) const {
-  if (has_motor_state()) return c.continuous_state().tail<4>();
-  return cmd_->EvalFixed<4>(c);
+  if (!has_motor_state()) return cmd_->EvalFixed<4>(c);
+  if (!rotor_speed_motors()) return c.continuous_state().tail<4>();
+  const Eigen::Vector4d omega = c.continuous_state().tail<4>();
+  return params_.rotor_thrust_coefficient * omega.cwiseProduct(omega);
 }
 
 void QuadrotorPlant::DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot) const {
   const auto x = c.continuous_state();
   const Eigen::Vector4d thrust = ActualThrust(c);
   EngineDerivatives(c, x.data(), thrust, f_ext_->EvalFixed<3>(c), xdot.data());
-  if (has_motor_state())
-    xdot.tail<4>() = (Eigen::Vector4d(cmd_->EvalFixed<4>(c)) - thrust) /
-                     params_.motor_time_constant_s;
+  if (!has_motor_state()) return;
+  const Eigen::Vector4d cmd = cmd_->EvalFixed<4>(c);
+  if (!rotor_speed_motors()) {
+    xdot.tail<4>() = (cmd - thrust) / params_.motor_time_constant_s;
+    return;
+  }
+  // The speed command of each thrust command within the rotor's limits.
+  const double k = params_.rotor_thrust_coefficient;
+  const double t_min = std::max(0.0, params_.rotor_thrust_min_N), t_max = params_.RotorThrustMaxN();
+  for (int i = 0; i < 4; ++i) {
+    const double omega_cmd = std::sqrt(std::clamp(cmd[i], t_min, t_max) / k);
+    xdot[xdot.size() - 4 + i] =
+        (omega_cmd - c.continuous_state()[xdot.size() - 4 + i]) / params_.motor_time_constant_s;
+  }
 }
 
 void QuadrotorPlant::CalcPosition(const LeafContext& c, VectorOut y) const {

@@ -32,7 +32,9 @@ struct PlantInitialState {
 ///
 /// `state` is (p_W, v_W, quaternion q_WB as w x y z, w_B): 13 numbers for
 /// logging. Motors are first-order lags from commanded to actual rotor
-/// thrust with params.motor_time_constant_s, integrated with the rest; with
+/// thrust with params.motor_time_constant_s, integrated with the rest (or,
+/// with params.motor_model kRotorSpeed, lags of the rotor speeds, the
+/// thrust k omega^2: see MotorModel); with
 /// a time constant of 0 the actual thrust is the command (rotor_thrust_N
 /// then depends on the input directly). Every output except that one
 /// depends on the state only, so loops through the plant are not algebraic.
@@ -40,6 +42,11 @@ class QuadrotorPlant : public LeafSystem {
  public:
   const QuadrotorParams& params() const { return params_; }
   bool has_motor_state() const { return params_.motor_time_constant_s > 0; }
+  /// The motor states are rotor speeds (rad/s) rather than thrusts
+  /// (MotorModel::kRotorSpeed with a time constant above 0).
+  bool rotor_speed_motors() const {
+    return has_motor_state() && params_.motor_model == MotorModel::kRotorSpeed;
+  }
 
   const InputPort& rotor_thrust_cmd_input() const { return *cmd_; }
   const InputPort& external_force_input() const { return *f_ext_; }

@@ -15,10 +15,11 @@ TEST(QuadrotorParamsSchemaTest, FieldsAreTheMembers) {
       "mass_kg", "inertia_kgm2", "arm_length_m", "arm_angle_rad", "rotor_positions_m_B",
       "spin_directions", "rotor_drag_torque_ratio_m", "motor_time_constant_s",
       "rotor_thrust_min_N", "rotor_thrust_max_N", "rotor_spin_inertia_kgm2",
-      "rotor_thrust_coefficient", "linear_drag_coefficient_Ns_per_m", "gravity_mps2"};
+      "rotor_thrust_coefficient", "linear_drag_coefficient_Ns_per_m", "gravity_mps2",
+      "motor_model", "thrust_to_weight"};
   EXPECT_EQ(QuadrotorParams::Schema().field_names(), members);
   EXPECT_EQ(sizeof(QuadrotorParams),
-            8 * (11 + 9 + 12 + 4))  // 11 scalars, inertia, positions, spins
+            8 * (12 + 9 + 12 + 4 + 1))  // 12 scalars, inertia, positions, spins, an enum
       << "a member was added to QuadrotorParams: add it to Schema()";
 }
 

@@ -28,9 +28,11 @@ TEST(BlockTypesTest, EveryBlockClassIsRegistered) {
       "metric_tilt_prioritized_sin", "metric_decomposed_half_angle", "metric_mixed_angle",
       "metric_decomposed_angle", "metric_euler_zyx", "PositionController", "AttitudeCommand",
       "AttitudeController", "Mixer", "SetpointReference", "StepReference",
-      "MinimumJerkTrajectory", "RigidBodyQuadrotorPlant", "SimbodyQuadrotorPlant"};
+      "MinimumJerkTrajectory", "RigidBodyQuadrotorPlant", "SimbodyQuadrotorPlant",
+      "Saturation", "FirstOrderLag", "DiscreteDelay", "Mux", "Demux", "RandomSource",
+      "RotorDrag", "Wind", "StateEstimate"};
   EXPECT_EQ(classes, expected);
-  EXPECT_EQ(r.size(), 23);
+  EXPECT_EQ(r.size(), 32);
 }
 
 TEST(BlockTypesTest, EveryTypeIsDocumentedAndItsDefaultsValidate) {

@@ -94,6 +94,78 @@ TEST(QuadrotorPlantTest, FreeFallAndMotorLag) {
   EXPECT_NEAR(plant->rotor_thrust_output().Eval(sim.context())[0], 1 - std::exp(-1.0), 1e-9);
 }
 
+TEST(QuadrotorPlantTest, RotorSpeedMotorsHoverAndLagTheSpeed) {
+  for (bool simbody : {false, true}) {
+    QuadrotorParams p;
+    p.motor_model = MotorModel::kRotorSpeed;
+    p.motor_time_constant_s = 0.03;
+    const double k = p.rotor_thrust_coefficient;
+    const double hover = p.mass_kg * p.gravity_mps2 / 4;
+    // The hover speed gives m g: sqrt(1.631 / 1.5e-6) = 1043 rad/s.
+    const double omega_hover = std::sqrt(hover / k);
+    EXPECT_NEAR(omega_hover, 1042.7, 0.1);
+    {
+      DiagramBuilder b;
+      auto* plant = b.AddSystem("plant", MakePlant(simbody, p));
+      b.AddSystem("cmd", std::make_unique<Constant>(Eigen::VectorXd::Constant(4, hover)));
+      b.Connect("cmd.y", "plant.rotor_thrust_cmd_N");
+      auto d = b.Build();
+      Simulator sim(*d);
+      sim.AdvanceTo(0.5);
+      EXPECT_LT(Eigen::Vector3d(plant->velocity_output().Eval(sim.context())).norm(), 1e-9);
+      // The motor states are the speeds.
+      const auto x = sim.context().leaf(*plant).continuous_state();
+      EXPECT_NEAR(x[x.size() - 1], omega_hover, 1e-9);
+    }
+    // A step of the command to 4 N (the limit): the speed lags,
+    // omega(t) = w1 + (w0 - w1) e^(-t / tau); the thrust is k omega^2, not
+    // a lag of the thrust.
+    DiagramBuilder b;
+    auto* plant = b.AddSystem("plant", MakePlant(simbody, p));
+    b.AddSystem("cmd", std::make_unique<Constant>(Eigen::VectorXd::Constant(4, 9.0)));
+    b.Connect("cmd.y", "plant.rotor_thrust_cmd_N");
+    auto d = b.Build();
+    SimulatorOptions o;
+    o.step_s = 1e-4;
+    Simulator sim(*d, nullptr, o);
+    sim.AdvanceTo(0.03);
+    const double w1 = std::sqrt(p.rotor_thrust_max_N / k);  // 9 N is clipped to 4 N
+    const double w = w1 + (omega_hover - w1) * std::exp(-1.0);
+    const Eigen::Vector4d T = plant->rotor_thrust_output().Eval(sim.context());
+    EXPECT_NEAR(T[0], k * w * w, 1e-6) << (simbody ? "simbody" : "rigid body");
+    const double thrust_lag = p.rotor_thrust_max_N + (hover - p.rotor_thrust_max_N) * std::exp(-1.0);
+    EXPECT_GT(std::abs(T[0] - thrust_lag), 0.05);  // a different model
+  }
+}
+
+TEST(QuadrotorPlantTest, ThrustToWeightSetsTheRotorLimit) {
+  QuadrotorParams p;
+  p.thrust_to_weight = 2.0;
+  EXPECT_NEAR(p.RotorThrustMaxN(), 2.0 * 0.665 * 9.81 / 4, 1e-12);
+  p.Validate();
+  p.thrust_to_weight = 0.8;
+  try {
+    p.Validate();
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("thrust_to_weight"));
+    EXPECT_THAT(e.what(), HasSubstr("at least 1"));
+  }
+  // Rotor-speed motors stop at the limit.
+  QuadrotorParams q;
+  q.motor_model = MotorModel::kRotorSpeed;
+  q.thrust_to_weight = 2.0;
+  DiagramBuilder b;
+  auto* plant = b.AddSystem("plant", std::make_unique<RigidBodyQuadrotorPlant>(q));
+  b.AddSystem("cmd", std::make_unique<Constant>(Eigen::VectorXd::Constant(4, 100.0)));
+  b.Connect("cmd.y", "plant.rotor_thrust_cmd_N");
+  auto d = b.Build();
+  Simulator sim(*d);
+  sim.AdvanceTo(1.0);
+  const Eigen::Vector4d T = plant->rotor_thrust_output().Eval(sim.context());
+  EXPECT_NEAR(T[0], q.RotorThrustMaxN(), 1e-6);
+}
+
 TEST(QuadrotorPlantTest, InitialStateFromRollPitchYawAndQuaternion) {
   PlantInitialState s;
   s.R_WB = PlantInitialState::FromRollPitchYaw(0.3, -0.2, 1.1);
