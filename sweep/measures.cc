@@ -25,16 +25,19 @@ std::string Cell(double v) { return std::isfinite(v) ? FormatDouble(v) : std::st
 
 const std::vector<std::string>& RunMeasures::Columns() {
   static const std::vector<std::string> c = {
-      "converged", "settling_time_s", "max_attitude_error_deg", "max_tilt_error_deg",
-      "max_path_error_m", "min_altitude_m", "final_position_error_m", "final_yaw_error_deg",
+      "converged", "settling_time_s", "tilt_settling_time_s", "level_time_s",
+      "max_attitude_error_deg",
+      "max_tilt_error_deg", "max_path_error_m", "max_horizontal_path_error_m", "min_altitude_m", "final_position_error_m", "final_yaw_error_deg",
       "saturated_fraction", "diverged", "diverged_time_s", "diverged_reason",
       "initial_attitude_error_deg", "initial_tilt_error_deg", "initial_yaw_error_deg"};
   return c;
 }
 
 std::vector<std::string> RunMeasures::Cells() const {
-  return {converged ? "1" : "0", Cell(settling_time_s), Cell(max_attitude_error_deg),
-          Cell(max_tilt_error_deg), Cell(max_path_error_m), Cell(min_altitude_m),
+  return {converged ? "1" : "0", Cell(settling_time_s), Cell(tilt_settling_time_s),
+          Cell(level_time_s),
+          Cell(max_attitude_error_deg), Cell(max_tilt_error_deg), Cell(max_path_error_m),
+          Cell(max_horizontal_path_error_m), Cell(min_altitude_m),
           Cell(final_position_error_m), Cell(final_yaw_error_deg), Cell(saturated_fraction),
           diverged ? "1" : "0", Cell(diverged_time_s), diverged_reason,
           Cell(initial_attitude_error_deg), Cell(initial_tilt_error_deg),
@@ -65,6 +68,8 @@ bool MeasureAccumulator::Add(const MeasureSample& s) {
     start_W_ = s.p_W;
     const Eigen::Vector3d d = goal_W_ - start_W_;
     if (d.norm() > 1e-9) line_W_ = d.normalized();
+    const Eigen::Vector2d h = d.head<2>();
+    if (h.norm() > 1e-9) hline_W_ = h.normalized();
     m_.initial_attitude_error_deg = AngleDegFromCos(cos_attitude);
     m_.initial_tilt_error_deg = AngleDegFromCos(cos_tilt);
     m_.initial_yaw_error_deg = YawErrorDeg(YawOf(s.R_WB), YawOf(s.R_WD));
@@ -76,6 +81,14 @@ bool MeasureAccumulator::Add(const MeasureSample& s) {
   min_z_ = std::min(min_z_, s.p_W.z());
   const Eigen::Vector3d r = s.p_W - start_W_;
   max_line2_ = std::max(max_line2_, (r - r.dot(line_W_) * line_W_).squaredNorm());
+  const Eigen::Vector2d rh = r.head<2>();
+  max_hline2_ = std::max(max_hline2_, (rh - rh.dot(hline_W_) * hline_W_).squaredNorm());
+  const bool tilt_inside = cos_tilt > cos_tilt_tolerance_;
+  if (tilt_inside && !tilt_inside_) tilt_inside_since_ = s.t;
+  tilt_inside_ = tilt_inside;
+  const bool level = s.R_WB(2, 2) > cos_tilt_tolerance_;
+  if (level && !level_) level_since_ = s.t;
+  level_ = level;
   saturated_ += s.saturated;
   const bool inside = e2 < position_tolerance2_ && cos_tilt > cos_tilt_tolerance_;
   if (inside && !inside_) inside_since_ = s.t;
@@ -101,6 +114,9 @@ RunMeasures MeasureAccumulator::Finish() const {
   m.max_attitude_error_deg = AngleDegFromCos(min_cos_attitude_);
   m.max_tilt_error_deg = AngleDegFromCos(min_cos_tilt_);
   m.max_path_error_m = std::sqrt(max_line2_);
+  m.max_horizontal_path_error_m = std::sqrt(max_hline2_);
+  m.tilt_settling_time_s = !m.diverged && tilt_inside_ ? tilt_inside_since_ : NAN;
+  m.level_time_s = !m.diverged && level_ ? level_since_ : NAN;
   m.min_altitude_m = min_z_;
   m.final_position_error_m = (last_.p_W - goal_W_).norm();
   m.final_yaw_error_deg = YawErrorDeg(YawOf(last_.R_WB), goal_yaw_rad_);

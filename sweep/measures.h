@@ -22,6 +22,13 @@ struct RunMeasures {
   /// The first sample time from which every later sample is within the
   /// tolerances; NaN when the run did not converge.
   double settling_time_s = NAN;
+  /// The first sample time from which the tilt error stays below the tilt
+  /// tolerance (position not considered): how fast the attitude settles.
+  double tilt_settling_time_s = NAN;
+  /// The first sample time from which the body z axis stays within the
+  /// tilt tolerance of the world's: when the vehicle is level for good
+  /// (for a pure roll manoeuvre, |roll| below the tolerance).
+  double level_time_s = NAN;
   /// Largest rotation angle of R_WD^T R_WB, and largest angle between the
   /// body z axis and the commanded one.
   double max_attitude_error_deg = 0;
@@ -29,13 +36,17 @@ struct RunMeasures {
   /// Largest distance from the straight line through the start position
   /// and the goal (from the start position when they coincide).
   double max_path_error_m = 0;
+  /// The same in the horizontal plane (the x-y distance from the line's
+  /// horizontal projection, as in a top view; for a step along y it is |x|).
+  double max_horizontal_path_error_m = 0;
   double min_altitude_m = NAN;
   /// At the last sample: distance to the goal, |yaw - goal yaw| (yaw as
   /// atan2(R_WB(1,0), R_WB(0,0)), the difference wrapped to [0, 180]).
   double final_position_error_m = NAN;
   double final_yaw_error_deg = NAN;
   /// Share of the samples at which the thrust clamp, the torque limit or
-  /// the mixer's rotor limits were active.
+  /// a rotor limit was active (a rotor command at or beyond a limit, with
+  /// a saturating mixer or rotor-speed motors, which cut it there).
   double saturated_fraction = 0;
   /// The run stopped: a value was no longer finite, or the vehicle left the
   /// bound. diverged_time_s is the time of the last good sample.
@@ -81,7 +92,10 @@ class MeasureAccumulator {
   Eigen::Vector3d goal_W_, start_W_, line_W_ = Eigen::Vector3d::Zero();
   double goal_yaw_rad_;
   double cos_tilt_tolerance_, position_tolerance2_, bound2_;
-  double min_cos_attitude_ = 1, min_cos_tilt_ = 1, max_line2_ = 0;
+  double min_cos_attitude_ = 1, min_cos_tilt_ = 1, max_line2_ = 0, max_hline2_ = 0;
+  Eigen::Vector2d hline_W_ = Eigen::Vector2d::Zero();
+  bool tilt_inside_ = false, level_ = false;
+  double tilt_inside_since_ = NAN, level_since_ = NAN;
   double min_z_ = INFINITY;
   int64_t saturated_ = 0;
   bool inside_ = false;

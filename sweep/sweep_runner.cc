@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "roterr/diagrams/block_types.h"
 #include "roterr/diagrams/diagram_spec.h"
 #include "roterr/framework/csv_writer.h"
 #include "roterr/framework/simulator.h"
@@ -90,10 +91,19 @@ SweepRunner::SweepRunner(const SweepSpec& spec) : spec_(spec) {
   max_torque_Nm_ = Real(controller, "max_torque_norm_Nm");
   const BlockSpec& mixer = BlockOfType(d, {"mixer"}, "mixer");
   mixer_ = mixer.name;
-  const ParamValue mode = mixer.params.Get("mode");
-  mixer_saturates_ = std::get_if<std::string>(&mode) && std::get<std::string>(mode) == "saturated";
-  rotor_min_N_ = Real(mixer, "rotor_thrust_min_N");
-  rotor_max_N_ = Real(mixer, "rotor_thrust_max_N");
+  const MixerBlockParams& mp = mixer.params.get<MixerBlockParams>();
+  // Rotor commands beyond the rotors' limits are cut: by a saturating
+  // mixer, or by rotor-speed motors, whose speeds stay within the limits.
+  const QuadrotorParams& plant_vehicle =
+      BlockOfType(d, {"rigid_body_quadrotor_plant", "simbody_quadrotor_plant"}, "plant")
+          .params.get<QuadrotorPlantBlockParams>()
+          .vehicle;
+  mixer_saturates_ = mp.mode == MixerParams::Mode::kSaturated ||
+                     (plant_vehicle.motor_model == MotorModel::kRotorSpeed &&
+                      plant_vehicle.motor_time_constant_s > 0);
+  rotor_min_N_ = std::max(mp.vehicle.rotor_thrust_min_N,
+                          mp.mode == MixerParams::Mode::kSaturated ? -INFINITY : 0.0);
+  rotor_max_N_ = mp.vehicle.RotorThrustMaxN();
   steps_per_run_ = std::llround(d.simulation.duration_s / d.simulation.step_s);
 }
 
@@ -180,9 +190,12 @@ RunMeasures SweepRunner::RunImpl(int64_t index, const std::string& log_dir) cons
     };
     j["measures"] = {{"converged", m.converged},
                      {"settling_time_s", number(m.settling_time_s)},
+                     {"tilt_settling_time_s", number(m.tilt_settling_time_s)},
+                     {"level_time_s", number(m.level_time_s)},
                      {"max_attitude_error_deg", number(m.max_attitude_error_deg)},
                      {"max_tilt_error_deg", number(m.max_tilt_error_deg)},
                      {"max_path_error_m", number(m.max_path_error_m)},
+                     {"max_horizontal_path_error_m", number(m.max_horizontal_path_error_m)},
                      {"min_altitude_m", number(m.min_altitude_m)},
                      {"final_position_error_m", number(m.final_position_error_m)},
                      {"final_yaw_error_deg", number(m.final_yaw_error_deg)},

@@ -18,6 +18,7 @@ roterr_add_test(framework_test
   framework/context_test.cc
   framework/primitives_test.cc
   framework/dot_export_test.cc
+  framework/signal_blocks_test.cc
   LIBS roterr::framework)
 
 # Replaces global operator new to count allocations, so it gets its own
@@ -29,6 +30,7 @@ roterr_add_test(blocks_test blocks/rotation_metrics_test.cc
   blocks/quadrotor_params_test.cc blocks/mixer_math_test.cc
   blocks/controller_blocks_test.cc
   blocks/metric_block_test.cc
+  blocks/environment_test.cc
   LIBS roterr::blocks)
 
 roterr_add_test(plants_test plants/simbody_check_test.cc
@@ -170,3 +172,8 @@ add_test(NAME sweeps_doc
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/update_sweeps_doc.py
           --roterr $<TARGET_FILE:roterr> --check yaw_step gains)
 set_tests_properties(sweeps_doc PROPERTIES TIMEOUT 600)
+# The realism study's findings against docs/robustness.md (about a minute).
+add_test(NAME realism_findings
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/study_realism.py
+          --roterr $<TARGET_FILE:roterr> --check)
+set_tests_properties(realism_findings PROPERTIES TIMEOUT 900)

@@ -380,7 +380,8 @@ std::vector<fs::path> ShippedDiagrams() {
   std::vector<fs::path> files;
   // diagrams/sweeps/ holds sweep files, not diagrams (tests/sweep/).
   for (const auto& e : fs::recursive_directory_iterator(fs::path(ROTERR_SOURCE_DIR) / "diagrams"))
-    if (e.path().extension() == ".json" && e.path().parent_path().filename() != "sweeps")
+    if (e.path().extension() == ".json" &&
+        e.path().string().find("/diagrams/sweeps/") == std::string::npos)
       files.push_back(e.path());
   std::sort(files.begin(), files.end());
   return files;

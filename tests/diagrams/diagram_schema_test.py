@@ -39,7 +39,7 @@ check(len(files) >= 5, f"at least 5 shipped diagram files, found {len(files)}")
 sweep_schema = json.loads((source / "docs/sweep.schema.json").read_text())
 jsonschema.Draft7Validator.check_schema(sweep_schema)
 sweep_validator = jsonschema.Draft7Validator(sweep_schema)
-sweeps = sorted(sweeps_dir.glob("*.json"))
+sweeps = sorted(sweeps_dir.rglob("*.json"))
 check(len(sweeps) >= 3, f"at least 3 shipped sweep files, found {len(sweeps)}")
 for f in sweeps:
     errors = [f"{'/'.join(map(str, e.path))}: {e.message}"

@@ -90,6 +90,8 @@ TEST(MeasuresTest, PathErrorIsTheDistanceFromTheStartGoalLine) {
   acc.Add(At(3, {4, 0, 0.2}));    // beyond the goal, 0.2 m off
   const RunMeasures m = acc.Finish();
   EXPECT_NEAR(m.max_path_error_m, 0.5, 1e-15);
+  // In the horizontal plane only y counts: 0.5, 0.3, 0.
+  EXPECT_NEAR(m.max_horizontal_path_error_m, 0.5, 1e-15);
   EXPECT_EQ(m.min_altitude_m, -0.4);
 }
 
@@ -99,6 +101,41 @@ TEST(MeasuresTest, PathErrorWhenTheGoalIsTheStartIsTheDistanceFromIt) {
   acc.Add(At(1, {1, 1, 0}));  // fell by 1 m
   acc.Add(At(2, {1.6, 1.8, 1}));  // 1 m aside
   EXPECT_NEAR(acc.Finish().max_path_error_m, 1.0, 1e-15);
+}
+
+TEST(MeasuresTest, HorizontalPathErrorIgnoresAltitude) {
+  // A step along y: the horizontal error is |x|, whatever z does.
+  MeasureAccumulator acc({}, Eigen::Vector3d(0, 3, 0), 0);
+  acc.Add(At(0, {0, 0, 0}));
+  acc.Add(At(1, {-0.2, 1, -0.9}));
+  acc.Add(At(2, {0.1, 2.5, 0.3}));
+  const RunMeasures m = acc.Finish();
+  EXPECT_NEAR(m.max_horizontal_path_error_m, 0.2, 1e-15);
+  EXPECT_NEAR(m.max_path_error_m, std::hypot(0.2, 0.9), 1e-15);
+}
+
+TEST(MeasuresTest, TiltSettlingIgnoresThePosition) {
+  MeasureAccumulator acc({}, kGoal, 0);
+  acc.Add(At(0, {0, 0, 0}, Rot(30, Eigen::Vector3d::UnitX())));
+  acc.Add(At(0.5, {0, 0, 0}, Rot(3, Eigen::Vector3d::UnitX())));  // tilt inside, far away
+  acc.Add(At(1.0, {1, 0, 0}));
+  const RunMeasures m = acc.Finish();
+  EXPECT_EQ(m.tilt_settling_time_s, 0.5);
+  EXPECT_FALSE(m.converged);
+  // Level: the body z axis within 5 deg of the world's (here the same).
+  EXPECT_EQ(m.level_time_s, 0.5);
+}
+
+TEST(MeasuresTest, LevelTimeIsAboutTheWorldNotTheCommand) {
+  // Commanded 30 deg of roll and flying it: no tilt error, but not level.
+  MeasureAccumulator acc({}, kGoal, 0);
+  const Eigen::Matrix3d R = Rot(30, Eigen::Vector3d::UnitX());
+  acc.Add(At(0, kGoal, R, R));
+  acc.Add(At(1, kGoal, Rot(4, Eigen::Vector3d::UnitY()), R));
+  acc.Add(At(2, kGoal));
+  const RunMeasures m = acc.Finish();
+  EXPECT_EQ(m.tilt_settling_time_s, 2);
+  EXPECT_EQ(m.level_time_s, 1);
 }
 
 TEST(MeasuresTest, FinalYawErrorWrapsAroundPi) {
@@ -150,7 +187,7 @@ TEST(MeasuresTest, CellsLeaveUndefinedValuesEmpty) {
   ASSERT_EQ(c.size(), RunMeasures::Columns().size());
   EXPECT_EQ(c[0], "0");  // converged
   EXPECT_EQ(c[1], "");   // settling time
-  EXPECT_EQ(c[6], "3");  // final position error
+  EXPECT_EQ(c[9], "3");  // final position error
 }
 
 }  // namespace
