@@ -328,6 +328,26 @@ TEST(MixerBlockTest, SaturatedModeStaysInLimitsAndDropsYawFirst) {
   EXPECT_LT(std::abs(w[3]), 0.1);  // yaw given up (partly)
 }
 
+TEST(MixerBlockTest, ThrustToWeightLimitsEachRotorAndRollPitchComeFirst) {
+  // thrust_to_weight 2: each rotor at most 2 m g / 4 = 3.262 N, 13.05 N in
+  // all. Asking for 15 N with a roll torque: the roll torque is kept, the
+  // total thrust gives way.
+  QuadrotorParams v;
+  v.thrust_to_weight = 2.0;
+  const double t_max = 2.0 * v.mass_kg * v.gravity_mps2 / 4;
+  Mixer m(v, MixerParams::Mode::kSaturated);
+  auto c = m.CreateDefaultContext();
+  c->FixInput(m.thrust_input(), 15.0);
+  c->FixInput(m.torque_input(), Eigen::Vector3d(0.1, 0, 0));
+  const Eigen::Vector4d T = m.rotor_thrust_output().Eval(*c);
+  EXPECT_LE(T.maxCoeff(), t_max + 1e-12);
+  EXPECT_LT(T.maxCoeff(), v.rotor_thrust_max_N);  // not the 4 N of rotor_thrust_max_N
+  const Eigen::Vector4d w = m.achieved_wrench_output().Eval(*c);
+  EXPECT_NEAR(w[1], 0.1, 1e-12);  // roll kept
+  EXPECT_LT(w[0], 15.0);          // thrust given up
+  EXPECT_GT(w[0], 4 * t_max - 1.5);
+}
+
 TEST(ReferenceSourceTest, SetpointStepAndMinimumJerk) {
   SetpointReference sp(Eigen::Vector3d(1, 2, 3), 0.5);
   auto c = sp.CreateDefaultContext();
