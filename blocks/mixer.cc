@@ -1,5 +1,7 @@
 #include "roterr/blocks/mixer.h"
 
+#include <algorithm>
+
 #include <Eigen/LU>
 
 namespace roterr {
@@ -15,8 +17,16 @@ Mixer::Mixer(const QuadrotorParams& vehicle, MixerParams::Mode mode) {
   A_inv_ = A_.inverse();
   thrust_ = &DeclareScalarInputPort("thrust_N");
   torque_ = &DeclareVectorInputPort("torque_Nm_B", 3, {"x", "y", "z"});
-  DeclareVectorOutputPort<&Mixer::CalcRotors>("rotor_thrust_cmd_N", 4, PortDeps::All(),
-                                              {"0", "1", "2", "3"});
+  rotor_speed_ = vehicle.motor_model == MotorModel::kRotorSpeed;
+  k_ = vehicle.rotor_thrust_coefficient;
+  speed_min_T_ = std::max(0.0, vehicle.rotor_thrust_min_N);
+  if (rotor_speed_) {
+    DeclareVectorOutputPort<&Mixer::CalcSpeeds>("rotor_speed_cmd_radps", 4, PortDeps::All(),
+                                                {"0", "1", "2", "3"});
+  } else {
+    DeclareVectorOutputPort<&Mixer::CalcRotors>("rotor_thrust_cmd_N", 4, PortDeps::All(),
+                                                {"0", "1", "2", "3"});
+  }
   DeclareVectorOutputPort("achieved_wrench", 4, &Mixer::CalcWrench,
                           PortDeps::All(), {"thrust", "tau_x", "tau_y", "tau_z"});
 }
@@ -26,9 +36,20 @@ void Mixer::CalcRotors(const LeafContext& c, VectorOut rotors) const {
       Mix(params_, A_inv_, thrust_->EvalScalar(c), torque_->EvalFixed<3>(c));
 }
 
+Eigen::Vector4d Mixer::SpeedThrusts(const LeafContext& c) const {
+  // The thrusts rotor speeds can give: within [max(0, min), max].
+  const Eigen::Vector4d T = Mix(params_, A_inv_, thrust_->EvalScalar(c), torque_->EvalFixed<3>(c));
+  return T.cwiseMax(speed_min_T_).cwiseMin(params_.rotor_thrust_max_N);
+}
+
+void Mixer::CalcSpeeds(const LeafContext& c, VectorOut speeds) const {
+  Eigen::Map<Eigen::Vector4d>(speeds.data()) = (SpeedThrusts(c) / k_).cwiseSqrt();
+}
+
 void Mixer::CalcWrench(const LeafContext& c, VectorOut wrench) const {
   const Eigen::Vector4d rotors =
-      Mix(params_, A_inv_, thrust_->EvalScalar(c), torque_->EvalFixed<3>(c));
+      rotor_speed_ ? SpeedThrusts(c)
+                   : Mix(params_, A_inv_, thrust_->EvalScalar(c), torque_->EvalFixed<3>(c));
   wrench = Wrench(A_, rotors);
 }
 

@@ -17,6 +17,12 @@ namespace roterr {
 /// kept first, then total thrust, and yaw torque is given up first.
 /// achieved_wrench = [thrust; tau_x; tau_y; tau_z] of the rotor thrusts,
 /// so a run can show what saturation took away.
+///
+/// For a vehicle with rotor-speed motors (QuadrotorParams::motor_model
+/// kRotorSpeed) the first output is rotor_speed_cmd_radps instead: each
+/// rotor's thrust command, cut to [max(0, rotor_thrust_min_N), the upper
+/// limit], as the speed sqrt(T / k) that gives it, for the plant's input of
+/// the same name.
 class Mixer final : public LeafSystem {
  public:
   Mixer(const QuadrotorParams& vehicle, MixerParams::Mode mode);
@@ -24,14 +30,20 @@ class Mixer final : public LeafSystem {
 
   const InputPort& thrust_input() const { return *thrust_; }
   const InputPort& torque_input() const { return *torque_; }
+  /// rotor_thrust_cmd_N, or rotor_speed_cmd_radps for rotor-speed motors.
   const OutputPort& rotor_thrust_output() const { return get_output_port(0); }
+  bool rotor_speed_commands() const { return rotor_speed_; }
   const OutputPort& achieved_wrench_output() const { return get_output_port(1); }
   MixerParams::Mode mode() const { return params_.mode; }
 
  private:
   void CalcRotors(const LeafContext& c, VectorOut rotors) const;
   void CalcWrench(const LeafContext& c, VectorOut wrench) const;
+  void CalcSpeeds(const LeafContext& c, VectorOut speeds) const;
+  Eigen::Vector4d SpeedThrusts(const LeafContext& c) const;
   Eigen::Matrix4d A_, A_inv_;
+  bool rotor_speed_ = false;
+  double k_ = 1, speed_min_T_ = 0;
   MixerParams params_;
   const InputPort *thrust_, *torque_;
 };

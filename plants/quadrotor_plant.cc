@@ -38,7 +38,10 @@ QuadrotorPlant::QuadrotorPlant(const QuadrotorParams& params, int engine_states,
       engine_state_names_(std::move(engine_state_names)) {
   params_.Validate();
   const std::vector<std::string> xyz = {"x", "y", "z"};
-  cmd_ = &DeclareVectorInputPort("rotor_thrust_cmd_N", 4, {"0", "1", "2", "3"});
+  cmd_ = &DeclareVectorInputPort(params_.motor_model == MotorModel::kRotorSpeed
+                                     ? "rotor_speed_cmd_radps"
+                                     : "rotor_thrust_cmd_N",
+                                 4, {"0", "1", "2", "3"});
   f_ext_ = &DeclareVectorInputPort("external_force_N_W", 3, xyz);
   SetInputDefault(*f_ext_, Eigen::Vector3d::Zero());
   // Outputs the engine stores as they are read its state in place.
@@ -102,10 +105,22 @@ void QuadrotorPlant::SetInitialState(LeafContext& context,
 }
 
 Eigen::Vector4d QuadrotorPlant::ActualThrust(const LeafContext& c) const {
+  const double k = params_.rotor_thrust_coefficient;
+  if (params_.motor_model == MotorModel::kRotorSpeed) {
+    const Eigen::Vector4d omega =
+        has_motor_state() ? Eigen::Vector4d(c.continuous_state().tail<4>()) : SpeedCommand(c);
+    return k * omega.cwiseProduct(omega);
+  }
   if (!has_motor_state()) return cmd_->EvalFixed<4>(c);
-  if (!rotor_speed_motors()) return c.continuous_state().tail<4>();
-  const Eigen::Vector4d omega = c.continuous_state().tail<4>();
-  return params_.rotor_thrust_coefficient * omega.cwiseProduct(omega);
+  return c.continuous_state().tail<4>();
+}
+
+Eigen::Vector4d QuadrotorPlant::SpeedCommand(const LeafContext& c) const {
+  // The commanded speeds within the rotor's limits.
+  const double k = params_.rotor_thrust_coefficient;
+  const double w_min = std::sqrt(std::max(0.0, params_.rotor_thrust_min_N) / k);
+  const double w_max = std::sqrt(params_.RotorThrustMaxN() / k);
+  return Eigen::Vector4d(cmd_->EvalFixed<4>(c)).cwiseMax(w_min).cwiseMin(w_max);
 }
 
 void QuadrotorPlant::DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot) const {
@@ -113,19 +128,15 @@ void QuadrotorPlant::DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot)
   const Eigen::Vector4d thrust = ActualThrust(c);
   EngineDerivatives(c, x.data(), thrust, f_ext_->EvalFixed<3>(c), xdot.data());
   if (!has_motor_state()) return;
-  const Eigen::Vector4d cmd = cmd_->EvalFixed<4>(c);
   if (!rotor_speed_motors()) {
-    xdot.tail<4>() = (cmd - thrust) / params_.motor_time_constant_s;
+    xdot.tail<4>() = (Eigen::Vector4d(cmd_->EvalFixed<4>(c)) - thrust) /
+                     params_.motor_time_constant_s;
     return;
   }
-  // The speed command of each thrust command within the rotor's limits.
-  const double k = params_.rotor_thrust_coefficient;
-  const double t_min = std::max(0.0, params_.rotor_thrust_min_N), t_max = params_.RotorThrustMaxN();
-  for (int i = 0; i < 4; ++i) {
-    const double omega_cmd = std::sqrt(std::clamp(cmd[i], t_min, t_max) / k);
+  const Eigen::Vector4d omega_cmd = SpeedCommand(c);
+  for (int i = 0; i < 4; ++i)
     xdot[xdot.size() - 4 + i] =
-        (omega_cmd - c.continuous_state()[xdot.size() - 4 + i]) / params_.motor_time_constant_s;
-  }
+        (omega_cmd[i] - c.continuous_state()[xdot.size() - 4 + i]) / params_.motor_time_constant_s;
 }
 
 void QuadrotorPlant::CalcPosition(const LeafContext& c, VectorOut y) const {

@@ -34,7 +34,9 @@ struct PlantInitialState {
 /// logging. Motors are first-order lags from commanded to actual rotor
 /// thrust with params.motor_time_constant_s, integrated with the rest (or,
 /// with params.motor_model kRotorSpeed, lags of the rotor speeds, the
-/// thrust k omega^2: see MotorModel); with
+/// thrust k omega^2: see MotorModel, and then the command input is
+/// rotor_speed_cmd_radps, the speeds the mixer of such a vehicle puts out,
+/// cut to the rotor's limits); with
 /// a time constant of 0 the actual thrust is the command (rotor_thrust_N
 /// then depends on the input directly). Every output except that one
 /// depends on the state only, so loops through the plant are not algebraic.
@@ -48,6 +50,8 @@ class QuadrotorPlant : public LeafSystem {
     return has_motor_state() && params_.motor_model == MotorModel::kRotorSpeed;
   }
 
+  /// rotor_thrust_cmd_N (N), or rotor_speed_cmd_radps (rad/s) for a
+  /// vehicle with rotor-speed motors (MotorModel::kRotorSpeed).
   const InputPort& rotor_thrust_cmd_input() const { return *cmd_; }
   const InputPort& external_force_input() const { return *f_ext_; }
   const OutputPort& position_output() const { return get_output_port(0); }
@@ -92,6 +96,7 @@ class QuadrotorPlant : public LeafSystem {
  private:
   void DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot) const override;
   Eigen::Vector4d ActualThrust(const LeafContext& c) const;
+  Eigen::Vector4d SpeedCommand(const LeafContext& c) const;
   void CalcPosition(const LeafContext& c, VectorOut y) const;
   void CalcVelocity(const LeafContext& c, VectorOut y) const;
   void CalcAttitude(const LeafContext& c, Eigen::Map<Eigen::Matrix3d> R) const;

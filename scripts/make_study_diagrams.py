@@ -36,8 +36,13 @@ def motors(d):
     # at 200 N): 50 N per rotor keeps this condition about the motors'
     # dynamics. Rotor speeds stay >= 0, so no rotor pushes down.
     d["vehicle"]["rotor_thrust_max_N"] = 50
-    d["description"] += (" Condition: rotor-speed motors, 30 ms time constant (the rotor "
-                         "speed lags sqrt(T_cmd / k); thrust k omega^2, between 0 and 50 N).")
+    # The mixer of such a vehicle commands rotor speeds.
+    for c in d["connections"]:
+        if c == ["mixer.rotor_thrust_cmd_N", "plant.rotor_thrust_cmd_N"]:
+            c[:] = ["mixer.rotor_speed_cmd_radps", "plant.rotor_speed_cmd_radps"]
+    d["description"] += (" Condition: rotor-speed motors, 30 ms time constant (the mixer "
+                         "commands rotor speeds, sqrt(T / k); each speed lags its command; "
+                         "thrust k omega^2, between 0 and 50 N).")
 
 
 def saturation(d):

@@ -104,6 +104,7 @@ SweepRunner::SweepRunner(const SweepSpec& spec) : spec_(spec) {
   rotor_min_N_ = std::max(mp.vehicle.rotor_thrust_min_N,
                           mp.mode == MixerParams::Mode::kSaturated ? -INFINITY : 0.0);
   rotor_max_N_ = mp.vehicle.RotorThrustMaxN();
+  rotor_k_ = mp.vehicle.rotor_thrust_coefficient;
   steps_per_run_ = std::llround(d.simulation.duration_s / d.simulation.step_s);
 }
 
@@ -141,7 +142,11 @@ RunMeasures SweepRunner::RunImpl(int64_t index, const std::string& log_dir) cons
   const int Rd_i = index_of(attitude_command_, "R_WD");
   const int thrust_i = index_of(attitude_command_, "thrust_N");
   const int torque_i = index_of(attitude_controller_, "torque_Nm_B");
-  const int rotors_i = index_of(mixer_, "rotor_thrust_cmd_N");
+  // The mixer's rotor commands: thrusts, or speeds (rotor-speed motors).
+  const int rotors_i =
+      context.OutputIndex(diagram.GetSubsystem(mixer_).get_output_port(0));
+  const bool speeds = diagram.GetSubsystem(mixer_).get_output_port(0).name() ==
+                      "rotor_speed_cmd_radps";
 
   MeasureAccumulator acc(spec_.measures, goal_W, goal_yaw);
   MeasureSample s;
@@ -156,9 +161,10 @@ RunMeasures SweepRunner::RunImpl(int64_t index, const std::string& log_dir) cons
     bool saturated = thrust <= thrust_min_N_ || thrust >= thrust_max_N_ ||
                      torque >= max_torque_Nm_ * (1 - 1e-12);
     if (mixer_saturates_) {
-      const Eigen::Map<const Eigen::Vector4d> r(c.EvalGlobalOutput(rotors_i));
+      Eigen::Vector4d r = Eigen::Map<const Eigen::Vector4d>(c.EvalGlobalOutput(rotors_i));
+      if (speeds) r = rotor_k_ * r.cwiseProduct(r);
       saturated = saturated || r.minCoeff() <= rotor_min_N_ + 1e-9 ||
-                  r.maxCoeff() >= rotor_max_N_ - 1e-9;
+                  r.maxCoeff() >= rotor_max_N_ * (1 - 1e-12) - 1e-9;
     }
     s.saturated = saturated;
     if (!acc.Add(s)) throw StopRun{};

@@ -49,7 +49,7 @@ class SweepRunner {
   std::string plant_, attitude_command_, attitude_controller_, mixer_;
   double thrust_min_N_ = 0, thrust_max_N_ = 0, max_torque_Nm_ = 0;
   bool mixer_saturates_ = false;
-  double rotor_min_N_ = 0, rotor_max_N_ = 0;
+  double rotor_min_N_ = 0, rotor_max_N_ = 0, rotor_k_ = 1;
   int64_t steps_per_run_ = 0;
 };
 

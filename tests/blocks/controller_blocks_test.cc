@@ -348,6 +348,30 @@ TEST(MixerBlockTest, ThrustToWeightLimitsEachRotorAndRollPitchComeFirst) {
   EXPECT_GT(w[0], 4 * t_max - 1.5);
 }
 
+TEST(MixerBlockTest, RotorSpeedVehiclesGetSpeedCommands) {
+  QuadrotorParams v;
+  v.motor_model = MotorModel::kRotorSpeed;
+  Mixer m(v, MixerParams::Mode::kIdeal);
+  EXPECT_TRUE(m.rotor_speed_commands());
+  EXPECT_EQ(m.rotor_thrust_output().name(), "rotor_speed_cmd_radps");
+  auto c = m.CreateDefaultContext();
+  const double W = v.mass_kg * v.gravity_mps2;
+  c->FixInput(m.thrust_input(), W);
+  c->FixInput(m.torque_input(), Eigen::Vector3d::Zero());
+  const Eigen::Vector4d w = m.rotor_thrust_output().Eval(*c);
+  // Hover: sqrt((m g / 4) / k) on every rotor.
+  EXPECT_TRUE(w.isApprox(Eigen::Vector4d::Constant(std::sqrt(W / 4 / v.rotor_thrust_coefficient)),
+                         1e-14));
+  // A yaw torque larger than the rotors can give without pushing down: the
+  // speeds stop at 0 (even for the ideal mixer: rotors cannot reverse), and
+  // the achieved wrench says what is left.
+  c->FixInput(m.torque_input(), Eigen::Vector3d(0, 0, 0.5));
+  const Eigen::Vector4d w2 = m.rotor_thrust_output().Eval(*c);
+  EXPECT_EQ(w2.minCoeff(), 0.0);
+  const Eigen::Vector4d achieved = m.achieved_wrench_output().Eval(*c);
+  EXPECT_LT(achieved[3], 0.5);
+}
+
 TEST(ReferenceSourceTest, SetpointStepAndMinimumJerk) {
   SetpointReference sp(Eigen::Vector3d(1, 2, 3), 0.5);
   auto c = sp.CreateDefaultContext();

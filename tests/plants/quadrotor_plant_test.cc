@@ -107,8 +107,10 @@ TEST(QuadrotorPlantTest, RotorSpeedMotorsHoverAndLagTheSpeed) {
     {
       DiagramBuilder b;
       auto* plant = b.AddSystem("plant", MakePlant(simbody, p));
-      b.AddSystem("cmd", std::make_unique<Constant>(Eigen::VectorXd::Constant(4, hover)));
-      b.Connect("cmd.y", "plant.rotor_thrust_cmd_N");
+      // The command is a rotor speed.
+      EXPECT_EQ(plant->rotor_thrust_cmd_input().name(), "rotor_speed_cmd_radps");
+      b.AddSystem("cmd", std::make_unique<Constant>(Eigen::VectorXd::Constant(4, omega_hover)));
+      b.Connect("cmd.y", "plant.rotor_speed_cmd_radps");
       auto d = b.Build();
       Simulator sim(*d);
       sim.AdvanceTo(0.5);
@@ -117,19 +119,19 @@ TEST(QuadrotorPlantTest, RotorSpeedMotorsHoverAndLagTheSpeed) {
       const auto x = sim.context().leaf(*plant).continuous_state();
       EXPECT_NEAR(x[x.size() - 1], omega_hover, 1e-9);
     }
-    // A step of the command to 4 N (the limit): the speed lags,
-    // omega(t) = w1 + (w0 - w1) e^(-t / tau); the thrust is k omega^2, not
-    // a lag of the thrust.
+    // A step of the command to the speed of 9 N, cut to that of 4 N (the
+    // limit): the speed lags, omega(t) = w1 + (w0 - w1) e^(-t / tau); the
+    // thrust is k omega^2, not a lag of the thrust.
     DiagramBuilder b;
     auto* plant = b.AddSystem("plant", MakePlant(simbody, p));
-    b.AddSystem("cmd", std::make_unique<Constant>(Eigen::VectorXd::Constant(4, 9.0)));
-    b.Connect("cmd.y", "plant.rotor_thrust_cmd_N");
+    b.AddSystem("cmd", std::make_unique<Constant>(Eigen::VectorXd::Constant(4, std::sqrt(9.0 / k))));
+    b.Connect("cmd.y", "plant.rotor_speed_cmd_radps");
     auto d = b.Build();
     SimulatorOptions o;
     o.step_s = 1e-4;
     Simulator sim(*d, nullptr, o);
     sim.AdvanceTo(0.03);
-    const double w1 = std::sqrt(p.rotor_thrust_max_N / k);  // 9 N is clipped to 4 N
+    const double w1 = std::sqrt(p.rotor_thrust_max_N / k);
     const double w = w1 + (omega_hover - w1) * std::exp(-1.0);
     const Eigen::Vector4d T = plant->rotor_thrust_output().Eval(sim.context());
     EXPECT_NEAR(T[0], k * w * w, 1e-6) << (simbody ? "simbody" : "rigid body");
@@ -157,8 +159,8 @@ TEST(QuadrotorPlantTest, ThrustToWeightSetsTheRotorLimit) {
   q.thrust_to_weight = 2.0;
   DiagramBuilder b;
   auto* plant = b.AddSystem("plant", std::make_unique<RigidBodyQuadrotorPlant>(q));
-  b.AddSystem("cmd", std::make_unique<Constant>(Eigen::VectorXd::Constant(4, 100.0)));
-  b.Connect("cmd.y", "plant.rotor_thrust_cmd_N");
+  b.AddSystem("cmd", std::make_unique<Constant>(Eigen::VectorXd::Constant(4, 1e5)));
+  b.Connect("cmd.y", "plant.rotor_speed_cmd_radps");
   auto d = b.Build();
   Simulator sim(*d);
   sim.AdvanceTo(1.0);
