@@ -10,6 +10,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libbenchmark-dev
   python3 python3-matplotlib python3-jsonschema graphviz
   libopenmpi-dev openmpi-bin
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 # clang and its sanitizer runtime build the fuzz target; scripts/test.sh
 # skips fuzzing without them, everything else builds with g++.

@@ -177,3 +177,19 @@ add_test(NAME realism_findings
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/study_realism.py
           --roterr $<TARGET_FILE:roterr> --check)
 set_tests_properties(realism_findings PROPERTIES TIMEOUT 900)
+
+# The Python module's pytest suite (when the module is built).
+if(ROTERR_HAVE_PYTHON)
+  add_test(NAME python_module
+    COMMAND ${ROTERR_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+            ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ROTERR_EXE=$<TARGET_FILE:roterr>;ROTERR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  add_test(NAME python_docs_example
+    COMMAND ${ROTERR_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/run_docs_example.py
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_docs_example)
+  set_tests_properties(python_docs_example PROPERTIES TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+else()
+  message(STATUS "roterr: no Python module; the python_module test is skipped")
+endif()

@@ -1,0 +1,169 @@
+"""roterr from Python: rotational error metrics, diagrams, runs and sweeps.
+
+The C++ core does the work (its simulations release the GIL, so Python
+threads can run several at once); this package turns its results into
+NumPy arrays. docs/python.md has the guide.
+
+    >>> import roterr
+    >>> roterr.metrics.names()
+    ['A', 'B', 'C', 'D', 'E', 'F', 'G', 'ZYX']
+    >>> d = roterr.load_diagram("diagrams/paper/exp2_yaw_step.json",
+    ...                         set={"metric.type": "G", "plant.type": "rigid_body_quadrotor_plant"})
+    >>> log = roterr.simulate(d)          # {"time": array, "state.px": array, ...}
+"""
+
+import csv as _csv
+import io as _io
+import json as _json
+import os as _os
+import tempfile as _tempfile
+
+import numpy as _np
+
+from . import _core
+from . import metrics
+from ._core import Diagram, InputError, SimulationError
+
+__version__ = _core.__version__
+git_revision = _core.git_revision
+
+__all__ = ["Diagram", "DiagramBuilder", "InputError", "SimulationError", "load_diagram",
+           "load_diagram_string", "metrics", "reproduce", "simulate", "sweep", "__version__"]
+
+
+def _sets(set):
+    """{"block.key": value} as the --set assignments the loader reads."""
+    if set is None:
+        return []
+    if not isinstance(set, dict):
+        raise TypeError(f"set: expected a dict of 'block.key': value, got {type(set).__name__}")
+    out = []
+    for key, value in set.items():
+        if not isinstance(key, str):
+            raise TypeError(f"set: keys are 'block.key' strings, got {key!r}")
+        out.append(f"{key}={_json.dumps(value)}")
+    return out
+
+
+def load_diagram(path, set=None):
+    """Loads and builds a diagram file (docs/diagrams.md).
+
+    set: {"block.key": value} changes applied before any check, as
+    `roterr run --set block.key=value` (values as JSON: numbers, lists,
+    strings). Raises roterr.InputError with the CLI's message; its .file,
+    .where (the JSON path or --set) and .detail say what is wrong where.
+    """
+    return _core.load_diagram(_os.fspath(path), _sets(set))
+
+
+def load_diagram_string(text, name="<string>", set=None):
+    """load_diagram for diagram JSON in a string; `name` appears in errors."""
+    if isinstance(text, dict):
+        text = _json.dumps(text)
+    return _core.load_diagram_string(text, name, _sets(set))
+
+
+def simulate(diagram, t_end=None):
+    """Runs `diagram` from its start to t_end (default: its duration_s).
+
+    Returns the "log" section's record as a dict of NumPy arrays: "time" and
+    one array per logged column, named as in `roterr run`'s log.csv (for
+    example "state.px", "e_R.z"). Each call has its own context, and the GIL
+    is released while simulating, so threads can simulate the same diagram
+    at once. Raises roterr.InputError for an input the run refuses and
+    roterr.SimulationError when a value stops being finite.
+    """
+    return _core.simulate(diagram, t_end)
+
+
+def _table(text):
+    rows = list(_csv.reader(_io.StringIO(text)))
+    header, body = rows[0], rows[1:]
+    out = {}
+    for i, name in enumerate(header):
+        cells = [r[i] for r in body]
+        try:
+            out[name] = _np.array([float(c) if c != "" else _np.nan for c in cells])
+        except ValueError:
+            out[name] = _np.array(cells, dtype=object)
+    return out
+
+
+def sweep(sweep, jobs=0, set=None, limit=0):
+    """Runs a sweep (docs/sweeps.md) and returns its table, sweep.csv's
+    columns, as a dict of NumPy arrays (text columns as object arrays).
+
+    sweep: a sweep file's path, or the same as a dict (a relative "base" is
+    then taken from the current folder). jobs: threads (0: every core).
+    set: overrides of the base diagram, as for load_diagram. limit: only the
+    first `limit` runs (0: all).
+    """
+    if isinstance(sweep, dict):
+        doc = dict(sweep)
+        base = doc.get("base")
+        if isinstance(base, str) and not _os.path.isabs(base):
+            doc["base"] = _os.path.abspath(base)
+        with _tempfile.TemporaryDirectory() as tmp:
+            path = _os.path.join(tmp, "sweep.json")
+            with open(path, "w") as f:
+                _json.dump(doc, f)
+            return _table(_core.sweep_csv(path, _sets(set), int(jobs), int(limit)))
+    return _table(_core.sweep_csv(_os.fspath(sweep), _sets(set), int(jobs), int(limit)))
+
+
+def reproduce(plant="rigid_body", jobs=0):
+    """Runs the paper's 24 runs (3 experiments x 8 metrics) and returns the
+    summary rows (the numbers of `roterr reproduce`'s summary.csv) as a list
+    of dicts. plant: "rigid_body" (fast) or "simbody"."""
+    return _core.reproduce(plant, int(jobs))
+
+
+class DiagramBuilder:
+    """Builds a diagram from Python, block by block; build() checks it
+    exactly as a diagram file is checked.
+
+        b = roterr.DiagramBuilder()
+        b.add("constant", "c", value=[1.0])
+        b.add("integrator", "x")
+        b.connect("c.y", "x.u")
+        b.log("x.y")
+        d = b.build(duration_s=2.0)
+    """
+
+    def __init__(self, description=""):
+        self._doc = {"format": "roterr-diagram", "version": 1, "description": description,
+                     "blocks": [], "connections": []}
+
+    def add(self, type, name, **params):
+        """Adds a block of a registered type (`roterr blocks`) with parameters."""
+        self._doc["blocks"].append({"name": name, "type": type, "params": params})
+        return self
+
+    def connect(self, output, input):
+        """Wires "block.output" to "block.input"."""
+        self._doc["connections"].append([output, input])
+        return self
+
+    def vehicle(self, **params):
+        """Sets fields of the diagram's vehicle section (mass_kg, ...)."""
+        self._doc.setdefault("vehicle", {}).update(params)
+        return self
+
+    def log(self, *ports, period_s=None):
+        """Logs outputs ("block.output") in the run's record."""
+        log = self._doc.setdefault("log", {"signals": []})
+        log["signals"].extend(ports)
+        if period_s is not None:
+            log["period_s"] = period_s
+        return self
+
+    def to_dict(self):
+        return _json.loads(_json.dumps(self._doc))
+
+    def build(self, name="<DiagramBuilder>", **simulation):
+        """The Diagram; simulation settings (duration_s, step_s, integrator,
+        ...) as keywords."""
+        doc = self.to_dict()
+        if simulation:
+            doc["simulation"] = simulation
+        return load_diagram_string(_json.dumps(doc), name)

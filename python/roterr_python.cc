@@ -1,0 +1,295 @@
+// The compiled part of the Python module `roterr` (python/roterr/__init__.py
+// wraps it): metrics over NumPy arrays, diagram files, runs and sweeps.
+// Simulations release the GIL, so Python threads can run several at once.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <map>
+#include <thread>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "roterr/roterr.h"
+
+namespace py = pybind11;
+
+namespace roterr {
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// A diagram loaded from a file or text, built, ready to simulate (each
+// simulation has its own context).
+struct PyDiagram {
+  DiagramSpec spec;
+  BuiltDiagram built;
+};
+
+std::vector<DiagramOverride> Overrides(const std::vector<std::string>& sets) {
+  std::vector<DiagramOverride> o;
+  for (const std::string& s : sets) o.push_back(DiagramOverride::Parse(s));
+  return o;
+}
+
+std::shared_ptr<PyDiagram> Build(DiagramSpec spec) {
+  auto d = std::make_shared<PyDiagram>();
+  d->spec = std::move(spec);
+  d->built = BuildDiagram(d->spec);
+  return d;
+}
+
+// Rotations from an array of shape (3, 3), (N, 3, 3), (4,) or (N, 4)
+// (quaternions w, x, y, z, normalized). `what` names the argument.
+std::vector<Eigen::Matrix3d> Rotations(const Array& a, const char* what, bool* single) {
+  const auto shape = [&] {
+    std::string s = "(";
+    for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
+    return s + (a.ndim() == 1 ? ",)" : ")");
+  };
+  std::vector<Eigen::Matrix3d> R;
+  const double* p = a.data();
+  auto check = [&](const Eigen::Matrix3d& M, size_t i) {
+    if (const std::string problem = RotationProblem(M); !problem.empty())
+      throw InputError(std::string(what) + (*single ? "" : "[" + std::to_string(i) + "]") +
+                       " is not a rotation matrix: " + problem);
+    R.push_back(M);
+  };
+  if ((a.ndim() == 2 && a.shape(0) == 3 && a.shape(1) == 3) ||
+      (a.ndim() == 3 && a.shape(1) == 3 && a.shape(2) == 3)) {
+    *single = a.ndim() == 2;
+    const size_t n = *single ? 1 : static_cast<size_t>(a.shape(0));
+    for (size_t i = 0; i < n; ++i) {
+      // Row-major (NumPy) rows into Eigen's matrix.
+      Eigen::Matrix3d M;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) M(r, c) = p[9 * i + 3 * r + c];
+      check(M, i);
+    }
+    return R;
+  }
+  if ((a.ndim() == 1 && a.shape(0) == 4) || (a.ndim() == 2 && a.shape(1) == 4)) {
+    *single = a.ndim() == 1;
+    const size_t n = *single ? 1 : static_cast<size_t>(a.shape(0));
+    for (size_t i = 0; i < n; ++i) {
+      const double* q = p + 4 * i;
+      try {
+        check(PlantInitialState::FromQuaternion(q[0], q[1], q[2], q[3]), i);
+      } catch (const InputError& e) {
+        throw InputError(std::string(what) + (*single ? "" : "[" + std::to_string(i) + "]") +
+                         ": " + e.what());
+      }
+    }
+    return R;
+  }
+  throw InputError(std::string(what) + " has shape " + shape() +
+                   "; expected (3, 3) or (N, 3, 3) rotation matrices, or (4,) or (N, 4) "
+                   "quaternions (w, x, y, z)");
+}
+
+py::array_t<double> MetricError(const std::string& name, const Array& R_WB, const Array& R_WD,
+                                double a_yaw, const std::string& d_yaw) {
+  const MetricId id = MetricFromName(name);
+  MetricOptions options;
+  options.a_yaw = a_yaw;
+  if (d_yaw == "sin") {
+    options.d_yaw = DYawTerm::kSin;
+  } else if (d_yaw == "none") {
+    options.d_yaw = DYawTerm::kNone;
+  } else {
+    throw InputError("d_yaw: '" + d_yaw + "' is not one of: sin, none");
+  }
+  options.Validate();
+  bool single_b = false, single_d = false;
+  const std::vector<Eigen::Matrix3d> B = Rotations(R_WB, "R_WB", &single_b);
+  const std::vector<Eigen::Matrix3d> D = Rotations(R_WD, "R_WD", &single_d);
+  if (B.size() != D.size() && B.size() != 1 && D.size() != 1)
+    throw InputError("R_WB holds " + std::to_string(B.size()) + " rotations and R_WD " +
+                     std::to_string(D.size()) + "; give the same number, or one of either");
+  const size_t n = std::max(B.size(), D.size());
+  const bool single = single_b && single_d;
+  py::array_t<double> out(single ? std::vector<py::ssize_t>{3}
+                                 : std::vector<py::ssize_t>{static_cast<py::ssize_t>(n), 3});
+  double* o = out.mutable_data();
+  {
+    py::gil_scoped_release release;
+    for (size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d e =
+          EvalMetric(id, B[B.size() == 1 ? 0 : i], D[D.size() == 1 ? 0 : i], options);
+      o[3 * i] = e.x();
+      o[3 * i + 1] = e.y();
+      o[3 * i + 2] = e.z();
+    }
+  }
+  return out;
+}
+
+// The log section's record as {"time": array, column: array, ...}.
+py::dict Simulate(const PyDiagram& d, py::object t_end) {
+  const double t = t_end.is_none() ? d.spec.simulation.duration_s : t_end.cast<double>();
+  if (!(t >= 0) || !std::isfinite(t))
+    throw InputError("t_end: must be a finite time >= 0, got " + std::to_string(t));
+  if (d.built.diagram->num_input_ports() > 0)
+    throw InputError(d.spec.file + ": a diagram with exported inputs cannot run on its own");
+  CheckRunSize(d.spec, *d.built.diagram, t);
+  auto sim = std::make_unique<Simulator>(*d.built.diagram, nullptr, d.spec.simulation.options());
+  {
+    py::gil_scoped_release release;
+    sim->AdvanceTo(t);
+  }
+  py::dict out;
+  if (d.built.log == nullptr) {
+    out["time"] = py::array_t<double>(0);
+    return out;
+  }
+  const Logger& logger = *d.built.log;
+  const LogData& log = logger.log(sim->context());
+  const py::ssize_t n = log.num_samples();
+  py::array_t<double> time(n);
+  std::copy(log.times.begin(), log.times.end(), time.mutable_data());
+  out["time"] = time;
+  const std::vector<std::string> names = logger.column_names();
+  for (size_t c = 0; c < names.size(); ++c) {
+    py::array_t<double> col(n);
+    double* p = col.mutable_data();
+    for (py::ssize_t s = 0; s < n; ++s) p[s] = log.at(static_cast<int>(s), static_cast<int>(c));
+    out[py::str(names[c])] = col;
+  }
+  return out;
+}
+
+// The sweep's rows as CSV text (the bytes `roterr sweep` writes).
+std::string SweepCsv(const std::string& path, const std::vector<std::string>& sets, int jobs,
+                     int64_t limit) {
+  const SweepSpec spec = LoadSweepFile(path, Overrides(sets));
+  const SweepRunner runner(spec);
+  const int64_t n = limit > 0 ? std::min(limit, spec.num_runs) : spec.num_runs;
+  std::vector<int64_t> indices(static_cast<size_t>(n));
+  for (int64_t i = 0; i < n; ++i) indices[static_cast<size_t>(i)] = i;
+  std::map<int64_t, std::string> lines;
+  {
+    py::gil_scoped_release release;
+    RunParallel(runner, indices, jobs > 0 ? jobs : static_cast<int>(std::max(
+                                                      1u, std::thread::hardware_concurrency())),
+                nullptr, [&](int64_t i, const RunMeasures& m) { lines[i] = runner.RowLine(i, m); });
+  }
+  std::string text = runner.HeaderLine();
+  for (const auto& [i, l] : lines) text += l;
+  return text;
+}
+
+py::list Reproduce(const std::string& plant_name, int jobs) {
+  PlantType plant;
+  if (plant_name == "rigid_body") {
+    plant = PlantType::kRigidBody;
+  } else if (plant_name == "simbody") {
+    plant = PlantType::kSimbody;
+  } else {
+    throw InputError("plant: '" + plant_name + "' is not one of: rigid_body, simbody");
+  }
+  const std::vector<ExperimentSpec> experiments = PaperExperiments();
+  std::vector<CascadeConfig> configs;
+  std::vector<std::pair<const ExperimentSpec*, MetricId>> which;
+  for (const ExperimentSpec& e : experiments)
+    for (MetricId m : PaperMetrics()) {
+      configs.push_back(PaperConfig(e, m, plant));
+      which.push_back({&e, m});
+    }
+  std::vector<CascadeRun> runs;
+  {
+    py::gil_scoped_release release;
+    runs = RunAll(configs, jobs > 0 ? jobs : 2);
+  }
+  py::list rows;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const RunSummary s = Summarize(*which[i].first, runs[i]);
+    py::dict r;
+    r["experiment"] = s.experiment;
+    r["metric"] = s.metric_label;
+    r["roll_settling_s"] = s.roll_settling_s;
+    r["max_tilt_error_deg"] = s.max_tilt_error_deg;
+    r["max_abs_x_m"] = s.max_abs_x_m;
+    r["max_line_deviation_m"] = s.max_line_deviation_m;
+    r["time_to_0p1m_s"] = s.time_to_0p1m_s;
+    r["final_position_error_m"] = s.final_position_error_m;
+    r["final_yaw_error_deg"] = s.final_yaw_error_deg;
+    r["wall_time_s"] = s.wall_time_s;
+    rows.append(r);
+  }
+  return rows;
+}
+
+}  // namespace
+}  // namespace roterr
+
+PYBIND11_MODULE(_core, m) {
+  using namespace roterr;
+  m.doc() = "roterr's compiled core; use the package `roterr`.";
+  m.attr("__version__") = ROTERR_VERSION;
+  m.attr("git_revision") = ROTERR_GIT_REVISION;
+  static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  static py::exception<SimulationError> simulation_error(m, "SimulationError",
+                                                         PyExc_RuntimeError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const DiagramError& e) {
+      py::object exc = py::handle(input_error.ptr())(e.what());
+      exc.attr("file") = e.file();
+      exc.attr("where") = e.where();
+      exc.attr("detail") = e.detail();
+      PyErr_SetObject(input_error.ptr(), exc.ptr());
+    } catch (const InputError& e) {
+      py::object exc = py::handle(input_error.ptr())(e.what());
+      exc.attr("file") = py::none();
+      exc.attr("where") = py::none();
+      exc.attr("detail") = e.what();
+      PyErr_SetObject(input_error.ptr(), exc.ptr());
+    } catch (const SimulationError& e) {
+      PyErr_SetString(simulation_error.ptr(), e.what());
+    }
+  });
+
+  m.def("metric_names", [] {
+    std::vector<std::string> names;
+    for (MetricId id : kAllMetricIds) names.emplace_back(MetricLetter(id));
+    return names;
+  });
+  m.def("metric_long_name", [](const std::string& name) {
+    return std::string(MetricName(MetricFromName(name)));
+  });
+  m.def("metric_error", &MetricError, py::arg("name"), py::arg("R_WB"), py::arg("R_WD"),
+        py::arg("a_yaw") = 0.5, py::arg("d_yaw") = "sin");
+
+  py::class_<PyDiagram, std::shared_ptr<PyDiagram>>(m, "Diagram")
+      .def("to_json", [](const PyDiagram& d) { return SaveDiagramJson(d.spec); })
+      .def("dot", [](const PyDiagram& d) { return ToDot(*d.built.diagram); })
+      .def_property_readonly("file", [](const PyDiagram& d) { return d.spec.file; })
+      .def_property_readonly("description", [](const PyDiagram& d) { return d.spec.description; })
+      .def_property_readonly("blocks", [](const PyDiagram& d) { return d.spec.block_names(); })
+      .def_property_readonly("duration_s",
+                             [](const PyDiagram& d) { return d.spec.simulation.duration_s; })
+      .def_property_readonly("log_columns", [](const PyDiagram& d) {
+        std::vector<std::string> c = {"time"};
+        if (d.built.log != nullptr)
+          for (const std::string& n : d.built.log->column_names()) c.push_back(n);
+        return c;
+      });
+  m.def("load_diagram", [](const std::string& path, const std::vector<std::string>& sets) {
+    LoadOptions o;
+    o.overrides = Overrides(sets);
+    return Build(LoadDiagramFile(path, o));
+  });
+  m.def("load_diagram_string", [](const std::string& text, const std::string& name,
+                                  const std::vector<std::string>& sets) {
+    LoadOptions o;
+    o.overrides = Overrides(sets);
+    return Build(LoadDiagramString(text, name, o));
+  });
+  m.def("simulate", &Simulate, py::arg("diagram"), py::arg("t_end") = py::none());
+  m.def("sweep_csv", &SweepCsv, py::arg("path"), py::arg("sets"), py::arg("jobs"),
+        py::arg("limit"));
+  m.def("reproduce", &Reproduce, py::arg("plant"), py::arg("jobs"));
+}

@@ -1,0 +1,193 @@
+"""The Python module against the C++ tool: metrics, diagrams, runs, sweeps,
+errors as exceptions, threads, and no leaks. Run by ctest (python_module)
+with PYTHONPATH at the build's python/ folder, ROTERR_EXE the tool and
+ROTERR_SOURCE_DIR the source tree."""
+
+import gc
+import json
+import os
+import pathlib
+import resource
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import roterr
+
+SOURCE = pathlib.Path(os.environ["ROTERR_SOURCE_DIR"])
+EXE = os.environ["ROTERR_EXE"]
+EXP2 = SOURCE / "diagrams/paper/exp2_yaw_step.json"
+RIGID = {"plant.type": "rigid_body_quadrotor_plant"}
+
+
+def random_rotations(n, seed):
+    rng = np.random.default_rng(seed)
+    q = rng.normal(size=(n, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    w, x, y, z = q.T
+    R = np.empty((n, 3, 3))
+    R[:, 0, 0] = 1 - 2 * (y * y + z * z)
+    R[:, 0, 1] = 2 * (x * y - w * z)
+    R[:, 0, 2] = 2 * (x * z + w * y)
+    R[:, 1, 0] = 2 * (x * y + w * z)
+    R[:, 1, 1] = 1 - 2 * (x * x + z * z)
+    R[:, 1, 2] = 2 * (y * z - w * x)
+    R[:, 2, 0] = 2 * (x * z - w * y)
+    R[:, 2, 1] = 2 * (y * z + w * x)
+    R[:, 2, 2] = 1 - 2 * (x * x + y * y)
+    return q, R
+
+
+def test_version_is_the_tools():
+    out = subprocess.run([EXE, "--version"], capture_output=True, text=True, check=True).stdout
+    assert roterr.__version__ in out
+    assert roterr.git_revision in out
+
+
+def test_metric_names():
+    assert roterr.metrics.names() == ["A", "B", "C", "D", "E", "F", "G", "ZYX"]
+    assert roterr.metrics.long_name("E") == "decomposed_half_angle"
+
+
+def test_metrics_match_the_cli_on_10000_pairs(tmp_path):
+    _, R = random_rotations(10000, 1)
+    _, D = random_rotations(10000, 2)
+    pairs = np.hstack([R.reshape(-1, 9), D.reshape(-1, 9)])
+    path = tmp_path / "pairs.csv"
+    np.savetxt(path, pairs, delimiter=",", fmt="%.17g")
+    out = subprocess.run([EXE, "metrics", "eval", "--input", str(path)], capture_output=True,
+                         text=True, check=True).stdout.splitlines()
+    header = out[0].split(",")
+    cli = np.array([[float(v) for v in line.split(",")] for line in out[1:]])
+    for name in roterr.metrics.names():
+        cols = [header.index(f"{name}_{c}") for c in "xyz"]
+        mine = roterr.metrics.error(name, R, D)
+        assert mine.shape == (10000, 3)
+        np.testing.assert_array_equal(mine, cli[:, cols], err_msg=name)
+
+
+def test_metrics_take_quaternions_and_single_pairs():
+    q, R = random_rotations(50, 3)
+    a = roterr.metrics.error("G", q, np.eye(3))
+    b = roterr.metrics.error("G", R, np.eye(3))
+    np.testing.assert_allclose(a, b, atol=1e-14)
+    one = roterr.metrics.error("G", R[7], np.eye(3))
+    assert one.shape == (3,)
+    np.testing.assert_array_equal(one, b[7])
+    # A pure roll of 30 deg against the identity, metric A: sin(30 deg) about x.
+    c, s = np.cos(np.pi / 6), np.sin(np.pi / 6)
+    roll = np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+    np.testing.assert_allclose(roterr.metrics.error("A", roll, np.eye(3)), [0.5, 0, 0],
+                               atol=1e-15)
+
+
+def test_metric_errors_name_the_shape_and_the_row():
+    with pytest.raises(roterr.InputError, match=r"shape \(5, 3, 2\).*expected \(3, 3\) or \(N, 3, 3\)"):
+        roterr.metrics.error("E", np.zeros((5, 3, 2)), np.eye(3))
+    bad = np.tile(np.eye(3), (4, 1, 1))
+    bad[2, 0, 0] = 2
+    with pytest.raises(roterr.InputError, match=r"R_WB\[2\] is not a rotation matrix"):
+        roterr.metrics.error("E", bad, np.eye(3))
+    with pytest.raises(roterr.InputError, match="R_WB holds 4 rotations and R_WD 3"):
+        roterr.metrics.error("E", np.tile(np.eye(3), (4, 1, 1)), np.tile(np.eye(3), (3, 1, 1)))
+    with pytest.raises(roterr.InputError, match="unknown metric|valid"):
+        roterr.metrics.error("Q", np.eye(3), np.eye(3))
+
+
+def test_load_errors_carry_file_and_json_path(tmp_path):
+    with pytest.raises(roterr.InputError) as e:
+        roterr.load_diagram(EXP2, set={"metric.type": "Q"})
+    assert e.value.file == str(EXP2)
+    assert e.value.where.startswith("--set metric.type")
+    bad = json.loads(EXP2.read_text())
+    bad["blocks"][0]["params"]["yaw_rad"] = "up"
+    with pytest.raises(roterr.InputError) as e:
+        roterr.load_diagram_string(json.dumps(bad), "bad.json")
+    assert e.value.file == "bad.json"
+    assert e.value.where == "/blocks/0/params/yaw_rad"
+    assert "bad.json: /blocks/0/params/yaw_rad" in str(e.value)
+
+
+def test_simulate_gives_the_runs_log_as_arrays(tmp_path):
+    d = roterr.load_diagram(EXP2, set=dict(RIGID, **{"metric.type": "G"}))
+    log = roterr.simulate(d, t_end=1.0)
+    assert list(log) == d.log_columns
+    assert log["time"].shape == (1001,)
+    # The same numbers as `roterr run`'s log.csv.
+    subprocess.run([EXE, "-q", "run", str(EXP2), "--out", str(tmp_path / "run"), "--t-end", "1",
+                    "--set", "plant.type=rigid_body_quadrotor_plant", "--set", "metric.type=G"],
+                   check=True)
+    csv = np.genfromtxt(tmp_path / "run/log.csv", delimiter=",", names=True)
+    np.testing.assert_array_equal(log["state.px"], csv["statepx"])
+    np.testing.assert_array_equal(log["time"], csv["time"])
+
+
+def test_two_threads_simulate_at_once_and_agree():
+    d = roterr.load_diagram(EXP2, set=RIGID)
+    results = [None, None]
+
+    def run(i):
+        results[i] = roterr.simulate(d)
+
+    threads = [threading.Thread(target=run, args=(i,)) for i in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    np.testing.assert_array_equal(results[0]["state.px"], results[1]["state.px"])
+
+
+def test_builder_builds_and_checks_like_a_file():
+    b = roterr.DiagramBuilder("a ramp")
+    b.add("constant", "c", value=[2.0]).add("integrator", "x").connect("c.y", "x.u").log("x.y")
+    d = b.build(duration_s=1.5)
+    log = roterr.simulate(d)
+    assert list(log) == ["time", "y"]  # as `roterr run` names the column
+    assert log["y"][-1] == pytest.approx(3.0, abs=1e-12)
+    assert '"type": "integrator"' in d.to_json()
+    assert "digraph" in d.dot()
+    b.connect("c.y", "nowhere.u")
+    with pytest.raises(roterr.InputError, match="nowhere"):
+        b.build()
+
+
+def test_sweep_returns_the_table():
+    t = roterr.sweep(SOURCE / "diagrams/sweeps/so3_recovery.json", jobs=2, limit=16,
+                     set={"simulation.duration_s": 1.0})
+    assert len(t["run"]) == 16
+    assert list(t["metric.type"][:3]) == ["A", "B", "C"]
+    assert t["converged"].dtype == float
+    doc = json.loads((SOURCE / "diagrams/sweeps/gains.json").read_text())
+    doc["base"] = str(SOURCE / "diagrams/paper/exp3_diagonal.json")
+    t2 = roterr.sweep(doc, limit=8)
+    assert len(t2["run"]) == 8
+
+
+def test_reproduce_gives_the_summary_rows():
+    rows = roterr.reproduce("rigid_body")
+    assert len(rows) == 24
+    exp2 = {r["metric"]: r for r in rows if r["experiment"] == 2}
+    # The paper's finding: E keeps x near 0, several times better than C.
+    assert exp2["E"]["max_abs_x_m"] < 0.5 * exp2["C"]["max_abs_x_m"]
+
+
+def test_no_reference_leak_in_10000_calls():
+    R = np.eye(3)
+
+    def rss_kb():
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+
+    for _ in range(2000):
+        roterr.metrics.error("E", R, R)
+    gc.collect()
+    before = rss_kb()
+    for _ in range(10000):
+        roterr.metrics.error("E", R, R)
+        try:
+            roterr.metrics.error("E", np.zeros((2, 2)), R)
+        except roterr.InputError:
+            pass
+    gc.collect()
+    assert rss_kb() - before < 2048  # kB: flat, not growing with the calls
