@@ -24,6 +24,7 @@ using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 // A diagram loaded from a file or text, built, ready to simulate (each
 // simulation has its own context).
 struct PyDiagram {
+  std::shared_ptr<BlockRegistry> registry;  // set for diagrams with Python blocks
   DiagramSpec spec;
   BuiltDiagram built;
 };
@@ -41,53 +42,67 @@ std::shared_ptr<PyDiagram> Build(DiagramSpec spec) {
   return d;
 }
 
-// Rotations from an array of shape (3, 3), (N, 3, 3), (4,) or (N, 4)
-// (quaternions w, x, y, z, normalized). `what` names the argument.
-std::vector<Eigen::Matrix3d> Rotations(const Array& a, const char* what, bool* single) {
-  const auto shape = [&] {
-    std::string s = "(";
-    for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
-    return s + (a.ndim() == 1 ? ",)" : ")");
-  };
-  std::vector<Eigen::Matrix3d> R;
-  const double* p = a.data();
-  auto check = [&](const Eigen::Matrix3d& M, size_t i) {
-    if (const std::string problem = RotationProblem(M); !problem.empty())
-      throw InputError(std::string(what) + (*single ? "" : "[" + std::to_string(i) + "]") +
-                       " is not a rotation matrix: " + problem);
-    R.push_back(M);
-  };
-  if ((a.ndim() == 2 && a.shape(0) == 3 && a.shape(1) == 3) ||
-      (a.ndim() == 3 && a.shape(1) == 3 && a.shape(2) == 3)) {
-    *single = a.ndim() == 2;
-    const size_t n = *single ? 1 : static_cast<size_t>(a.shape(0));
-    for (size_t i = 0; i < n; ++i) {
-      // Row-major (NumPy) rows into Eigen's matrix.
-      Eigen::Matrix3d M;
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) M(r, c) = p[9 * i + 3 * r + c];
-      check(M, i);
+// A view of rotations in an array of shape (3, 3), (N, 3, 3), (4,) or
+// (N, 4) (quaternions w, x, y, z, normalized); At(i) reads and checks the
+// i-th. `what` names the argument in messages.
+class Rotations {
+ public:
+  Rotations(const Array& a, const char* what) : a_(a), what_(what), p_(a.data()) {
+    if ((a.ndim() == 2 && a.shape(0) == 3 && a.shape(1) == 3) ||
+        (a.ndim() == 3 && a.shape(1) == 3 && a.shape(2) == 3)) {
+      quaternions_ = false;
+      single_ = a.ndim() == 2;
+    } else if ((a.ndim() == 1 && a.shape(0) == 4) || (a.ndim() == 2 && a.shape(1) == 4)) {
+      quaternions_ = true;
+      single_ = a.ndim() == 1;
+    } else {
+      std::string s = "(";
+      for (py::ssize_t i = 0; i < a.ndim(); ++i)
+        s += (i ? ", " : "") + std::to_string(a.shape(i));
+      s += a.ndim() == 1 ? ",)" : ")";
+      throw InputError(std::string(what) + " has shape " + s +
+                       "; expected (3, 3) or (N, 3, 3) rotation matrices, or (4,) or (N, 4) "
+                       "quaternions (w, x, y, z)");
     }
-    return R;
+    size_ = single_ ? 1 : static_cast<size_t>(a.shape(0));
   }
-  if ((a.ndim() == 1 && a.shape(0) == 4) || (a.ndim() == 2 && a.shape(1) == 4)) {
-    *single = a.ndim() == 1;
-    const size_t n = *single ? 1 : static_cast<size_t>(a.shape(0));
-    for (size_t i = 0; i < n; ++i) {
-      const double* q = p + 4 * i;
-      try {
-        check(PlantInitialState::FromQuaternion(q[0], q[1], q[2], q[3]), i);
-      } catch (const InputError& e) {
-        throw InputError(std::string(what) + (*single ? "" : "[" + std::to_string(i) + "]") +
-                         ": " + e.what());
-      }
+  size_t size() const { return size_; }
+  bool single() const { return single_; }
+
+  Eigen::Matrix3d At(size_t i) const {
+    Eigen::Matrix3d M;
+    if (quaternions_) {
+      const double* q = p_ + 4 * i;
+      const double n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+      if (!(std::isfinite(n2) && n2 > 1e-24))
+        throw InputError(Name(i) + ": quaternion (" + FormatParamValue(q[0]) + ", " +
+                         FormatParamValue(q[1]) + ", " + FormatParamValue(q[2]) + ", " +
+                         FormatParamValue(q[3]) + ") must be finite and non-zero");
+      M = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+      return M;
     }
-    return R;
+    // Row-major (NumPy) rows into Eigen's matrix.
+    const double* m = p_ + 9 * i;
+    M << m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8];
+    // The cheap test first; RotationProblem (which builds the message) only
+    // for a matrix that fails it or is near the tolerance.
+    const double err = (M.transpose() * M - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+    if (!(M.allFinite() && err < 0.5 * kRotationTolerance && M.determinant() > 0))
+      if (const std::string problem = RotationProblem(M); !problem.empty())
+        throw InputError(Name(i) + " is not a rotation matrix: " + problem);
+    return M;
   }
-  throw InputError(std::string(what) + " has shape " + shape() +
-                   "; expected (3, 3) or (N, 3, 3) rotation matrices, or (4,) or (N, 4) "
-                   "quaternions (w, x, y, z)");
-}
+
+ private:
+  std::string Name(size_t i) const {
+    return single_ ? std::string(what_) : std::string(what_) + "[" + std::to_string(i) + "]";
+  }
+  const Array& a_;
+  const char* what_;
+  const double* p_;
+  bool quaternions_ = false, single_ = false;
+  size_t size_ = 0;
+};
 
 py::array_t<double> MetricError(const std::string& name, const Array& R_WB, const Array& R_WD,
                                 double a_yaw, const std::string& d_yaw) {
@@ -102,28 +117,103 @@ py::array_t<double> MetricError(const std::string& name, const Array& R_WB, cons
     throw InputError("d_yaw: '" + d_yaw + "' is not one of: sin, none");
   }
   options.Validate();
-  bool single_b = false, single_d = false;
-  const std::vector<Eigen::Matrix3d> B = Rotations(R_WB, "R_WB", &single_b);
-  const std::vector<Eigen::Matrix3d> D = Rotations(R_WD, "R_WD", &single_d);
+  const Rotations B(R_WB, "R_WB"), D(R_WD, "R_WD");
   if (B.size() != D.size() && B.size() != 1 && D.size() != 1)
     throw InputError("R_WB holds " + std::to_string(B.size()) + " rotations and R_WD " +
                      std::to_string(D.size()) + "; give the same number, or one of either");
   const size_t n = std::max(B.size(), D.size());
-  const bool single = single_b && single_d;
+  const bool single = B.single() && D.single();
   py::array_t<double> out(single ? std::vector<py::ssize_t>{3}
                                  : std::vector<py::ssize_t>{static_cast<py::ssize_t>(n), 3});
   double* o = out.mutable_data();
   {
     py::gil_scoped_release release;
+    // A single rotation on one side is read once.
+    const Eigen::Matrix3d B0 = B.At(0), D0 = D.At(0);
     for (size_t i = 0; i < n; ++i) {
-      const Eigen::Vector3d e =
-          EvalMetric(id, B[B.size() == 1 ? 0 : i], D[D.size() == 1 ? 0 : i], options);
+      const Eigen::Vector3d e = EvalMetric(id, B.size() == 1 ? B0 : (i ? B.At(i) : B0),
+                                           D.size() == 1 ? D0 : (i ? D.At(i) : D0), options);
       o[3 * i] = e.x();
       o[3 * i + 1] = e.y();
       o[3 * i + 2] = e.z();
     }
   }
   return out;
+}
+
+// A metric written in Python: e_R_B = f(R_WB, R_WD), 3x3 NumPy arrays in,
+// three numbers out. Each evaluation takes the GIL, so it is slow (docs/
+// python.md measures it); for prototyping a metric before writing it in C++.
+class PythonMetric final : public LeafSystem {
+ public:
+  explicit PythonMetric(py::object f) : f_(std::move(f)) {
+    R_WB_ = &DeclareRotationInputPort("R_WB");
+    R_WD_ = &DeclareRotationInputPort("R_WD");
+    DeclareVectorOutputPort("e_R_B", 3, &PythonMetric::Calc, PortDeps::All(), {"x", "y", "z"});
+  }
+  ~PythonMetric() override {
+    py::gil_scoped_acquire gil;
+    f_ = py::object();
+  }
+  std::string type_name() const override { return "python_metric"; }
+
+ private:
+  void Calc(const LeafContext& c, VectorOut e) const {
+    const Eigen::Matrix3d B = R_WB_->EvalRotation(c), D = R_WD_->EvalRotation(c);
+    py::gil_scoped_acquire gil;
+    auto to_numpy = [](const Eigen::Matrix3d& M) {
+      py::array_t<double> a({3, 3});
+      double* p = a.mutable_data();
+      for (int r = 0; r < 3; ++r)
+        for (int col = 0; col < 3; ++col) p[3 * r + col] = M(r, col);
+      return a;
+    };
+    py::object out;
+    try {
+      out = f_(to_numpy(B), to_numpy(D));
+    } catch (py::error_already_set& err) {
+      throw SimulationError("block '" + PathName() + "': the Python metric raised " +
+                            std::string(err.what()));
+    }
+    Array v;
+    try {
+      v = out.cast<Array>();
+    } catch (const py::cast_error&) {
+      throw SimulationError("block '" + PathName() +
+                            "': the Python metric must return 3 numbers, got " +
+                            std::string(py::str(py::type::of(out).attr("__name__"))));
+    }
+    if (v.size() != 3)
+      throw SimulationError("block '" + PathName() +
+                            "': the Python metric must return 3 numbers, got " +
+                            std::to_string(v.size()));
+    for (int i = 0; i < 3; ++i) e[i] = v.data()[i];
+  }
+  py::object f_;
+  const InputPort *R_WB_, *R_WD_;
+};
+
+// A diagram whose metric block (any block of a metric type, or `block`) is
+// the Python callable `f`.
+std::shared_ptr<PyDiagram> LoadWithPythonMetric(const std::string& path,
+                                                std::vector<std::string> sets, py::object f,
+                                                const std::string& block) {
+  if (!PyCallable_Check(f.ptr()))
+    throw InputError("metric: expected a callable f(R_WB, R_WD) -> e_R_B, got " +
+                     std::string(py::str(py::type::of(f).attr("__name__"))));
+  auto registry = std::make_shared<BlockRegistry>();
+  AddProjectBlocks(registry.get());
+  registry->Add<MetricParams>(
+      "python_metric",
+      "A metric written in Python (roterr.load_diagram(..., metric=f)): e_R_B = f(R_WB, R_WD).",
+      [f](const MetricParams&) { return std::make_unique<PythonMetric>(f); });
+  sets.push_back(block + ".type=python_metric");
+  LoadOptions o;
+  o.overrides = Overrides(sets);
+  o.registry = registry.get();
+  auto d = Build(LoadDiagramFile(path, o));
+  d->registry = registry;  // the blocks' type descriptions outlive the load
+  return d;
 }
 
 // The log section's record as {"time": array, column: array, ...}.
@@ -288,6 +378,8 @@ PYBIND11_MODULE(_core, m) {
     o.overrides = Overrides(sets);
     return Build(LoadDiagramString(text, name, o));
   });
+  m.def("load_diagram_with_python_metric", &LoadWithPythonMetric, py::arg("path"),
+        py::arg("sets"), py::arg("metric"), py::arg("block"));
   m.def("simulate", &Simulate, py::arg("diagram"), py::arg("t_end") = py::none());
   m.def("sweep_csv", &SweepCsv, py::arg("path"), py::arg("sets"), py::arg("jobs"),
         py::arg("limit"));

@@ -4,7 +4,8 @@
 1. roterr.metrics.error on 10^6 rotation pairs (one call, vectorised):
    pairs per second, per metric E and A, against the same call on 1 pair
    repeated (the per-call overhead).
-2. A Python-driven run against the CLI: roterr.simulate on the paper's
+2. A Python-driven run against the CLI (and with a metric written in
+   Python): roterr.simulate on the paper's
    experiment 2 (rigid body, 5 s, logged every 1 ms) against `roterr run`
    of the same file (its own "wall_time_s" in run.json, the simulation
    alone, and the whole process's time).
@@ -75,6 +76,20 @@ def main():
                  f"{min(walls):.4f} s", f"Python / CLI simulation: {t_py / min(walls):.2f}"))
     rows.append(("`roterr run` of the same: the whole process (load, run, write CSV)",
                  f"{min(procs):.4f} s", ""))
+    def metric_a(R_WB, R_WD):
+        R_e = R_WD.T @ R_WB
+        S = 0.5 * (R_e - R_e.T)
+        return [S[2, 1], S[0, 2], S[1, 0]]
+
+    d_py = roterr.load_diagram(exp2, set={"plant.type": "rigid_body_quadrotor_plant"},
+                               metric=metric_a)
+    d_a = roterr.load_diagram(exp2, set={"plant.type": "rigid_body_quadrotor_plant",
+                                         "metric.type": "A"})
+    t_metric_py = best(lambda: roterr.simulate(d_py), 3)
+    t_metric_c = best(lambda: roterr.simulate(d_a), 3)
+    rows.append(("the same run with metric A written in Python (`load_diagram(..., metric=f)`)",
+                 f"{t_metric_py:.3f} s",
+                 f"{t_metric_py / t_metric_c:.0f}x the built-in A's run"))
     import platform
     machine = "unknown"
     for line in open("/proc/cpuinfo"):

@@ -45,14 +45,23 @@ def _sets(set):
     return out
 
 
-def load_diagram(path, set=None):
+def load_diagram(path, set=None, metric=None, metric_block="metric"):
     """Loads and builds a diagram file (docs/diagrams.md).
 
     set: {"block.key": value} changes applied before any check, as
     `roterr run --set block.key=value` (values as JSON: numbers, lists,
     strings). Raises roterr.InputError with the CLI's message; its .file,
     .where (the JSON path or --set) and .detail say what is wrong where.
+
+    metric: a Python callable f(R_WB, R_WD) -> e_R_B (3x3 arrays in, three
+    numbers out) that replaces the block `metric_block` (a metric block of
+    the file): a metric of your own in the paper's loop, for prototyping.
+    It is called on every evaluation with the GIL held, so runs are much
+    slower than with a built-in metric (docs/python.md measures it).
     """
+    if metric is not None:
+        return _core.load_diagram_with_python_metric(_os.fspath(path), _sets(set), metric,
+                                                     metric_block)
     return _core.load_diagram(_os.fspath(path), _sets(set))
 
 

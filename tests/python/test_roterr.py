@@ -191,3 +191,33 @@ def test_no_reference_leak_in_10000_calls():
             pass
     gc.collect()
     assert rss_kb() - before < 2048  # kB: flat, not growing with the calls
+
+
+def metric_a_in_python(R_WB, R_WD):
+    """Metric A re-implemented: 1/2 vee(R_e - R_e^T), R_e = R_WD^T R_WB."""
+    R_e = R_WD.T @ R_WB
+    S = 0.5 * (R_e - R_e.T)
+    return [S[2, 1], S[0, 2], S[1, 0]]
+
+
+def test_a_python_metric_flies_like_the_builtin_it_reimplements():
+    mine = roterr.load_diagram(EXP2, set=RIGID, metric=metric_a_in_python)
+    builtin = roterr.load_diagram(EXP2, set=dict(RIGID, **{"metric.type": "A"}))
+    a = roterr.simulate(mine, t_end=2.0)
+    b = roterr.simulate(builtin, t_end=2.0)
+    for c in ("state.px", "state.py", "state.qw", "e_R.z"):
+        np.testing.assert_allclose(a[c], b[c], rtol=0, atol=1e-9, err_msg=c)
+
+
+def test_a_python_metric_that_fails_is_named():
+    def raises(R_WB, R_WD):
+        raise ValueError("my metric broke")
+
+    d = roterr.load_diagram(EXP2, set=RIGID, metric=raises)
+    with pytest.raises(roterr.SimulationError, match="my metric broke"):
+        roterr.simulate(d, t_end=0.1)
+    d = roterr.load_diagram(EXP2, set=RIGID, metric=lambda a, b: [1.0, 2.0])
+    with pytest.raises(roterr.SimulationError, match="must return 3 numbers, got 2"):
+        roterr.simulate(d, t_end=0.1)
+    with pytest.raises(roterr.InputError, match="callable"):
+        roterr.load_diagram(EXP2, set=RIGID, metric=3)
