@@ -18,8 +18,6 @@ import json as _json
 import os as _os
 import tempfile as _tempfile
 
-import numpy as _np
-
 from . import _core
 from . import metrics
 from ._core import Diagram, InputError, SimulationError
@@ -86,6 +84,8 @@ def simulate(diagram, t_end=None):
 
 
 def _table(text):
+    import numpy as _np  # here, so that `import roterr` works without NumPy
+
     rows = list(_csv.reader(_io.StringIO(text)))
     header, body = rows[0], rows[1:]
     out = {}

@@ -5,8 +5,6 @@
     array([0., 0., 0.])
 """
 
-import numpy as _np
-
 from . import _core
 
 
@@ -32,5 +30,7 @@ def error(name, R_WB, R_WD, a_yaw=0.5, d_yaw="sin"):
     term ("sin" or "none"). Raises roterr.InputError for a bad shape or a
     matrix that is not a rotation, naming which row.
     """
+    import numpy as _np  # here, so that `import roterr` works without NumPy
+
     return _core.metric_error(name, _np.asarray(R_WB, dtype=float),
                               _np.asarray(R_WD, dtype=float), float(a_yaw), d_yaw)
