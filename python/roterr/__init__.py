@@ -120,11 +120,19 @@ def sweep(sweep, jobs=0, set=None, limit=0):
     return _table(_core.sweep_csv(_os.fspath(sweep), _sets(set), int(jobs), int(limit)))
 
 
-def reproduce(plant="rigid_body", jobs=0):
+def reproduce(out=None, plant="rigid_body", jobs=0):
     """Runs the paper's 24 runs (3 experiments x 8 metrics) and returns the
     summary rows (the numbers of `roterr reproduce`'s summary.csv) as a list
-    of dicts. plant: "rigid_body" (fast) or "simbody"."""
-    return _core.reproduce(plant, int(jobs))
+    of dicts. plant: "rigid_body" (fast) or "simbody". out: a folder to
+    also write the rows to, as summary.csv."""
+    rows = _core.reproduce(plant, int(jobs))
+    if out is not None:
+        _os.makedirs(out, exist_ok=True)
+        with open(_os.path.join(out, "summary.csv"), "w", newline="") as f:
+            w = _csv.DictWriter(f, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
+    return rows
 
 
 class DiagramBuilder:

@@ -165,9 +165,10 @@ def test_sweep_returns_the_table():
     assert len(t2["run"]) == 8
 
 
-def test_reproduce_gives_the_summary_rows():
-    rows = roterr.reproduce("rigid_body")
+def test_reproduce_gives_the_summary_rows(tmp_path):
+    rows = roterr.reproduce(out=tmp_path, plant="rigid_body")
     assert len(rows) == 24
+    assert (tmp_path / "summary.csv").read_text().count("\n") == 25
     exp2 = {r["metric"]: r for r in rows if r["experiment"] == 2}
     # The paper's finding: E keeps x near 0, several times better than C.
     assert exp2["E"]["max_abs_x_m"] < 0.5 * exp2["C"]["max_abs_x_m"]
