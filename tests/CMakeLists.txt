@@ -193,3 +193,21 @@ if(ROTERR_HAVE_PYTHON)
 else()
   message(STATUS "roterr: no Python module; the python_module test is skipped")
 endif()
+
+# roterr view in a real headless browser: Debian's chromium driven by
+# playwright-core from npm (tools/viewer/node_modules, npm ci in
+# scripts/install-deps.sh), when both are there.
+find_program(ROTERR_NODE node)
+find_program(ROTERR_CHROMIUM chromium)
+if(ROTERR_NODE AND ROTERR_CHROMIUM AND
+   EXISTS ${PROJECT_SOURCE_DIR}/tools/viewer/node_modules/playwright-core/package.json)
+  add_test(NAME viewer_browser
+    COMMAND ${ROTERR_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/view_test.mjs
+            $<TARGET_FILE:roterr> ${CMAKE_CURRENT_BINARY_DIR}/viewer
+            ${CMAKE_CURRENT_BINARY_DIR}/viewer_screenshot.png)
+  set_tests_properties(viewer_browser PROPERTIES TIMEOUT 300
+    ENVIRONMENT "ROTERR_CHROMIUM=${ROTERR_CHROMIUM}")
+else()
+  message(STATUS "roterr: node, chromium or tools/viewer/node_modules missing; the "
+                 "viewer_browser test is skipped (scripts/install-deps.sh installs them)")
+endif()

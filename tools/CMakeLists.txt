@@ -1,7 +1,8 @@
 add_executable(roterr main.cc cli_common.cc plot_runner.cc cmd_example.cc
   cmd_reproduce.cc)
 target_sources(roterr PRIVATE cmd_metrics.cc)
-target_sources(roterr PRIVATE cmd_run.cc cmd_blocks.cc diagram_dirs.cc cmd_sweep.cc)
+target_sources(roterr PRIVATE cmd_run.cc cmd_blocks.cc diagram_dirs.cc cmd_sweep.cc
+  cmd_view.cc view_writer.cc)
 # Sweeps over MPI ranks when MPI (Debian's OpenMPI) is found; otherwise
 # `roterr sweep` runs on threads only and says so under mpirun.
 option(ROTERR_WITH_MPI "Build roterr sweep with MPI when MPI is found" ON)
@@ -32,6 +33,14 @@ install(PROGRAMS plot_metrics.py DESTINATION ${CMAKE_INSTALL_DATADIR}/roterr)
 set_source_files_properties(plot_runner.cc PROPERTIES COMPILE_DEFINITIONS
   "ROTERR_SOURCE_TOOLS_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}\";ROTERR_BIN_TO_DATA_DIR=\"${ROTERR_BIN_TO_DATA_DIR}\"")
 install(PROGRAMS plot_paper.py plot_sweep.py DESTINATION ${CMAKE_INSTALL_DATADIR}/roterr)
+# roterr view's page and the npm libraries it copies (vendor/ when installed).
+install(FILES viewer/index.html viewer/viewer.js viewer/viewer.css
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/roterr/viewer)
+foreach(f three/build/three.min.js three/examples/js/controls/OrbitControls.js
+        uplot/dist/uPlot.iife.min.js uplot/dist/uPlot.min.css)
+  install(FILES viewer/node_modules/${f} DESTINATION ${CMAKE_INSTALL_DATADIR}/roterr/viewer/vendor
+          OPTIONAL)
+endforeach()
 # `roterr reproduce` loads the paper's experiment files: installed to
 # <prefix>/share/roterr/paper (diagrams/CMakeLists.txt), or from the source
 # tree when run from the build tree.

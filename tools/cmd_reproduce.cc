@@ -22,6 +22,7 @@
 #include "roterr/tools/commands.h"
 #include "roterr/tools/diagram_dirs.h"
 #include "roterr/tools/plot_runner.h"
+#include "roterr/tools/view_writer.h"
 
 namespace roterr::cli {
 namespace {
@@ -33,6 +34,7 @@ struct ReproduceOptions {
   std::string report;    // Markdown tables for docs/results.md; "" none
   int jobs = 0;
   bool plot = true;
+  bool view = false;  // also write OUT/view
 };
 
 // What plot_paper.py --stdin reads: for each of the main runs a line
@@ -359,6 +361,7 @@ void Reproduce(const ReproduceOptions& o) {
               runs.size(), sim_wall, jobs, j["total_wall_time_s"].get<double>());
   std::printf("wrote %s/summary.md, summary.csv, run.json, runs/*.csv%s\n", o.out.c_str(),
               o.plot ? ", figures/*.png and *.svg" : "");
+  if (o.view) ReportView(WriteView(o.out), false);
 }
 
 }  // namespace
@@ -379,6 +382,7 @@ void AddReproduceCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(0, 1024));
   cmd->add_flag("!--no-plot", o.plot, "skip the figures");
+  cmd->add_flag("--view", o.view, "also write the browser replay, OUT/view/index.html");
   cmd->add_option("--report", o.report,
                   "also write the tables of docs/results.md to this Markdown file "
                   "(scripts/update_results.py copies them into the doc)");

@@ -25,6 +25,7 @@
 #include "roterr/tools/cli_common.h"
 #include "roterr/tools/commands.h"
 #include "roterr/tools/plot_runner.h"
+#include "roterr/tools/view_writer.h"
 
 namespace roterr::cli {
 namespace {
@@ -110,6 +111,7 @@ struct RunOptions {
   std::string out;
   std::string t_end;  // "": the file's duration_s
   std::string progress = "auto";
+  bool view = false;
 };
 
 void Run(const RunOptions& o) {
@@ -203,6 +205,7 @@ void Run(const RunOptions& o) {
   written.push_back("run.json");
   spdlog::info("simulated {} s in {} steps ({:.3f} s wall)", t_end, sim.num_steps(), wall);
   spdlog::info("wrote {} in {}", JoinNames(written), o.out);
+  if (o.view) ReportView(WriteView(o.out), false);
 }
 
 void Validate(const DiagramOptions& o) {
@@ -297,6 +300,7 @@ void AddDiagramCommands(CLI::App& app) {
                 "progress bar on standard error: auto (on a terminal, runs over 1 s), "
                 "always, never")
       ->capture_default_str();
+  r->add_flag("--view", run.view, "also write the browser replay, OUT/view/index.html");
   r->callback([]() { Run(run); });
 
   static DiagramOptions validate;

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <string>
+
 namespace CLI {
 class App;
 }
@@ -17,5 +19,9 @@ void AddDiagramCommands(CLI::App& app);
 void AddBlocksCommand(CLI::App& app);
 /// `roterr sweep` and `roterr sweep merge` (tools/cmd_sweep.cc).
 void AddSweepCommand(CLI::App& app);
+/// `roterr view` (tools/cmd_view.cc).
+void AddViewCommand(CLI::App& app);
+/// Says where the view page is and, with `open`, opens it.
+void ReportView(const std::string& page, bool open);
 
 }  // namespace roterr::cli

@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
   roterr::cli::AddDiagramCommands(app);
   roterr::cli::AddBlocksCommand(app);
   roterr::cli::AddSweepCommand(app);
+  roterr::cli::AddViewCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,132 @@
+// roterr view in a real headless browser (Debian's chromium driven by
+// playwright-core; no browser download): the paper's runs written by
+// `roterr reproduce --view` open from file:// with no console error and no
+// network request, show one vehicle per run in the figures' colours, put
+// each at its CSV position and attitude at t, hide a toggled metric in the
+// scene and the plots, and draw a picture that is not blank.
+//
+// Usage: node view_test.mjs ROTERR_EXE WORK_DIR SCREENSHOT_PNG
+import { createRequire } from "module";
+import { execFileSync } from "child_process";
+import fs from "fs";
+import path from "path";
+import url from "url";
+
+const here = path.dirname(url.fileURLToPath(import.meta.url));
+const require = createRequire(path.join(here, "../../tools/viewer/package.json"));
+const { chromium } = require("playwright-core");
+
+const [roterr, work, screenshotPath] = process.argv.slice(2);
+let failures = 0;
+function check(ok, what) {
+  console.log(`${ok ? "ok  " : "FAIL"} ${what}`);
+  if (!ok) failures++;
+}
+
+fs.rmSync(work, { recursive: true, force: true });
+execFileSync(roterr, ["-q", "reproduce", "--plant", "rigid_body", "--no-plot", "--out", work, "--view"],
+             { stdio: "inherit" });
+const page_file = path.join(work, "view", "index.html");
+const runJson = JSON.parse(fs.readFileSync(path.join(work, "run.json"), "utf8"));
+
+function readCsv(file) {
+  const lines = fs.readFileSync(path.join(work, file), "utf8").trim().split("\n");
+  const header = lines[0].split(",");
+  return { header, rows: lines.slice(1).map((l) => l.split(",").map(Number)) };
+}
+
+const COLORS = { A: "#d62728", B: "#1f77b4", C: "#2ca02c", D: "#8c564b", E: "#ff7f0e",
+                 F: "#9467bd", G: "#17becf", ZYX: "#7f7f7f" };
+
+const browser = await chromium.launch({
+  executablePath: process.env.ROTERR_CHROMIUM || "/usr/bin/chromium",
+  headless: true,
+  args: ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"],
+});
+const page = await browser.newPage({ viewport: { width: 1400, height: 800 } });
+const errors = [], requests = [];
+page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
+page.on("pageerror", (e) => errors.push(String(e)));
+page.on("request", (r) => { if (!r.url().startsWith("file://")) requests.push(r.url()); });
+
+const t0 = Date.now();
+await page.goto(url.pathToFileURL(page_file).href);
+await page.waitForFunction(() => window.roterrView && window.roterrView.ready, null, { timeout: 10000 });
+const loadMs = Date.now() - t0;
+const inPage = await page.evaluate(() => window.roterrView.loadMs);
+console.log(`page loaded with ${runJson.runs.length} runs: ready ${inPage.ready.toFixed(0)} ms after ` +
+            `navigation start (scripts and data parsed at ${inPage.scripts.toFixed(0)} ms), ` +
+            `${loadMs} ms as the test saw it; ` +
+            `view folder ${(fs.readdirSync(path.join(work, "view")).reduce(
+              (a, f) => a + fs.statSync(path.join(work, "view", f)).size, 0) / 1e6).toFixed(2)} MB`);
+// The goal is 1 s on a desktop; this allows a slow, busy 2-core machine
+// with software WebGL.
+check(inPage.ready < 5000, `ready in under 5 s (${inPage.ready.toFixed(0)} ms)`);
+
+const experiments = await page.evaluate(() => window.roterrView.experiments());
+check(experiments.length === 3, `three experiments (${experiments})`);
+for (const exp of experiments) {
+  await page.evaluate((e) => window.roterrView.selectExperiment(e), exp);
+  await page.evaluate(() => window.roterrView.setTime(1.0));
+  const vehicles = await page.evaluate(() => window.roterrView.vehicles());
+  const runs = runJson.runs.filter((r) => r.experiment === exp);
+  check(vehicles.length === runs.length, `${exp}: ${vehicles.length} vehicles for ${runs.length} runs`);
+  for (const v of vehicles) {
+    if (COLORS[v.label]) check(v.meshColor === COLORS[v.label] && v.color === COLORS[v.label],
+                               `${exp} ${v.label}: colour ${v.meshColor}`);
+    // The CSV's sample at t = 1 s: position and quaternion (sign free).
+    const csv = readCsv(v.file);
+    const ti = csv.header.indexOf("time_s"), xi = csv.header.indexOf("x_m"), wi = csv.header.indexOf("qw");
+    const row = csv.rows.find((r) => Math.abs(r[ti] - 1.0) < 1e-9);
+    const dp = Math.hypot(v.position[0] - row[xi], v.position[1] - row[xi + 1], v.position[2] - row[xi + 2]);
+    const q = [row[wi], row[wi + 1], row[wi + 2], row[wi + 3]];
+    const dot = Math.abs(q.reduce((a, c, k) => a + c * v.quaternion[k], 0) / Math.hypot(...q));
+    check(dp < 1e-3 && dot > 1 - 1e-6, `${exp} ${v.label}: at t = 1 s within ${dp.toExponential(1)} m ` +
+          `of its CSV position, attitude |q.q_csv| = ${dot.toFixed(9)}`);
+  }
+}
+
+// Toggling a metric hides it in the scene and the plots.
+await page.evaluate(() => window.roterrView.selectExperiment("exp2_yaw_step"));
+await page.evaluate(() => window.roterrView.toggle("B", false));
+let vs = await page.evaluate(() => window.roterrView.vehicles());
+let plots = await page.evaluate(() => window.roterrView.plots());
+check(vs.find((v) => v.label === "B").visible === false && vs.find((v) => v.label === "E").visible,
+      "toggling B off hides its vehicle and keeps E");
+check(plots.length >= 5 && plots.every((p) => p.shown.find((s) => s.label === "B").show === false),
+      `toggling B off hides it in all ${plots.length} plots`);
+await page.evaluate(() => window.roterrView.toggle("B", true));
+vs = await page.evaluate(() => window.roterrView.vehicles());
+check(vs.find((v) => v.label === "B").visible, "toggling B on shows it again");
+
+// A picture at t = 1 s that is not blank: pixel statistics of the scene.
+await page.evaluate(() => { window.roterrView.setTime(1.0); });
+await page.waitForTimeout(300);
+const stats = await page.evaluate(() => {
+  const c = document.querySelector("#scene canvas");
+  const tmp = document.createElement("canvas");
+  tmp.width = c.width; tmp.height = c.height;
+  const g = tmp.getContext("2d");
+  g.drawImage(c, 0, 0);
+  const d = g.getImageData(0, 0, tmp.width, tmp.height).data;
+  let nonWhite = 0;
+  const colours = new Set();
+  for (let i = 0; i < d.length; i += 4 * 7) {
+    if (d[i] < 240 || d[i + 1] < 240 || d[i + 2] < 240) nonWhite++;
+    colours.add((d[i] >> 4) * 256 + (d[i + 1] >> 4) * 16 + (d[i + 2] >> 4));
+  }
+  return { fraction: nonWhite / (d.length / 4 / 7), colours: colours.size };
+});
+check(stats.fraction > 0.01 && stats.colours > 20,
+      `the scene is drawn: ${(100 * stats.fraction).toFixed(1)} % non-white pixels, ${stats.colours} colours`);
+await page.screenshot({ path: screenshotPath });
+check(fs.statSync(screenshotPath).size > 20000, `screenshot written to ${screenshotPath}`);
+
+check(errors.length === 0, `no console errors (${errors.join(" | ")})`);
+check(requests.length === 0, `no network requests (${requests.join(" ")})`);
+await browser.close();
+if (failures) {
+  console.log(`${failures} check(s) failed`);
+  process.exit(1);
+}
+console.log("roterr view: every check passed");

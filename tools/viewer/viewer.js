@@ -1,0 +1,308 @@
+// roterr view: the runs of window.ROTERR_DATA (data.js, written by `roterr
+// view`) replayed in a three.js scene with uPlot plots on one clock.
+// Classic scripts only, so the page works opened from disk (file://).
+(function () {
+  "use strict";
+  const scriptStart = performance.now();  // data.js and the libraries are parsed by now
+  const DATA = window.ROTERR_DATA;
+  const $ = (id) => document.getElementById(id);
+  const experiments = [...new Set(DATA.runs.map((r) => r.experiment))];
+  const state = { experiment: experiments[0], t: 0, playing: false, speed: 1, hidden: new Set() };
+
+  // ---------------------------------------------------------------- scene
+  const sceneDiv = $("scene");
+  const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+  renderer.setPixelRatio(window.devicePixelRatio || 1);
+  renderer.setClearColor(0xffffff);
+  sceneDiv.appendChild(renderer.domElement);
+  const scene = new THREE.Scene();
+  scene.add(new THREE.AmbientLight(0xffffff, 0.7));
+  const sun = new THREE.DirectionalLight(0xffffff, 0.6);
+  sun.position.set(3, -4, 8);
+  scene.add(sun);
+  const camera = new THREE.PerspectiveCamera(45, 1, 0.01, 500);
+  camera.up.set(0, 0, 1);  // world z up, as the runs' frame W
+  const controls = new THREE.OrbitControls(camera, renderer.domElement);
+  const grid = new THREE.GridHelper(20, 40, 0x999999, 0xdddddd);
+  grid.rotation.x = Math.PI / 2;  // the x-y plane
+  scene.add(grid);
+  scene.add(new THREE.AxesHelper(0.5));
+
+  // A quadrotor: body, four arms and rotors in the X, and its body axes.
+  function makeVehicle(color) {
+    const g = new THREE.Group();
+    const mat = new THREE.MeshLambertMaterial({ color });
+    g.add(new THREE.Mesh(new THREE.BoxGeometry(0.12, 0.12, 0.04), mat));
+    const L = 0.153;
+    for (let i = 0; i < 4; i++) {
+      const a = Math.PI / 4 + i * Math.PI / 2;
+      const arm = new THREE.Mesh(new THREE.BoxGeometry(L, 0.015, 0.015), mat);
+      arm.position.set(Math.cos(a) * L / 2, Math.sin(a) * L / 2, 0);
+      arm.rotation.z = a;
+      g.add(arm);
+      const rotor = new THREE.Mesh(new THREE.CylinderGeometry(0.06, 0.06, 0.005, 24),
+        new THREE.MeshLambertMaterial({ color, transparent: true, opacity: 0.45 }));
+      rotor.rotation.x = Math.PI / 2;
+      rotor.position.set(Math.cos(a) * L, Math.sin(a) * L, 0.02);
+      g.add(rotor);
+    }
+    const axes = new THREE.AxesHelper(0.25);  // body x red, y green, z blue
+    g.add(axes);
+    return g;
+  }
+
+  function sphere(color, r) {
+    return new THREE.Mesh(new THREE.SphereGeometry(r, 16, 12), new THREE.MeshBasicMaterial({ color }));
+  }
+
+  // Per run: its vehicle, trail and markers (built for every run once).
+  const views = DATA.runs.map((run) => {
+    const vehicle = makeVehicle(run.color);
+    const points = new Float32Array(run.t.length * 3);
+    for (let i = 0; i < run.t.length; i++) {
+      points[3 * i] = run.x[i]; points[3 * i + 1] = run.y[i]; points[3 * i + 2] = run.z[i];
+    }
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute("position", new THREE.BufferAttribute(points, 3));
+    const trail = new THREE.Line(geometry, new THREE.LineBasicMaterial({ color: run.color }));
+    const start = sphere(0x333333, 0.04);
+    start.position.set(run.x[0], run.y[0], run.z[0]);
+    const n = run.t.length - 1;
+    const end = sphere(run.color, 0.03);
+    end.position.set(run.x[n], run.y[n], run.z[n]);
+    const group = new THREE.Group();
+    group.add(vehicle, trail, start, end);
+    scene.add(group);
+    return { run, vehicle, trail, group };
+  });
+
+  function visibleViews() {
+    return views.filter((v) => v.run.experiment === state.experiment);
+  }
+
+  // The sample at or before t (the data is decimated: its own accuracy).
+  function sampleAt(run, t) {
+    let lo = 0, hi = run.t.length - 1;
+    if (t <= run.t[0]) return 0;
+    if (t >= run.t[hi]) return hi;
+    while (hi - lo > 1) {
+      const mid = (lo + hi) >> 1;
+      if (run.t[mid] <= t) lo = mid; else hi = mid;
+    }
+    return lo;
+  }
+
+  function duration() {
+    return Math.max(...visibleViews().map((v) => v.run.t[v.run.t.length - 1]));
+  }
+
+  function resize() {
+    const w = sceneDiv.clientWidth, h = sceneDiv.clientHeight;
+    renderer.setSize(w, h);
+    camera.aspect = w / Math.max(h, 1);
+    camera.updateProjectionMatrix();
+  }
+
+  function bounds() {
+    const box = new THREE.Box3();
+    for (const v of visibleViews()) {
+      v.trail.geometry.computeBoundingBox();
+      box.union(v.trail.geometry.boundingBox);
+    }
+    return box;
+  }
+
+  function setCamera(kind) {
+    const box = bounds();
+    const c = box.getCenter(new THREE.Vector3());
+    const size = Math.max(box.getSize(new THREE.Vector3()).length(), 2);
+    controls.target.copy(c);
+    if (kind === "side") camera.position.set(c.x + 1.6 * size, c.y, c.z);        // looks along -x: y-z
+    else if (kind === "top") camera.position.set(c.x, c.y - 1e-3, c.z + 1.6 * size); // x-y
+    else camera.position.set(c.x + size, c.y - 1.2 * size, c.z + 0.8 * size);
+    controls.update();
+  }
+
+  // ---------------------------------------------------------------- plots
+  const PLOTS = [
+    ["x", "x [m]"], ["y", "y [m]"], ["z", "z [m]"], ["tilt_deg", "tilt err [deg]"],
+    ["yaw_err_deg", "yaw err [deg]"], ["eR", "|e_R|"], ["thrust", "thrust [N]"],
+  ];
+  let plots = [];
+
+  function buildPlots() {
+    const div = $("plots");
+    div.innerHTML = "";
+    const runs = visibleViews().map((v) => v.run);
+    const t = runs.reduce((a, r) => (r.t.length > a.length ? r.t : a), []);
+    plots = [];
+    for (const [key, label] of PLOTS) {
+      if (!runs.some((r) => r[key])) continue;
+      // Every run resampled on the longest run's times (same rate).
+      const data = [t];
+      for (const r of runs) data.push(t.map((_, i) => (r[key] && i < r[key].length ? r[key][i] : null)));
+      const el = document.createElement("div");
+      el.className = "plot";
+      div.appendChild(el);
+      const u = new uPlot({
+        width: Math.max(div.clientWidth - 12, 200), height: 110, legend: { show: false },
+        cursor: { sync: { key: "roterr" }, drag: { x: false, y: false } },
+        scales: { x: { time: false } },
+        axes: [{}, { label, size: 50 }],
+        series: [{ label: "t" }, ...runs.map((r) => ({ label: r.label, stroke: r.color, width: 1.3,
+          show: !state.hidden.has(r.label) }))],
+        hooks: { draw: [(u) => drawCursor(u)] },
+      }, data, el);
+      u.over.addEventListener("click", () => {
+        const left = u.cursor.left;
+        if (left != null && left >= 0) setTime(u.posToVal(left, "x"));
+      });
+      plots.push({ u, key, runs });
+    }
+  }
+
+  function drawCursor(u) {
+    const x = u.valToPos(state.t, "x", true);
+    const ctx = u.ctx;
+    ctx.save();
+    ctx.strokeStyle = "#000";
+    ctx.lineWidth = 1;
+    ctx.beginPath();
+    ctx.moveTo(x, u.bbox.top);
+    ctx.lineTo(x, u.bbox.top + u.bbox.height);
+    ctx.stroke();
+    ctx.restore();
+  }
+
+  // ---------------------------------------------------------------- legend
+  function buildLegend() {
+    const legend = $("legend");
+    legend.innerHTML = "";
+    for (const v of visibleViews()) {
+      const label = document.createElement("label");
+      const box = document.createElement("input");
+      box.type = "checkbox";
+      box.checked = !state.hidden.has(v.run.label);
+      box.dataset.label = v.run.label;
+      box.addEventListener("change", () => toggle(v.run.label, box.checked));
+      const sw = document.createElement("span");
+      sw.className = "swatch";
+      sw.style.background = v.run.color;
+      label.append(box, sw, document.createTextNode(v.run.label));
+      legend.appendChild(label);
+    }
+  }
+
+  function toggle(label, on) {
+    if (on) state.hidden.delete(label); else state.hidden.add(label);
+    for (const p of plots)
+      p.runs.forEach((r, i) => { if (r.label === label) p.u.setSeries(i + 1, { show: on }); });
+    for (const box of document.querySelectorAll("#legend input"))
+      if (box.dataset.label === label) box.checked = on;
+    update();
+  }
+
+  // ---------------------------------------------------------------- time
+  function setTime(t) {
+    state.t = Math.min(Math.max(t, 0), duration());
+    update();
+  }
+
+  function update() {
+    for (const v of views) {
+      const shown = v.run.experiment === state.experiment && !state.hidden.has(v.run.label);
+      v.group.visible = shown;
+      if (!shown) continue;
+      const i = sampleAt(v.run, state.t);
+      const r = v.run;
+      v.vehicle.position.set(r.x[i], r.y[i], r.z[i]);
+      v.vehicle.quaternion.set(r.qx[i], r.qy[i], r.qz[i], r.qw[i]).normalize();
+      v.trail.geometry.setDrawRange(0, i + 1);
+    }
+    $("clock").textContent = "t = " + state.t.toFixed(3) + " s";
+    $("slider").value = String(Math.round(1000 * state.t / duration()));
+    for (const p of plots) p.u.redraw(false, false);
+  }
+
+  function selectExperiment(name) {
+    state.experiment = name;
+    $("experiment").value = name;
+    buildLegend();
+    buildPlots();
+    setCamera("3d");
+    setTime(state.t);
+  }
+
+  let last = null;
+  function frame(now) {
+    if (state.playing && last != null) {
+      const t = state.t + state.speed * (now - last) / 1000;
+      if (t >= duration()) { state.playing = false; $("play").textContent = "play"; }
+      setTime(t);
+    }
+    last = now;
+    controls.update();
+    renderer.render(scene, camera);
+    requestAnimationFrame(frame);
+  }
+
+  function step(sign) {
+    setTime(state.t + sign / DATA.rate_hz);
+  }
+
+  function changeSpeed(dir) {
+    const s = $("speed");
+    s.selectedIndex = Math.min(Math.max(s.selectedIndex + dir, 0), s.options.length - 1);
+    state.speed = Number(s.value);
+  }
+
+  // ---------------------------------------------------------------- wiring
+  for (const e of experiments) {
+    const o = document.createElement("option");
+    o.textContent = e;
+    $("experiment").appendChild(o);
+  }
+  $("experiment").addEventListener("change", (e) => selectExperiment(e.target.value));
+  $("cam-3d").onclick = () => setCamera("3d");
+  $("cam-side").onclick = () => setCamera("side");
+  $("cam-top").onclick = () => setCamera("top");
+  $("play").onclick = () => { state.playing = !state.playing; $("play").textContent = state.playing ? "pause" : "play"; };
+  $("back").onclick = () => step(-1);
+  $("forward").onclick = () => step(1);
+  $("speed").onchange = (e) => { state.speed = Number(e.target.value); };
+  $("slider").oninput = (e) => setTime(Number(e.target.value) / 1000 * duration());
+  window.addEventListener("keydown", (e) => {
+    if (e.target.tagName === "SELECT") return;
+    if (e.key === " ") { e.preventDefault(); $("play").click(); }
+    else if (e.key === "ArrowRight") step(1);
+    else if (e.key === "ArrowLeft") step(-1);
+    else if (e.key === "]") changeSpeed(1);
+    else if (e.key === "[") changeSpeed(-1);
+  });
+  window.addEventListener("resize", () => { resize(); buildPlots(); update(); });
+  resize();
+  selectExperiment(state.experiment);
+  requestAnimationFrame(frame);
+
+  // A small API, for tests and for driving the page from a console.
+  window.roterrView = {
+    experiments: () => experiments.slice(),
+    selectExperiment,
+    setTime,
+    time: () => state.t,
+    toggle,
+    play: (on) => { state.playing = on; },
+    plots: () => plots.map((p) => ({ key: p.key, shown: p.runs.map((r, i) => ({ label: r.label, show: p.u.series[i + 1].show })) })),
+    vehicles: () => visibleViews().map((v) => ({
+      label: v.run.label, experiment: v.run.experiment, color: v.run.color, file: v.run.file,
+      visible: v.group.visible,
+      position: v.vehicle.position.toArray(),
+      quaternion: [v.vehicle.quaternion.w, v.vehicle.quaternion.x, v.vehicle.quaternion.y, v.vehicle.quaternion.z],
+      meshColor: "#" + v.vehicle.children[0].material.color.getHexString(),
+    })),
+    // Milliseconds from navigation start: until this script ran (HTML,
+    // libraries and data.js parsed), and until the page was ready.
+    loadMs: { scripts: scriptStart, ready: performance.now() },
+    ready: true,
+  };
+})();
