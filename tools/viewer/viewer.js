@@ -29,34 +29,53 @@
   scene.add(new THREE.AxesHelper(0.5));
 
   // A quadrotor: body, four arms and rotors in the X, and its body axes.
+  // Geometries are shared by every vehicle, materials by a colour's.
+  const L = 0.153;
+  const GEOMETRY = {
+    body: new THREE.BoxGeometry(0.12, 0.12, 0.04),
+    arm: new THREE.BoxGeometry(L, 0.015, 0.015),
+    rotor: new THREE.CylinderGeometry(0.06, 0.06, 0.005, 24),
+    start: new THREE.SphereGeometry(0.04, 16, 12),
+    end: new THREE.SphereGeometry(0.03, 16, 12),
+  };
+  const materials = new Map();
+  function materialsOf(color) {
+    if (!materials.has(color))
+      materials.set(color, {
+        solid: new THREE.MeshLambertMaterial({ color }),
+        rotor: new THREE.MeshLambertMaterial({ color, transparent: true, opacity: 0.45 }),
+        marker: new THREE.MeshBasicMaterial({ color }),
+        line: new THREE.LineBasicMaterial({ color }),
+      });
+    return materials.get(color);
+  }
+  const START_MATERIAL = new THREE.MeshBasicMaterial({ color: 0x333333 });
+
   function makeVehicle(color) {
     const g = new THREE.Group();
-    const mat = new THREE.MeshLambertMaterial({ color });
-    g.add(new THREE.Mesh(new THREE.BoxGeometry(0.12, 0.12, 0.04), mat));
-    const L = 0.153;
+    const m = materialsOf(color);
+    g.add(new THREE.Mesh(GEOMETRY.body, m.solid));
     for (let i = 0; i < 4; i++) {
       const a = Math.PI / 4 + i * Math.PI / 2;
-      const arm = new THREE.Mesh(new THREE.BoxGeometry(L, 0.015, 0.015), mat);
+      const arm = new THREE.Mesh(GEOMETRY.arm, m.solid);
       arm.position.set(Math.cos(a) * L / 2, Math.sin(a) * L / 2, 0);
       arm.rotation.z = a;
       g.add(arm);
-      const rotor = new THREE.Mesh(new THREE.CylinderGeometry(0.06, 0.06, 0.005, 24),
-        new THREE.MeshLambertMaterial({ color, transparent: true, opacity: 0.45 }));
+      const rotor = new THREE.Mesh(GEOMETRY.rotor, m.rotor);
       rotor.rotation.x = Math.PI / 2;
       rotor.position.set(Math.cos(a) * L, Math.sin(a) * L, 0.02);
       g.add(rotor);
     }
-    const axes = new THREE.AxesHelper(0.25);  // body x red, y green, z blue
-    g.add(axes);
+    g.add(new THREE.AxesHelper(0.25));  // body x red, y green, z blue
     return g;
   }
 
-  function sphere(color, r) {
-    return new THREE.Mesh(new THREE.SphereGeometry(r, 16, 12), new THREE.MeshBasicMaterial({ color }));
-  }
-
-  // Per run: its vehicle, trail and markers (built for every run once).
-  const views = DATA.runs.map((run) => {
+  // Per run: its vehicle, trail and markers, built when its experiment is
+  // first shown.
+  const views = DATA.runs.map((run) => ({ run, built: false }));
+  function buildView(view) {
+    if (view.built) return;
+    const run = view.run;
     const vehicle = makeVehicle(run.color);
     const points = new Float32Array(run.t.length * 3);
     for (let i = 0; i < run.t.length; i++) {
@@ -64,20 +83,22 @@
     }
     const geometry = new THREE.BufferGeometry();
     geometry.setAttribute("position", new THREE.BufferAttribute(points, 3));
-    const trail = new THREE.Line(geometry, new THREE.LineBasicMaterial({ color: run.color }));
-    const start = sphere(0x333333, 0.04);
+    const trail = new THREE.Line(geometry, materialsOf(run.color).line);
+    const start = new THREE.Mesh(GEOMETRY.start, START_MATERIAL);
     start.position.set(run.x[0], run.y[0], run.z[0]);
     const n = run.t.length - 1;
-    const end = sphere(run.color, 0.03);
+    const end = new THREE.Mesh(GEOMETRY.end, materialsOf(run.color).marker);
     end.position.set(run.x[n], run.y[n], run.z[n]);
     const group = new THREE.Group();
     group.add(vehicle, trail, start, end);
     scene.add(group);
-    return { run, vehicle, trail, group };
-  });
+    Object.assign(view, { vehicle, trail, group, built: true });
+  }
 
   function visibleViews() {
-    return views.filter((v) => v.run.experiment === state.experiment);
+    const shown = views.filter((v) => v.run.experiment === state.experiment);
+    shown.forEach(buildView);
+    return shown;
   }
 
   // The sample at or before t (the data is decimated: its own accuracy).
@@ -210,6 +231,7 @@
 
   function update() {
     for (const v of views) {
+      if (!v.built) continue;
       const shown = v.run.experiment === state.experiment && !state.hidden.has(v.run.label);
       v.group.visible = shown;
       if (!shown) continue;
