@@ -67,7 +67,20 @@ Table ReadCsv(const fs::path& p) {
 
 struct Run {
   std::string experiment, label, file;
+  std::vector<double> goal;  // the set-point reference's p_W, when known
 };
+
+// The set-point goal of a resolved diagram (run.json's "diagram").
+std::vector<double> GoalOf(const nlohmann::json& diagram) {
+  if (!diagram.is_object() || !diagram.contains("blocks") || !diagram["blocks"].is_array())
+    return {};
+  for (const auto& b : diagram["blocks"])
+    if (b.value("type", "") == "setpoint_reference" && b.contains("params") &&
+        b["params"].contains("p_W") && b["params"]["p_W"].is_array() &&
+        b["params"]["p_W"].size() == 3)
+      return b["params"]["p_W"].get<std::vector<double>>();
+  return {};
+}
 
 std::vector<Run> FindRuns(const fs::path& dir) {
   std::vector<Run> runs;
@@ -84,7 +97,8 @@ std::vector<Run> FindRuns(const fs::path& dir) {
           const std::string label = stem.rfind(experiment + "_", 0) == 0
                                         ? stem.substr(experiment.size() + 1)
                                         : stem;
-          runs.push_back({experiment, label, csv});
+          runs.push_back({experiment, label, csv,
+                          r.contains("diagram") ? GoalOf(r["diagram"]) : std::vector<double>{}});
         }
         if (!runs.empty()) return runs;
       }
@@ -92,7 +106,17 @@ std::vector<Run> FindRuns(const fs::path& dir) {
       // Not reproduce's: look at the files.
     }
   }
-  if (fs::is_regular_file(dir / "log.csv", ec)) runs.push_back({"run", "run", "log.csv"});
+  if (fs::is_regular_file(dir / "log.csv", ec)) {
+    std::vector<double> goal;
+    if (std::ifstream in(dir / "run.json"); in) {
+      try {
+        const nlohmann::json j = nlohmann::json::parse(in);
+        if (j.contains("diagram")) goal = GoalOf(j["diagram"]);
+      } catch (const nlohmann::json::exception&) {
+      }
+    }
+    runs.push_back({"run", "run", "log.csv", goal});
+  }
   if (fs::is_directory(dir / "runs", ec)) {
     std::vector<fs::path> entries;
     for (const auto& e : fs::directory_iterator(dir / "runs")) entries.push_back(e.path());
@@ -105,10 +129,10 @@ std::vector<Run> FindRuns(const fs::path& dir) {
         const size_t u = stem.rfind('_');
         runs.push_back({u == std::string::npos ? "runs" : stem.substr(0, u),
                         u == std::string::npos ? stem : stem.substr(u + 1),
-                        "runs/" + e.filename().string()});
+                        "runs/" + e.filename().string(), {}});
       } else if (fs::is_regular_file(e / "log.csv", ec)) {
         runs.push_back({"worst runs", e.filename().string(),
-                        "runs/" + e.filename().string() + "/log.csv"});
+                        "runs/" + e.filename().string() + "/log.csv", {}});
       }
     }
   }
@@ -172,6 +196,14 @@ std::string RunJson(const Run& run, Table t, double rate_hz, const std::string& 
   if (!t.rows.empty() && picked.back() != t.rows.size() - 1) picked.push_back(t.rows.size() - 1);
   std::string s = "{\"experiment\":" + Quote(run.experiment) + ",\"label\":" + Quote(run.label) +
                   ",\"file\":" + Quote(run.file) + ",\"color\":" + Quote(color);
+  if (run.goal.size() == 3) {
+    s += ",\"goal\":[";
+    for (int c = 0; c < 3; ++c) {
+      if (c) s += ',';
+      AppendNumber(s, run.goal[c]);
+    }
+    s += ']';
+  }
   auto series = [&](const char* name, auto value) {
     s += std::string(",\"") + name + "\":[";
     for (size_t j = 0; j < picked.size(); ++j) {

@@ -86,6 +86,15 @@ for (const exp of experiments) {
   }
 }
 
+// The goal marker of each experiment, from run.json's set-point reference.
+const GOALS = { exp1_direction_change: [0, 3, 0], exp2_yaw_step: [0, 3, 0], exp3_diagonal: [3, 3, 0] };
+for (const exp of experiments) {
+  await page.evaluate((e) => window.roterrView.selectExperiment(e), exp);
+  const goals = await page.evaluate(() => window.roterrView.goals());
+  check(goals.length === 1 && goals[0].every((c, k) => Math.abs(c - GOALS[exp][k]) < 1e-9),
+        `${exp}: one goal marker at ${JSON.stringify(goals[0])}`);
+}
+
 // Toggling a metric hides it in the scene and the plots.
 await page.evaluate(() => window.roterrView.selectExperiment("exp2_yaw_step"));
 await page.evaluate(() => window.roterrView.toggle("B", false));

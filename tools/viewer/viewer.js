@@ -95,6 +95,29 @@
     Object.assign(view, { vehicle, trail, group, built: true });
   }
 
+  // The goals (set-point references) of the shown experiment: a ring on
+  // the ground's level at each, green.
+  const goalGroup = new THREE.Group();
+  scene.add(goalGroup);
+  const GOAL_GEOMETRY = new THREE.TorusGeometry(0.12, 0.012, 8, 32);
+  const GOAL_MATERIAL = new THREE.MeshBasicMaterial({ color: 0x00aa00 });
+  let goals = [];
+  function showGoals() {
+    goalGroup.clear();
+    const seen = new Set();
+    goals = [];
+    for (const v of views) {
+      if (v.run.experiment !== state.experiment || !v.run.goal) continue;
+      const key = v.run.goal.join(",");
+      if (seen.has(key)) continue;
+      seen.add(key);
+      const ring = new THREE.Mesh(GOAL_GEOMETRY, GOAL_MATERIAL);
+      ring.position.set(...v.run.goal);
+      goalGroup.add(ring);
+      goals.push(v.run.goal.slice());
+    }
+  }
+
   function visibleViews() {
     const shown = views.filter((v) => v.run.experiment === state.experiment);
     shown.forEach(buildView);
@@ -251,6 +274,7 @@
     $("experiment").value = name;
     buildLegend();
     buildPlots();
+    showGoals();
     setCamera("3d");
     setTime(state.t);
   }
@@ -312,6 +336,7 @@
     selectExperiment,
     setTime,
     time: () => state.t,
+    goals: () => goals.map((g) => g.slice()),
     toggle,
     play: (on) => { state.playing = on; },
     plots: () => plots.map((p) => ({ key: p.key, shown: p.runs.map((r, i) => ({ label: r.label, show: p.u.series[i + 1].show })) })),
