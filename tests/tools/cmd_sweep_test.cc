@@ -150,6 +150,21 @@ TEST(SweepCliTest, BadInputExitsTwoNamingTheFileAndPath) {
   EXPECT_NE(r.err.find("missing.json"), std::string::npos) << r.err;
 }
 
+TEST(ViewCliTest, AFolderWithoutRunsOrColumnsIsNamed) {
+  const fs::path dir = WorkDir();
+  fs::create_directories(dir / "empty");
+  Result r = RunRoterr(dir, "view '" + (dir / "empty").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("empty: no runs to view"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "empty" / "view" / "index.html"));
+  // A log without the attitude: the missing columns are named.
+  fs::create_directories(dir / "run");
+  WriteFile(dir / "run" / "log.csv", "time,position_W.x,position_W.y,position_W.z\n0,0,0,0\n");
+  r = RunRoterr(dir, "view '" + (dir / "run").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("log.csv: needs the columns time, position"), std::string::npos) << r.err;
+}
+
 TEST(SweepCliTest, ShippedSweepsLoad) {
   const fs::path dir = WorkDir();
   for (const char* name : {"so3_recovery", "yaw_step", "gains"}) {
