@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -149,6 +152,41 @@ void AppendNumber(std::string& out, double v) {
   out += b;
 }
 
+// Base64 (RFC 4648, with padding) of raw bytes.
+std::string Base64(const unsigned char* bytes, size_t n) {
+  static const char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((n + 2) / 3 * 4);
+  for (size_t i = 0; i < n; i += 3) {
+    const uint32_t b = (uint32_t{bytes[i]} << 16) | (i + 1 < n ? uint32_t{bytes[i + 1]} << 8 : 0u) |
+                       (i + 2 < n ? uint32_t{bytes[i + 2]} : 0u);
+    out += kAlphabet[(b >> 18) & 63];
+    out += kAlphabet[(b >> 12) & 63];
+    out += i + 1 < n ? kAlphabet[(b >> 6) & 63] : '=';
+    out += i + 2 < n ? kAlphabet[b & 63] : '=';
+  }
+  return out;
+}
+
+// Numbers as the base64 of their little-endian IEEE 754 bytes (float64 or
+// float32): the page decodes them into typed arrays without parsing text.
+template <typename Float, typename Bits>
+std::string EncodeSeries(const std::vector<double>& values) {
+  static_assert(std::numeric_limits<Float>::is_iec559 && sizeof(Float) == sizeof(Bits));
+  std::vector<unsigned char> bytes;
+  bytes.reserve(values.size() * sizeof(Float));
+  for (double v : values) {
+    const Float f = static_cast<Float>(v);
+    Bits bits;
+    std::memcpy(&bits, &f, sizeof bits);
+    // Least significant byte first, whatever this machine's byte order.
+    for (size_t k = 0; k < sizeof bits; ++k)
+      bytes.push_back(static_cast<unsigned char>(bits >> (8 * k)));
+  }
+  return Base64(bytes.data(), bytes.size());
+}
+
 std::string Quote(const std::string& s) {
   std::string o = "\"";
   for (char c : s) {
@@ -204,15 +242,18 @@ std::string RunJson(const Run& run, Table t, double rate_hz, const std::string& 
     }
     s += ']';
   }
+  // Time as float64 (the page compares it with set times), the rest as
+  // float32 (7 digits), each base64-encoded; non-finite values stay NaN.
+  std::vector<double> values(picked.size());
+  for (size_t j = 0; j < picked.size(); ++j) values[j] = t.rows[picked[j]][time];
+  s += ",\"t64\":\"" + EncodeSeries<double, uint64_t>(values) + "\",\"f32\":{";
+  bool first_series = true;
   auto series = [&](const char* name, auto value) {
-    s += std::string(",\"") + name + "\":[";
-    for (size_t j = 0; j < picked.size(); ++j) {
-      if (j) s += ',';
-      AppendNumber(s, value(t.rows[picked[j]]));
-    }
-    s += ']';
+    for (size_t j = 0; j < picked.size(); ++j) values[j] = value(t.rows[picked[j]]);
+    s += std::string(first_series ? "\"" : ",\"") + name + "\":\"" +
+         EncodeSeries<float, uint32_t>(values) + "\"";
+    first_series = false;
   };
-  series("t", [&](const auto& r) { return r[time]; });
   for (int c = 0; c < 3; ++c) {
     const char* n[] = {"x", "y", "z"};
     series(n[c], [&](const auto& r) { return r[x + c]; });
@@ -253,7 +294,7 @@ std::string RunJson(const Run& run, Table t, double rate_hz, const std::string& 
       return std::remainder(yb - yd, 2 * M_PI) * 180.0 / M_PI;
     });
   }
-  return s + "}";
+  return s + "}}";
 }
 
 void CopyFile(const fs::path& from, const fs::path& to) {

@@ -49,19 +49,17 @@ page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
 page.on("pageerror", (e) => errors.push(String(e)));
 page.on("request", (r) => { if (!r.url().startsWith("file://")) requests.push(r.url()); });
 
-const t0 = Date.now();
+// The page is ready once its first frame is drawn. Its load time is
+// measured by scripts/viewer_bench.mjs, not here; this only waits (a hang
+// guard).
 await page.goto(url.pathToFileURL(page_file).href);
-await page.waitForFunction(() => window.roterrView && window.roterrView.ready, null, { timeout: 10000 });
-const loadMs = Date.now() - t0;
+await page.waitForFunction(() => window.roterrView && window.roterrView.ready, null, { timeout: 60000 });
 const inPage = await page.evaluate(() => window.roterrView.loadMs);
-console.log(`page loaded with ${runJson.runs.length} runs: ready ${inPage.ready.toFixed(0)} ms after ` +
-            `navigation start (scripts and data parsed at ${inPage.scripts.toFixed(0)} ms), ` +
-            `${loadMs} ms as the test saw it; ` +
-            `view folder ${(fs.readdirSync(path.join(work, "view")).reduce(
-              (a, f) => a + fs.statSync(path.join(work, "view", f)).size, 0) / 1e6).toFixed(2)} MB`);
-// The goal is 1 s on a desktop; this allows a slow, busy 2-core machine
-// with software WebGL.
-check(inPage.ready < 5000, `ready in under 5 s (${inPage.ready.toFixed(0)} ms)`);
+console.log(`page loaded with ${runJson.runs.length} runs: first frame ${inPage.firstFrame.toFixed(0)} ms ` +
+            `after navigation start in a just-started browser (scripts and data parsed at ` +
+            `${inPage.scripts.toFixed(0)} ms, built at ${inPage.built.toFixed(0)} ms)`);
+check(inPage.scripts <= inPage.built && inPage.built <= inPage.firstFrame,
+      "load times in order: scripts parsed, scene and plots built, first frame");
 
 const experiments = await page.evaluate(() => window.roterrView.experiments());
 check(experiments.length === 3, `three experiments (${experiments})`);
@@ -128,6 +126,22 @@ const stats = await page.evaluate(() => {
 });
 check(stats.fraction > 0.01 && stats.colours > 20,
       `the scene is drawn: ${(100 * stats.fraction).toFixed(1)} % non-white pixels, ${stats.colours} colours`);
+// The plots are drawn too (their canvases are CPU-backed): each has lines
+// in colour (axes and labels are grey), in several of the metrics' hues.
+const plotStats = await page.evaluate(() => [...document.querySelectorAll("#plots canvas")].map((c) => {
+  const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+  let coloured = 0;
+  const hues = new Set();
+  for (let i = 0; i < d.length; i += 4) {
+    const hi = Math.max(d[i], d[i + 1], d[i + 2]), lo = Math.min(d[i], d[i + 1], d[i + 2]);
+    if (d[i + 3] < 128 || hi - lo < 80) continue;
+    coloured++;
+    hues.add((d[i] >> 6) * 16 + (d[i + 1] >> 6) * 4 + (d[i + 2] >> 6));
+  }
+  return { coloured, hues: hues.size };
+}));
+check(plotStats.length >= 5 && plotStats.every((p) => p.coloured > 300 && p.hues >= 4),
+      `every plot is drawn: ${plotStats.map((p) => `${p.coloured} coloured px in ${p.hues} hues`).join(", ")}`);
 await page.screenshot({ path: screenshotPath });
 check(fs.statSync(screenshotPath).size > 20000, `screenshot written to ${screenshotPath}`);
 

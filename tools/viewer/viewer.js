@@ -5,28 +5,66 @@
   "use strict";
   const scriptStart = performance.now();  // data.js and the libraries are parsed by now
   const DATA = window.ROTERR_DATA;
+  // Each run's series arrive as base64 of little-endian float64 (time) and
+  // float32 (the rest): typed arrays, with no number text to parse.
+  function decode(base64, Type) {
+    const bytes = atob(base64);
+    const buffer = new ArrayBuffer(bytes.length);
+    const u8 = new Uint8Array(buffer);
+    for (let i = 0; i < bytes.length; i++) u8[i] = bytes.charCodeAt(i);
+    return new Type(buffer);
+  }
+  for (const run of DATA.runs) {
+    run.t = decode(run.t64, Float64Array);
+    for (const [key, value] of Object.entries(run.f32)) run[key] = decode(value, Float32Array);
+    delete run.t64;
+    delete run.f32;
+  }
   const $ = (id) => document.getElementById(id);
   const experiments = [...new Set(DATA.runs.map((r) => r.experiment))];
   const state = { experiment: experiments[0], t: 0, playing: false, speed: 1, hidden: new Set() };
 
   // ---------------------------------------------------------------- scene
   const sceneDiv = $("scene");
-  const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+  // Unlit materials and no multisampling: a browser without a GPU
+  // (software WebGL, as headless chromium) compiles and draws the first
+  // frame in half the time, and the small vehicles look the same.
+  const renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
   renderer.setPixelRatio(window.devicePixelRatio || 1);
   renderer.setClearColor(0xffffff);
   sceneDiv.appendChild(renderer.domElement);
   const scene = new THREE.Scene();
-  scene.add(new THREE.AmbientLight(0xffffff, 0.7));
-  const sun = new THREE.DirectionalLight(0xffffff, 0.6);
-  sun.position.set(3, -4, 8);
-  scene.add(sun);
   const camera = new THREE.PerspectiveCamera(45, 1, 0.01, 500);
   camera.up.set(0, 0, 1);  // world z up, as the runs' frame W
   const controls = new THREE.OrbitControls(camera, renderer.domElement);
-  const grid = new THREE.GridHelper(20, 40, 0x999999, 0xdddddd);
-  grid.rotation.x = Math.PI / 2;  // the x-y plane
-  scene.add(grid);
-  scene.add(new THREE.AxesHelper(0.5));
+  // Lines in one colour each (no per-vertex colours, as three's grid and
+  // axes helpers have): the whole scene needs two shader programs.
+  function segments(points, material) {
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute("position", new THREE.Float32BufferAttribute(points, 3));
+    return new THREE.LineSegments(geometry, material);
+  }
+  // The ground grid in the x-y plane: 20 m, a line every 0.5 m.
+  const gridPoints = [];
+  for (let k = -20; k <= 20; k++) {
+    const c = k / 2;
+    gridPoints.push(c, -10, 0, c, 10, 0, -10, c, 0, 10, c, 0);
+  }
+  scene.add(segments(gridPoints, new THREE.LineBasicMaterial({ color: 0xdddddd })));
+  // Axes x red, y green, z blue; one geometry per axis, scaled per use.
+  const AXIS_MATERIALS = [0xff0000, 0x00aa00, 0x0000ff].map((color) => new THREE.LineBasicMaterial({ color }));
+  const AXIS_GEOMETRIES = [[1, 0, 0], [0, 1, 0], [0, 0, 1]].map((e) => {
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute("position", new THREE.Float32BufferAttribute([0, 0, 0, ...e], 3));
+    return geometry;
+  });
+  function makeAxes(size) {
+    const g = new THREE.Group();
+    for (let i = 0; i < 3; i++) g.add(new THREE.LineSegments(AXIS_GEOMETRIES[i], AXIS_MATERIALS[i]));
+    g.scale.setScalar(size);
+    return g;
+  }
+  scene.add(makeAxes(0.5));
 
   // A quadrotor: body, four arms and rotors in the X, and its body axes.
   // Geometries are shared by every vehicle, materials by a colour's.
@@ -42,8 +80,8 @@
   function materialsOf(color) {
     if (!materials.has(color))
       materials.set(color, {
-        solid: new THREE.MeshLambertMaterial({ color }),
-        rotor: new THREE.MeshLambertMaterial({ color, transparent: true, opacity: 0.45 }),
+        solid: new THREE.MeshBasicMaterial({ color }),
+        rotor: new THREE.MeshBasicMaterial({ color, transparent: true, opacity: 0.45 }),
         marker: new THREE.MeshBasicMaterial({ color }),
         line: new THREE.LineBasicMaterial({ color }),
       });
@@ -66,7 +104,7 @@
       rotor.position.set(Math.cos(a) * L, Math.sin(a) * L, 0.02);
       g.add(rotor);
     }
-    g.add(new THREE.AxesHelper(0.25));  // body x red, y green, z blue
+    g.add(makeAxes(0.25));  // body x red, y green, z blue
     return g;
   }
 
@@ -183,12 +221,17 @@
     for (const [key, label] of PLOTS) {
       if (!runs.some((r) => r[key])) continue;
       // Every run resampled on the longest run's times (same rate).
-      const data = [t];
-      for (const r of runs) data.push(t.map((_, i) => (r[key] && i < r[key].length ? r[key][i] : null)));
+      const data = [Array.from(t)];
+      for (const r of runs) {
+        const column = new Array(t.length).fill(null);
+        const v = r[key];
+        if (v) for (let i = 0; i < Math.min(v.length, t.length); i++) if (Number.isFinite(v[i])) column[i] = v[i];
+        data.push(column);
+      }
       const el = document.createElement("div");
       el.className = "plot";
       div.appendChild(el);
-      const u = new uPlot({
+      const u = withCpuCanvas(() => new uPlot({
         width: Math.max(div.clientWidth - 12, 200), height: 110, legend: { show: false },
         cursor: { sync: { key: "roterr" }, drag: { x: false, y: false } },
         scales: { x: { time: false } },
@@ -196,13 +239,27 @@
         series: [{ label: "t" }, ...runs.map((r) => ({ label: r.label, stroke: r.color, width: 1.3,
           show: !state.hidden.has(r.label) }))],
         hooks: { draw: [(u) => drawCursor(u)] },
-      }, data, el);
+      }, data, el));
       u.over.addEventListener("click", () => {
         const left = u.cursor.left;
         if (left != null && left >= 0) setTime(u.posToVal(left, "x"));
       });
       plots.push({ u, key, runs });
     }
+  }
+
+  // uPlot's canvases asked for as CPU-backed (the willReadFrequently hint):
+  // a browser drawing 2-D canvases through software WebGL (SwiftShader:
+  // no GPU, as in headless chromium) spends a second on the plots' lines
+  // otherwise, and small plots draw as fast on the CPU anywhere.
+  function withCpuCanvas(make) {
+    const proto = HTMLCanvasElement.prototype;
+    const getContext = proto.getContext;
+    proto.getContext = function (type, options) {
+      return getContext.call(this, type,
+                             type === "2d" ? { ...options, willReadFrequently: true } : options);
+    };
+    try { return make(); } finally { proto.getContext = getContext; }
   }
 
   function drawCursor(u) {
@@ -289,6 +346,11 @@
     last = now;
     controls.update();
     renderer.render(scene, camera);
+    if (!window.roterrView.ready) {
+      // The first frame is drawn: the page is loaded.
+      window.roterrView.loadMs.firstFrame = performance.now();
+      window.roterrView.ready = true;
+    }
     requestAnimationFrame(frame);
   }
 
@@ -348,8 +410,9 @@
       meshColor: "#" + v.vehicle.children[0].material.color.getHexString(),
     })),
     // Milliseconds from navigation start: until this script ran (HTML,
-    // libraries and data.js parsed), and until the page was ready.
-    loadMs: { scripts: scriptStart, ready: performance.now() },
-    ready: true,
+    // libraries and data.js parsed), until the scene and plots were built,
+    // and until the first frame was drawn (then ready is true).
+    loadMs: { scripts: scriptStart, built: performance.now(), firstFrame: null },
+    ready: false,
   };
 })();
