@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Simbody.h>
@@ -390,11 +391,34 @@ void SimbodyQuadrotorModel::CalcDerivativesByOperators(
   m.zero_udot.setToZero();
   m.matter.calcResidualForceIgnoringConstraints(s, m.mobility_forces, m.body_forces,
                                                 m.zero_udot, m.residual);
-  m.residual.negateInPlace();
-  m.matter.multiplyByMInv(s, m.residual, m.udot);
   const Vector& qdot = s.getQDot();
   std::memcpy(xdot, qdot.getContiguousScalarData(), num_q_ * sizeof(double));
-  for (int i = 0; i < num_u_; ++i) xdot[num_q_ + i] = m.udot[i];
+  if (m.rotor_bodies) {
+    m.residual.negateInPlace();
+    m.matter.multiplyByMInv(s, m.residual, m.udot);
+    for (int i = 0; i < num_u_; ++i) xdot[num_q_ + i] = m.udot[i];
+    return;
+  }
+  // One body on a Free mobilizer, whose u are the body's angular velocity
+  // and origin velocity in Ground (H = identity): M is the body's 6x6
+  // spatial inertia matrix about its origin in Ground, which Simbody
+  // keeps, and a Cholesky solve with it is several times cheaper than the
+  // M^-1 operator (whose articulated-body inertias invert a 6x6 matrix
+  // through LAPACK at every call). M is symmetric positive definite.
+  const SpatialMat I_G = m.frame.calcBodySpatialInertiaMatrixInGround(s);
+  ::Eigen::Matrix<double, 6, 6> M;
+  ::Eigen::Matrix<double, 6, 1> f;
+  for (int bi = 0; bi < 2; ++bi) {
+    for (int i = 0; i < 3; ++i) {
+      f[3 * bi + i] = -m.residual[3 * bi + i];
+      for (int bj = 0; bj < 2; ++bj)
+        for (int j = 0; j < 3; ++j) M(3 * bi + i, 3 * bj + j) = I_G(bi, bj)(i, j);
+    }
+  }
+  const ::Eigen::LLT<::Eigen::Matrix<double, 6, 6>> llt(M);
+  if (llt.info() != ::Eigen::Success)
+    throw SimulationError("SimbodyQuadrotorModel: the body's spatial inertia is not positive definite");
+  ::Eigen::Map<::Eigen::Matrix<double, 6, 1>>(xdot + num_q_) = llt.solve(f);
 }
 
 void SimbodyQuadrotorModel::ReadOutputs(const double* x, ::Eigen::Vector3d* p_W,

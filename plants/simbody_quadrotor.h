@@ -64,7 +64,9 @@ class SimbodyQuadrotorModel {
     /// Stage::Velocity of a system that has no force elements, and solves
     /// M udot = f_applied - f_inertial with two operators that need no
     /// more: calcResidualForceIgnoringConstraints at udot = 0 (there are no
-    /// constraints) and multiplyByMInv. The default: it skips Simbody's
+    /// constraints), then a Cholesky solve with the body's spatial inertia
+    /// matrix in Ground (rotors as forces: one body, M is that matrix) or
+    /// multiplyByMInv (rotor bodies). The default: it skips Simbody's
     /// Dynamics and Acceleration stages, its force subsystem and the input
     /// measures' bookkeeping.
     kOperators,
