@@ -48,7 +48,7 @@ void RotationErrorMetric::CalcErrorB(const LeafContext& context,
   const Eigen::Matrix3d R_WB = R_WB_->EvalRotation(context);
   const Eigen::Matrix3d R_WD = R_WD_->EvalRotation(context);
   Eigen::Map<Eigen::Vector3d>(e_R_B.data()) =
-      EvalMetric(id_, R_WB, R_WD, context.params<MetricParams>().options());
+      EvalMetricPrevalidated(id_, R_WB, R_WD, context.params<MetricParams>().options());
 }
 
 std::string MetricBlockTypeName(MetricId id) {

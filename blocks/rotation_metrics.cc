@@ -393,6 +393,12 @@ Eigen::Vector3d EvalMetric(MetricId id, const Eigen::Matrix3d& R_WB,
                            const Eigen::Matrix3d& R_WD,
                            const MetricOptions& options) {
   options.Validate();
+  return EvalMetricPrevalidated(id, R_WB, R_WD, options);
+}
+
+Eigen::Vector3d EvalMetricPrevalidated(MetricId id, const Eigen::Matrix3d& R_WB,
+                                       const Eigen::Matrix3d& R_WD,
+                                       const MetricOptions& options) {
   switch (id) {
     case MetricId::kA: return MetricA(R_WB, R_WD);
     case MetricId::kB: return MetricB(R_WB, R_WD);

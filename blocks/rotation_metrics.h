@@ -210,6 +210,13 @@ Eigen::Vector3d EvalMetric(MetricId id, const Eigen::Matrix3d& R_WB,
                            const Eigen::Matrix3d& R_WD,
                            const MetricOptions& options = MetricOptions{});
 
+/// EvalMetric for options that are already known to be valid (a metric
+/// block's parameters are validated when they are set): no check per call,
+/// for the control loop. Invalid options give unspecified results.
+Eigen::Vector3d EvalMetricPrevalidated(MetricId id, const Eigen::Matrix3d& R_WB,
+                                       const Eigen::Matrix3d& R_WD,
+                                       const MetricOptions& options);
+
 /// Looks a metric up by its Table I letter ("A".."G", "ZYX"), its
 /// descriptive name or its block type name (metric_<name>),
 /// case-insensitively:

@@ -141,15 +141,28 @@ void Context::Init() {
   out_offset_.resize(n_out);
   outs_.resize(n_out);
   out_abstract_.resize(n_out);
+  // Outputs something reads (a block's input, an exported output) come
+  // first in the buffer, so the simulator's finite check covers them as one
+  // prefix; others are evaluated only when looked up (OutputIndex), which
+  // extends the prefix to them.
+  std::vector<bool> consumed(n_out, false);
+  for (const auto& slot : f.slots)
+    if (slot.source_output >= 0) consumed[slot.source_output] = true;
+  for (int g : f.root_output)
+    if (g >= 0) consumed[g] = true;
   int off = 0;
-  for (int g = 0; g < n_out; ++g) {
-    const auto& o = f.outputs[g];
-    const LeafSystem& s = *f.leaves[o.leaf].system;
-    const OutputPort& port = s.get_output_port(o.port);
-    out_offset_[g] = off;
-    off += port.size();
-    if (port.type() == PortType::kAbstract)
-      out_abstract_[g] = s.AllocateAbstractOutput(o.port);
+  for (bool first_pass : {true, false}) {
+    for (int g = 0; g < n_out; ++g) {
+      if (consumed[g] != first_pass) continue;
+      const auto& o = f.outputs[g];
+      const LeafSystem& s = *f.leaves[o.leaf].system;
+      const OutputPort& port = s.get_output_port(o.port);
+      out_offset_[g] = off;
+      off += port.size();
+      if (port.type() == PortType::kAbstract)
+        out_abstract_[g] = s.AllocateAbstractOutput(o.port);
+    }
+    if (first_pass) checked_outputs_size_ = off;
   }
   out_values_.assign(off, 0.0);
   // Cache entries.
@@ -438,7 +451,11 @@ int Context::OutputIndex(const OutputPort& port) const {
   if (port.type() == PortType::kAbstract)
     throw InputError("output port '" + port.FullName() +
                      "' is abstract; use EvalAbstractOutput");
-  return it->second;
+  // Whoever looks an output up reads it: the finite check covers it from now.
+  const int g = it->second;
+  const int end = out_offset_[g] + port.size();
+  if (end > checked_outputs_size_) checked_outputs_size_ = end;
+  return g;
 }
 
 const double* Context::EvalOutput(const OutputPort& port) const {

@@ -221,6 +221,10 @@ class Context {
   const FlatSystem& flat() const { return *flat_; }
   /// The numeric output cache, for the simulator's finite-value check.
   const std::vector<double>& output_buffer() const { return out_values_; }
+  /// The leading part of output_buffer() that anything can read: the
+  /// outputs feeding an input or exported, and those looked up with
+  /// OutputIndex (or EvalOutput). The rest is never evaluated.
+  int checked_outputs_size() const { return checked_outputs_size_; }
   int output_offset(int g) const { return out_offset_[g]; }
   /// Marks every cached value stale.
   void Invalidate() {
@@ -273,6 +277,7 @@ class Context {
   // Output cache, one entry per global output.
   mutable std::vector<double> out_values_;
   std::vector<int> out_offset_;
+  mutable int checked_outputs_size_ = 0;
   mutable std::vector<OutEntry> outs_;
   mutable std::vector<std::unique_ptr<AbstractValue>> out_abstract_;
 

@@ -374,27 +374,38 @@ void Simulator::BeforeStep() {
              "capped by step_s needs a larger step_s)"));
 }
 
+namespace {
+// x = x0 + a k over n entries of three distinct arrays.
+void Axpy(int n, const double* __restrict x0, double a, const double* __restrict k,
+          double* __restrict x) {
+  for (int i = 0; i < n; ++i) x[i] = x0[i] + a * k[i];
+}
+}  // namespace
+
 void Simulator::StepRk4(double h, bool check_outputs) {
   // Plain loops over raw arrays, stages written straight into the
   // context's state: for the state sizes of block diagrams this is
   // measurably cheaper than Eigen's dynamic-size expressions and copies.
+  // The arrays are distinct buffers (restrict: no aliasing checks in the
+  // vectorized loops).
   const double t = context_->time();
   const int n = static_cast<int>(x0_.size());
-  double* x0 = x0_.data();
-  const double *k1 = k1_.data(), *k2 = k2_.data(), *k3 = k3_.data(), *k4 = k4_.data();
+  double* __restrict x0 = x0_.data();
+  const double* __restrict k1 = k1_.data();
+  const double* __restrict k2 = k2_.data();
+  const double* __restrict k3 = k3_.data();
+  const double* __restrict k4 = k4_.data();
   std::copy_n(context_->continuous_state().data(), n, x0);
   EvalDerivativesAtContext(&k1_);
-  double* x = context_->SetTimeAndWriteContinuousState(t + 0.5 * h);
-  for (int i = 0; i < n; ++i) x[i] = x0[i] + 0.5 * h * k1[i];
+  const double h2 = 0.5 * h;
+  Axpy(n, x0, h2, k1, context_->SetTimeAndWriteContinuousState(t + h2));
   EvalDerivativesAtContext(&k2_);
-  x = context_->SetTimeAndWriteContinuousState(t + 0.5 * h);
-  for (int i = 0; i < n; ++i) x[i] = x0[i] + 0.5 * h * k2[i];
+  Axpy(n, x0, h2, k2, context_->SetTimeAndWriteContinuousState(t + h2));
   EvalDerivativesAtContext(&k3_);
-  x = context_->SetTimeAndWriteContinuousState(t + h);
-  for (int i = 0; i < n; ++i) x[i] = x0[i] + h * k3[i];
+  Axpy(n, x0, h, k3, context_->SetTimeAndWriteContinuousState(t + h));
   EvalDerivativesAtContext(&k4_);
   const double h6 = h / 6.0;
-  x = context_->SetTimeAndWriteContinuousState(t + h);
+  double* __restrict x = context_->SetTimeAndWriteContinuousState(t + h);
   for (int i = 0; i < n; ++i) x[i] = x0[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   ++num_steps_;
   if (options_.check_finite) CheckFinite(check_outputs);
@@ -524,7 +535,8 @@ void Simulator::CheckFinite(bool outputs) const {
   // Fast path: one pass over each buffer, one branch.
   const bool bad = AnyNonFinite(xc.data(), static_cast<size_t>(xc.size())) ||
                    AnyNonFinite(xd_all.data(), static_cast<size_t>(xd_all.size())) ||
-                   (outputs && AnyNonFinite(out_all.data(), out_all.size()));
+                   (outputs && AnyNonFinite(out_all.data(),
+                                            static_cast<size_t>(c.checked_outputs_size())));
   if (!bad) return;
   if (!xc.allFinite())
     for (int i = 0; i < xc.size(); ++i)
@@ -534,7 +546,7 @@ void Simulator::CheckFinite(bool outputs) const {
     for (int i = 0; i < xd.size(); ++i)
       if (!std::isfinite(xd[i])) state_error(false, i, xd[i]);
   const std::vector<double>& buf = c.output_buffer();
-  Eigen::Map<const Eigen::VectorXd> all(buf.data(), buf.size());
+  Eigen::Map<const Eigen::VectorXd> all(buf.data(), c.checked_outputs_size());
   if (!outputs || all.allFinite()) return;
   for (int g = 0; g < static_cast<int>(f.outputs.size()); ++g) {
     const auto& o = f.outputs[g];

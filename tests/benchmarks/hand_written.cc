@@ -53,6 +53,7 @@ HandWrittenRun HandWrittenCascade(const CascadeConfig& c, bool record_positions)
   const RigidBodyModel model(veh);
   const MetricId metric = MetricFromName(c.metric);
   const MetricOptions metric_options = c.metric_params.options();
+  metric_options.Validate();  // once, as a block's parameters are
   const Eigen::Matrix4d A_inv = AllocationMatrix(veh).inverse();
   MixerParams mixer;
   mixer.mode = MixerParams::Mode::kIdeal;
@@ -94,7 +95,7 @@ HandWrittenRun HandWrittenCascade(const CascadeConfig& c, bool record_positions)
       w_des_B = R_BD * r.w_D;
       alpha_des_B = R_BD * r.alpha_D;
     }
-    const Eigen::Vector3d e_R_B = EvalMetric(metric, R_WB, R_WD, metric_options);
+    const Eigen::Vector3d e_R_B = EvalMetricPrevalidated(metric, R_WB, R_WD, metric_options);
     const Eigen::Vector3d alpha_B = -c.attitude.kR_per_s2.cwiseProduct(e_R_B) -
                                     c.attitude.kw_per_s.cwiseProduct(w_B - w_des_B) -
                                     w_B.cross(w_des_B) + alpha_des_B;
