@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "roterr/framework/diagram_builder.h"
+#include "roterr/framework/primitives/constant.h"
 #include "roterr/framework/primitives/gain.h"
 #include "roterr/framework/primitives/integrator.h"
 #include "roterr/framework/primitives/logger.h"
@@ -217,6 +218,34 @@ TEST(SimulatorTest, OutputBecomingNanStopsTheRun) {
                  "became nan; the run was stopped");
   }
   EXPECT_EQ(log->log(sim.context()).num_samples(), 7);
+}
+
+// An output that nothing is connected to is never evaluated by the run,
+// so the finite check skips it; once a monitor looks it up with
+// OutputIndex and reads it, the check covers it.
+TEST(SimulatorTest, UnconnectedOutputReadByAMonitorIsChecked) {
+  DiagramBuilder b;
+  const OutputPort& signal =
+      b.AddSystem("source", std::make_unique<test::NanAfter>(0.5))->get_output_port(0);
+  b.AddSystem("rate", std::make_unique<Constant>(Eigen::VectorXd::Ones(1)));
+  b.AddSystem("x", std::make_unique<Integrator>(1));
+  b.Connect("rate.y", "x.u");
+  auto d = b.Build();
+  SimulatorOptions opt;
+  opt.step_s = 0.1;
+  {
+    Simulator sim(*d, nullptr, opt);
+    sim.AdvanceTo(1.0);  // nothing reads source.signal: no stop
+    EXPECT_NEAR(sim.context().time(), 1.0, 1e-12);
+  }
+  Simulator sim(*d, nullptr, opt);
+  const int g = sim.context().OutputIndex(signal);
+  double b_seen = 0;
+  sim.set_monitor([&](const Simulator& s) { b_seen = s.context().EvalGlobalOutput(g)[1]; }, 1);
+  const std::string e = StopMessage(&sim, 1.0);
+  EXPECT_THAT(e, HasSubstr("output 'source.signal' component b became nan"));
+  EXPECT_TRUE(std::isnan(b_seen));
+  EXPECT_LT(sim.context().time(), 0.75);
 }
 
 // Before the fix, the first trial step (0.5 s, far past x = 0 at 0.2 s)
