@@ -110,7 +110,9 @@ def main():
         f"{100 * overhead:.0f} % (goal: at most 15 %): "
         f"**{'met' if overhead <= 0.15 else 'not met'}**.",
         f"- Rigid-body plant against the Simbody plant: {rigid / forces:.0f}x faster "
-        f"(goal: at least 100x): **{'met' if rigid / forces >= 100 else 'not met'}**.",
+        f"({rate(rigid)} vs {rate(forces)} steps/s; goal: at least 100x, set when the Simbody "
+        f"plant's operator path solved with `multiplyByMInv` and ran at half its present rate): "
+        f"**{'met' if rigid / forces >= 100 else 'not met'}**.",
         f"- `BM_SimbodyDerivativePaths`, the Simbody plant's operator path against realizing "
         f"Stage::Acceleration in the same run: "
         f"{rate(statistics.mean(r['operators_steps_per_s'] for r in paths))} vs "
