@@ -218,8 +218,15 @@
     const runs = visibleViews().map((v) => v.run);
     const t = runs.reduce((a, r) => (r.t.length > a.length ? r.t : a), []);
     plots = [];
-    for (const [key, label] of PLOTS) {
-      if (!runs.some((r) => r[key])) continue;
+    const shown = PLOTS.filter(([key]) => runs.some((r) => r[key]));
+    // The plots share the panel's height (each has its title above it, so
+    // no label is cut short), down to a readable minimum; below that the
+    // panel scrolls.
+    const height = Math.max(60, Math.floor((div.clientHeight - 30) / Math.max(shown.length, 1)) - 20);
+    for (const [index, [key, label]] of shown.entries()) {
+      // Time ticks are labelled under the last plot only (the grid lines
+      // stay in all): the plots share the time axis.
+      const last = index === shown.length - 1;
       // Every run resampled on the longest run's times (same rate).
       const data = [Array.from(t)];
       for (const r of runs) {
@@ -232,10 +239,12 @@
       el.className = "plot";
       div.appendChild(el);
       const u = withCpuCanvas(() => new uPlot({
-        width: Math.max(div.clientWidth - 12, 200), height: 110, legend: { show: false },
+        title: label, width: Math.max(div.clientWidth - 12, 200), height: height + (last ? 24 : 0),
+        legend: { show: false },
         cursor: { sync: { key: "roterr" }, drag: { x: false, y: false } },
         scales: { x: { time: false } },
-        axes: [{}, { label, size: 50 }],
+        axes: [last ? { size: 30 } : { size: 6, values: (u, splits) => splits.map(() => "") },
+               { size: 50, space: 18 }],
         series: [{ label: "t" }, ...runs.map((r) => ({ label: r.label, stroke: r.color, width: 1.3,
           show: !state.hidden.has(r.label) }))],
         hooks: { draw: [(u) => drawCursor(u)] },
