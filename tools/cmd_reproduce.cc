@@ -246,16 +246,31 @@ void Reproduce(const ReproduceOptions& o) {
     (i < n_main ? summaries : extras).push_back(Summarize(*which[i], runs[i]));
   std::vector<std::vector<std::vector<double>>> rows(runs.size());
   ParallelFor(runs.size(), jobs, [&](size_t i) { rows[i] = RunCsvRows(runs[i]); });
-  // The figures' data goes first, so that the drawing overlaps the
-  // writing of the CSV files.
+  // The figures' data goes to the script from a thread of its own: the
+  // pipe takes it only as fast as the script reads, which starts once
+  // matplotlib is imported, and the CSV files are written meanwhile
+  // instead of while the figures are drawn (both need the cores).
+  std::thread sender;
+  // Joined on every way out of this scope (a CSV that cannot be written
+  // throws): the script reads all of its input, or has exited (EPIPE).
+  struct Joiner {
+    std::thread& t;
+    ~Joiner() {
+      if (t.joinable()) t.join();
+    }
+  } joiner{sender};
   if (plot) {
-    plot->Send(PlotData(runs, rows, which, labels, n_main));
-    plot->CloseInput();
+    sender = std::thread([&plot, data = PlotData(runs, rows, which, labels, n_main)] {
+      plot->Send(data);
+      plot->CloseInput();
+    });
   }
-  // The run CSVs are some 80 MB of text: format them on every thread.
-  ParallelFor(runs.size(), jobs, [&](size_t i) {
+  // The run CSVs are some 80 MB of text: format them on every thread but
+  // the one the figures' script imports matplotlib on.
+  ParallelFor(runs.size(), plot ? std::max(1, jobs - 1) : jobs, [&](size_t i) {
     WriteCsv(o.out + "/runs/" + which[i]->key + "_" + labels[i] + ".csv", header, rows[i]);
   });
+  if (sender.joinable()) sender.join();
 
   // summary.csv: every number for every run.
   std::string csv =

@@ -259,4 +259,9 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    code = main()
+    # Every figure is written and closed by now: skip the interpreter's
+    # teardown of matplotlib and numpy, a tenth of a second or more here.
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(int(code or 0))
