@@ -1,5 +1,7 @@
 #include "roterr/framework/primitives/zero_order_hold.h"
 
+#include <algorithm>
+
 namespace roterr {
 
 ZeroOrderHold::ZeroOrderHold(int size, double period_s, double offset_s)
@@ -21,7 +23,9 @@ ZeroOrderHold::ZeroOrderHold(int size, double period_s, double offset_s,
 }
 
 void ZeroOrderHold::Sample(const LeafContext& context, VectorOut next) const {
-  next = u().Eval(context);
+  // A plain copy: the sizes match by construction.
+  const double* u_now = context.EvalInput(u().index());
+  std::copy_n(u_now, next.size(), next.data());
 }
 
 }  // namespace roterr
