@@ -37,6 +37,7 @@ QuadrotorPlant::QuadrotorPlant(const QuadrotorParams& params, int engine_states,
       engine_states_(engine_states),
       engine_state_names_(std::move(engine_state_names)) {
   params_.Validate();
+  ideal_thrust_motors_ = !has_motor_state() && params_.motor_model != MotorModel::kRotorSpeed;
   const std::vector<std::string> xyz = {"x", "y", "z"};
   cmd_ = &DeclareVectorInputPort(params_.motor_model == MotorModel::kRotorSpeed
                                      ? "rotor_speed_cmd_radps"
@@ -125,6 +126,12 @@ Eigen::Vector4d QuadrotorPlant::SpeedCommand(const LeafContext& c) const {
 
 void QuadrotorPlant::DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot) const {
   const auto x = c.continuous_state();
+  if (ideal_thrust_motors_) {
+    // The commanded thrusts act at once: no motor state, no conversion.
+    EngineDerivatives(c, x.data(), Eigen::Vector4d(cmd_->EvalFixed<4>(c)),
+                      f_ext_->EvalFixed<3>(c), xdot.data());
+    return;
+  }
   const Eigen::Vector4d thrust = ActualThrust(c);
   EngineDerivatives(c, x.data(), thrust, f_ext_->EvalFixed<3>(c), xdot.data());
   if (!has_motor_state()) return;

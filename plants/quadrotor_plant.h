@@ -106,6 +106,8 @@ class QuadrotorPlant : public LeafSystem {
   Eigen::VectorXd InitialVector(const PlantInitialState& s) const;
 
   QuadrotorParams params_;
+  // Thrust motors with no lag: the actual thrust is the command.
+  bool ideal_thrust_motors_ = false;
   int engine_states_;
   std::vector<std::string> engine_state_names_;
   const InputPort *cmd_, *f_ext_;
