@@ -37,12 +37,19 @@ if (!fs.existsSync(roterr)) {
   console.error(`viewer_bench: ${roterr} does not exist; build first (cmake --build --preset release) or pass --roterr EXE`);
   process.exit(2);
 }
+const chromiumPath = process.env.ROTERR_CHROMIUM || "/usr/bin/chromium";
+if (!fs.existsSync(chromiumPath)) {
+  console.error(`viewer_bench: no browser at ${chromiumPath}; install Debian's chromium ` +
+                `(scripts/install-deps.sh) or set ROTERR_CHROMIUM`);
+  process.exit(2);
+}
 if (!Number.isInteger(reps) || reps < 1) {
   console.error(`viewer_bench: --reps must be a positive integer, got '${option("--reps")}'`);
   process.exit(2);
 }
 
 const work = fs.mkdtempSync(path.join(os.tmpdir(), "roterr-viewer-bench-"));
+process.on("exit", () => fs.rmSync(work, { recursive: true, force: true }));
 execFileSync(roterr, ["-q", "reproduce", "--plant", "rigid_body", "--no-plot", "--out", work, "--view"],
              { stdio: ["ignore", "ignore", "inherit"] });
 const viewDir = path.join(work, "view");
@@ -57,7 +64,7 @@ const dataBytes = fs.statSync(path.join(viewDir, "data.js")).size;
 
 async function loadTwice(page_file) {
   const browser = await chromium.launch({
-    executablePath: process.env.ROTERR_CHROMIUM || "/usr/bin/chromium", headless: true,
+    executablePath: chromiumPath, headless: true,
     args: ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"],
   });
   const times = [];
@@ -82,7 +89,6 @@ for (let r = 0; r < reps; r++) {
               `${view.warm.built.toFixed(0)}); baseline cold ${base.cold.firstFrame.toFixed(0)} ms, warm ` +
               `${base.warm.firstFrame.toFixed(0)} ms`);
 }
-fs.rmSync(work, { recursive: true, force: true });
 
 const median = (xs) => { const s = [...xs].sort((a, b) => a - b); return s[(s.length - 1) >> 1]; };
 const fmt = (xs) => `${median(xs).toFixed(0)} (${Math.min(...xs).toFixed(0)}-${Math.max(...xs).toFixed(0)})`;
@@ -99,7 +105,7 @@ try {
   if (m) cpu = m[1].trim();
 } catch {}
 const chromiumVersion = (() => {
-  try { return execFileSync(process.env.ROTERR_CHROMIUM || "/usr/bin/chromium", ["--version"],
+  try { return execFileSync(chromiumPath, ["--version"],
                         { encoding: "utf8", stdio: ["ignore", "pipe", "ignore"] }).trim(); }
   catch { return "chromium"; }
 })();
