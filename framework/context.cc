@@ -336,6 +336,8 @@ std::unique_ptr<Context> Context::Clone() const {
   for (size_t s = 0; s < fixed_abstract_.size(); ++s)
     c->fixed_abstract_[s] =
         fixed_abstract_[s] ? fixed_abstract_[s]->Clone() : nullptr;
+  // Outputs looked up in this context stay covered by the finite check.
+  c->checked_outputs_size_ = checked_outputs_size_;
   c->RebindLeaves();
   return c;
 }
