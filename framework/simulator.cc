@@ -374,68 +374,28 @@ void Simulator::BeforeStep() {
              "capped by step_s needs a larger step_s)"));
 }
 
-namespace {
-// The RK4 stage arithmetic over N (a compile-time size, so the loops are
-// unrolled and vectorized without run-time peeling; N = 0 is the run-time
-// size). The arrays are distinct buffers.
-template <int N>
-struct Rk4Kernel {
-  static void Axpy(int n, const double* __restrict x0, double a, const double* __restrict k,
-                   double* __restrict x) {
-    const int m = N > 0 ? N : n;
-    for (int i = 0; i < m; ++i) x[i] = x0[i] + a * k[i];
-  }
-  static void Combine(int n, const double* __restrict x0, double h6,
-                      const double* __restrict k1, const double* __restrict k2,
-                      const double* __restrict k3, const double* __restrict k4,
-                      double* __restrict x) {
-    const int m = N > 0 ? N : n;
-    for (int i = 0; i < m; ++i) x[i] = x0[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-  }
-  static void Copy(int n, const double* __restrict from, double* __restrict to) {
-    const int m = N > 0 ? N : n;
-    for (int i = 0; i < m; ++i) to[i] = from[i];
-  }
-};
-}  // namespace
-
-template <int N>
-void Simulator::StepRk4Stages(double h) {
-  using K = Rk4Kernel<N>;
-  const double t = context_->time();
-  const int n = static_cast<int>(x0_.size());
-  double* x0 = x0_.data();
-  const double *k1 = k1_.data(), *k2 = k2_.data(), *k3 = k3_.data(), *k4 = k4_.data();
-  K::Copy(n, context_->continuous_state().data(), x0);
-  EvalDerivativesAtContext(&k1_);
-  const double h2 = 0.5 * h;
-  K::Axpy(n, x0, h2, k1, context_->SetTimeAndWriteContinuousState(t + h2));
-  EvalDerivativesAtContext(&k2_);
-  K::Axpy(n, x0, h2, k2, context_->SetTimeAndWriteContinuousState(t + h2));
-  EvalDerivativesAtContext(&k3_);
-  K::Axpy(n, x0, h, k3, context_->SetTimeAndWriteContinuousState(t + h));
-  EvalDerivativesAtContext(&k4_);
-  K::Combine(n, x0, h / 6.0, k1, k2, k3, k4, context_->SetTimeAndWriteContinuousState(t + h));
-}
-
 void Simulator::StepRk4(double h, bool check_outputs) {
   // Plain loops over raw arrays, stages written straight into the
   // context's state: for the state sizes of block diagrams this is
   // measurably cheaper than Eigen's dynamic-size expressions and copies.
-  // States of up to 16 entries use kernels of their exact size.
-  switch (x0_.size()) {
-#define ROTERR_RK4_CASE(N) \
-  case N:                  \
-    StepRk4Stages<N>(h);   \
-    break;
-    ROTERR_RK4_CASE(1) ROTERR_RK4_CASE(2) ROTERR_RK4_CASE(3) ROTERR_RK4_CASE(4)
-    ROTERR_RK4_CASE(5) ROTERR_RK4_CASE(6) ROTERR_RK4_CASE(7) ROTERR_RK4_CASE(8)
-    ROTERR_RK4_CASE(9) ROTERR_RK4_CASE(10) ROTERR_RK4_CASE(11) ROTERR_RK4_CASE(12)
-    ROTERR_RK4_CASE(13) ROTERR_RK4_CASE(14) ROTERR_RK4_CASE(15) ROTERR_RK4_CASE(16)
-#undef ROTERR_RK4_CASE
-    default:
-      StepRk4Stages<0>(h);
-  }
+  const double t = context_->time();
+  const int n = static_cast<int>(x0_.size());
+  double* x0 = x0_.data();
+  const double *k1 = k1_.data(), *k2 = k2_.data(), *k3 = k3_.data(), *k4 = k4_.data();
+  std::copy_n(context_->continuous_state().data(), n, x0);
+  EvalDerivativesAtContext(&k1_);
+  double* x = context_->SetTimeAndWriteContinuousState(t + 0.5 * h);
+  for (int i = 0; i < n; ++i) x[i] = x0[i] + 0.5 * h * k1[i];
+  EvalDerivativesAtContext(&k2_);
+  x = context_->SetTimeAndWriteContinuousState(t + 0.5 * h);
+  for (int i = 0; i < n; ++i) x[i] = x0[i] + 0.5 * h * k2[i];
+  EvalDerivativesAtContext(&k3_);
+  x = context_->SetTimeAndWriteContinuousState(t + h);
+  for (int i = 0; i < n; ++i) x[i] = x0[i] + h * k3[i];
+  EvalDerivativesAtContext(&k4_);
+  const double h6 = h / 6.0;
+  x = context_->SetTimeAndWriteContinuousState(t + h);
+  for (int i = 0; i < n; ++i) x[i] = x0[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   ++num_steps_;
   if (options_.check_finite) CheckFinite(check_outputs);
 }

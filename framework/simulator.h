@@ -105,8 +105,6 @@ class Simulator {
   // state.
   void IntegrateTo(double t_target, bool events_follow);
   void StepRk4(double h, bool check_outputs);
-  template <int N>
-  void StepRk4Stages(double h);  // N: the state size, or 0 for any
   bool StepDormandPrince(double h, double* err_norm, bool check_outputs);
   double InitialStep(double t_target);
   // Throws naming the first non-finite state (or output, with outputs).
