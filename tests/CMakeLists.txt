@@ -207,6 +207,10 @@ if(ROTERR_NODE AND ROTERR_CHROMIUM AND
             ${CMAKE_CURRENT_BINARY_DIR}/viewer_screenshot.png)
   set_tests_properties(viewer_browser PROPERTIES TIMEOUT 300
     ENVIRONMENT "ROTERR_CHROMIUM=${ROTERR_CHROMIUM}")
+  # The load benchmark's bad arguments: exit 2 and a message naming them.
+  add_test(NAME viewer_bench_errors
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_bench_errors.sh ${ROTERR_NODE}
+            ${PROJECT_SOURCE_DIR}/scripts/viewer_bench.mjs $<TARGET_FILE:roterr>)
 else()
   message(STATUS "roterr: node, chromium or tools/viewer/node_modules missing; the "
                  "viewer_browser test is skipped (scripts/install-deps.sh installs them)")
