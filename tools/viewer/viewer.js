@@ -8,6 +8,7 @@
   // Each run's series arrive as base64 of little-endian float64 (time) and
   // float32 (the rest): typed arrays, with no number text to parse.
   function decode(base64, Type) {
+    if (Uint8Array.fromBase64) return new Type(Uint8Array.fromBase64(base64).buffer);
     const bytes = atob(base64);
     const buffer = new ArrayBuffer(bytes.length);
     const u8 = new Uint8Array(buffer);
@@ -26,19 +27,52 @@
 
   // ---------------------------------------------------------------- scene
   const sceneDiv = $("scene");
-  // Unlit materials and no multisampling: a browser without a GPU
-  // (software WebGL, as headless chromium) compiles and draws the first
-  // frame in half the time, and the small vehicles look the same.
-  const renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
-  renderer.setPixelRatio(window.devicePixelRatio || 1);
+  // A browser without a GPU (software WebGL, as headless chromium) pays
+  // for every round trip to its GPU process before the first frame: the
+  // canvas gets its size before its context exists (resizing a drawing
+  // buffer is one), no multisampling or stencil buffer, and one flat-colour
+  // shader program for every object (below).
+  const canvas = document.createElement("canvas");
+  const pixelRatio = window.devicePixelRatio || 1;
+  canvas.width = Math.floor(sceneDiv.clientWidth * pixelRatio);
+  canvas.height = Math.floor(sceneDiv.clientHeight * pixelRatio);
+  canvas.style.width = sceneDiv.clientWidth + "px";
+  canvas.style.height = sceneDiv.clientHeight + "px";
+  sceneDiv.appendChild(canvas);
+  // The drawing buffer is kept between frames, so the picture can be read
+  // back (saved from the browser's menu, checked by the tests).
+  const renderer = new THREE.WebGLRenderer({ canvas, antialias: false, stencil: false,
+                                             preserveDrawingBuffer: true });
+  if (pixelRatio !== 1) renderer.setPixelRatio(pixelRatio);
   renderer.setClearColor(0xffffff);
-  sceneDiv.appendChild(renderer.domElement);
+  // Every object, line or mesh, is drawn by one small unlit shader (a flat
+  // colour, optionally translucent): one tiny program to compile instead
+  // of three.js's line and mesh programs, which took a quarter of the load
+  // in software WebGL. The small vehicles look the same.
+  const FLAT_VERTEX = "precision mediump float;\nuniform mat4 modelViewMatrix;\nuniform mat4 projectionMatrix;\n" +
+    "attribute vec3 position;\nvoid main() { gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0); }";
+  const FLAT_FRAGMENT = "precision mediump float;\nuniform vec3 color;\nuniform float opacity;\n" +
+    "void main() { gl_FragColor = vec4(color, opacity); }";
+  function flat(color, opacity = 1) {
+    const material = new THREE.RawShaderMaterial({
+      vertexShader: FLAT_VERTEX, fragmentShader: FLAT_FRAGMENT,
+      uniforms: { color: { value: new THREE.Color(color) }, opacity: { value: opacity } },
+      transparent: opacity < 1,
+    });
+    material.color = material.uniforms.color.value;
+    return material;
+  }
   const scene = new THREE.Scene();
   const camera = new THREE.PerspectiveCamera(45, 1, 0.01, 500);
   camera.up.set(0, 0, 1);  // world z up, as the runs' frame W
   const controls = new THREE.OrbitControls(camera, renderer.domElement);
+  // Frames are drawn when something changed (time, camera, a toggle), not
+  // sixty times a second: an idle page costs no CPU.
+  let dirty = true;
+  const invalidate = () => { dirty = true; };
+  controls.addEventListener("change", invalidate);
   // Lines in one colour each (no per-vertex colours, as three's grid and
-  // axes helpers have): the whole scene needs two shader programs.
+  // axes helpers have), so they share the flat shader.
   function segments(points, material) {
     const geometry = new THREE.BufferGeometry();
     geometry.setAttribute("position", new THREE.Float32BufferAttribute(points, 3));
@@ -50,9 +84,9 @@
     const c = k / 2;
     gridPoints.push(c, -10, 0, c, 10, 0, -10, c, 0, 10, c, 0);
   }
-  scene.add(segments(gridPoints, new THREE.LineBasicMaterial({ color: 0xdddddd })));
+  scene.add(segments(gridPoints, flat(0xdddddd)));
   // Axes x red, y green, z blue; one geometry per axis, scaled per use.
-  const AXIS_MATERIALS = [0xff0000, 0x00aa00, 0x0000ff].map((color) => new THREE.LineBasicMaterial({ color }));
+  const AXIS_MATERIALS = [0xff0000, 0x00aa00, 0x0000ff].map((color) => flat(color));
   const AXIS_GEOMETRIES = [[1, 0, 0], [0, 1, 0], [0, 0, 1]].map((e) => {
     const geometry = new THREE.BufferGeometry();
     geometry.setAttribute("position", new THREE.Float32BufferAttribute([0, 0, 0, ...e], 3));
@@ -80,14 +114,14 @@
   function materialsOf(color) {
     if (!materials.has(color))
       materials.set(color, {
-        solid: new THREE.MeshBasicMaterial({ color }),
-        rotor: new THREE.MeshBasicMaterial({ color, transparent: true, opacity: 0.45 }),
-        marker: new THREE.MeshBasicMaterial({ color }),
-        line: new THREE.LineBasicMaterial({ color }),
+        solid: flat(color),
+        rotor: flat(color, 0.45),
+        marker: flat(color),
+        line: flat(color),
       });
     return materials.get(color);
   }
-  const START_MATERIAL = new THREE.MeshBasicMaterial({ color: 0x333333 });
+  const START_MATERIAL = flat(0x333333);
 
   function makeVehicle(color) {
     const g = new THREE.Group();
@@ -138,7 +172,7 @@
   const goalGroup = new THREE.Group();
   scene.add(goalGroup);
   const GOAL_GEOMETRY = new THREE.TorusGeometry(0.12, 0.012, 8, 32);
-  const GOAL_MATERIAL = new THREE.MeshBasicMaterial({ color: 0x00aa00 });
+  const GOAL_MATERIAL = flat(0x00aa00);
   let goals = [];
   function showGoals() {
     goalGroup.clear();
@@ -180,9 +214,11 @@
 
   function resize() {
     const w = sceneDiv.clientWidth, h = sceneDiv.clientHeight;
-    renderer.setSize(w, h);
+    const size = renderer.getSize(new THREE.Vector2());
+    if (size.x !== w || size.y !== h) renderer.setSize(w, h);
     camera.aspect = w / Math.max(h, 1);
     camera.updateProjectionMatrix();
+    invalidate();
   }
 
   function bounds() {
@@ -203,6 +239,7 @@
     else if (kind === "top") camera.position.set(c.x, c.y - 1e-3, c.z + 1.6 * size); // x-y
     else camera.position.set(c.x + size, c.y - 1.2 * size, c.z + 0.8 * size);
     controls.update();
+    invalidate();
   }
 
   // ---------------------------------------------------------------- plots
@@ -245,7 +282,7 @@
         scales: { x: { time: false } },
         axes: [last ? { size: 30 } : { size: 6, values: (u, splits) => splits.map(() => "") },
                { size: 50, space: 18 }],
-        series: [{ label: "t" }, ...runs.map((r) => ({ label: r.label, stroke: r.color, width: 1.3,
+        series: [{ label: "t" }, ...runs.map((r) => ({ label: r.label, stroke: r.color, width: 1,
           show: !state.hidden.has(r.label) }))],
         hooks: { draw: [(u) => drawCursor(u)] },
       }, data, el));
@@ -330,6 +367,7 @@
       v.vehicle.quaternion.set(r.qx[i], r.qy[i], r.qz[i], r.qw[i]).normalize();
       v.trail.geometry.setDrawRange(0, i + 1);
     }
+    invalidate();
     $("clock").textContent = "t = " + state.t.toFixed(3) + " s";
     $("slider").value = String(Math.round(1000 * state.t / duration()));
     for (const p of plots) p.u.redraw(false, false);
@@ -354,7 +392,10 @@
     }
     last = now;
     controls.update();
-    renderer.render(scene, camera);
+    if (dirty) {
+      dirty = false;
+      renderer.render(scene, camera);
+    }
     if (!window.roterrView.ready) {
       // The first frame is drawn: the page is loaded.
       window.roterrView.loadMs.firstFrame = performance.now();
