@@ -95,6 +95,8 @@ const fmt = (xs) => `${median(xs).toFixed(0)} (${Math.min(...xs).toFixed(0)}-${M
 const col = (page, kind, key = "firstFrame") => rows.map((r) => r[page][kind][key]);
 const ratios = (kind) => rows.map((r) => r.view[kind].firstFrame / r.base[kind].firstFrame);
 const warmMax = Math.max(...col("view", "warm"));
+const warmMedian = median(col("view", "warm"));
+const baseWarm = col("base", "warm");
 
 function git(...a) {
   try { return execFileSync("git", ["-C", root, ...a], { encoding: "utf8" }).trim(); } catch { return "unknown"; }
@@ -124,8 +126,10 @@ const table = [
   "",
   `- The page over the baseline, warm browser: ${ratios("warm").map((x) => x.toFixed(2)).join(" / ")}; ` +
   `cold browser: ${ratios("cold").map((x) => x.toFixed(2)).join(" / ")}.`,
-  `- Warm browser, the paper's runs loaded and drawn in at most ${warmMax.toFixed(0)} ms (goal: under 1 s): ` +
-  `**${warmMax < 1000 ? "met" : "not met"} on this machine**.`,
+  `- Warm browser, the paper's runs loaded and drawn: median ${warmMedian.toFixed(0)} ms (goal: under 1 s): ` +
+  `**${warmMedian < 1000 ? "met" : "not met"} on this machine**; the slowest of the ${reps} loads took ` +
+  `${warmMax.toFixed(0)} ms (${warmMax < 1000 ? "also" : "not"} under 1 s). Single loads scatter widely here: ` +
+  `the baseline alone took ${Math.min(...baseWarm).toFixed(0)}-${Math.max(...baseWarm).toFixed(0)} ms.`,
   `- The page's folder: ${(folderBytes / 1e6).toFixed(2)} MB, of which data.js ${(dataBytes / 1e6).toFixed(2)} MB.`,
   "",
 ].join("\n");
