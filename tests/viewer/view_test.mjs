@@ -126,6 +126,27 @@ const stats = await page.evaluate(() => {
 });
 check(stats.fraction > 0.01 && stats.colours > 20,
       `the scene is drawn: ${(100 * stats.fraction).toFixed(1)} % non-white pixels, ${stats.colours} colours`);
+// Each shown run is drawn in its own colour: the scene has pixels of it
+// (its trail and body), not just a material that says so.
+const shownColours = (await page.evaluate(() => window.roterrView.vehicles()))
+  .filter((v) => v.visible).map((v) => v.color);
+const colourCounts = await page.evaluate((colours) => {
+  const c = document.querySelector("#scene canvas");
+  const tmp = document.createElement("canvas");
+  tmp.width = c.width; tmp.height = c.height;
+  const g = tmp.getContext("2d");
+  g.drawImage(c, 0, 0);
+  const d = g.getImageData(0, 0, tmp.width, tmp.height).data;
+  const rgb = colours.map((h) => [1, 3, 5].map((k) => parseInt(h.slice(k, k + 2), 16)));
+  const counts = rgb.map(() => 0);
+  for (let i = 0; i < d.length; i += 4)
+    rgb.forEach((q, j) => {
+      if (Math.abs(d[i] - q[0]) <= 6 && Math.abs(d[i + 1] - q[1]) <= 6 && Math.abs(d[i + 2] - q[2]) <= 6) counts[j]++;
+    });
+  return counts;
+}, shownColours);
+check(shownColours.length > 0 && colourCounts.every((n) => n >= 20),
+      `every shown run is drawn in its colour: ${shownColours.map((c, j) => `${c} ${colourCounts[j]} px`).join(", ")}`);
 // The plots are drawn too (their canvases are CPU-backed): each has lines
 // in colour (axes and labels are grey), in several of the metrics' hues.
 const plotStats = await page.evaluate(() => [...document.querySelectorAll("#plots canvas")].map((c) => {
