@@ -6,6 +6,7 @@
 #include <cstring>
 #include <exception>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 #include "roterr/framework/errors.h"
@@ -187,7 +188,11 @@ void Simulator::FireEvents(double t, bool scheduled) {
             [&] { ev.event->publish(context_->leaf_at(ev.leaf)); });
   }
   if (context_->epoch() != epoch_before) fsal_valid_ = false;
-  if (options_.check_finite) CheckFinite();
+  // A scheduled firing follows a step that checked the continuous state
+  // (AdvanceTo checks it on entry too), and events change only the
+  // discrete state.
+  if (options_.check_finite)
+    CheckFinite(scheduled ? kCheckDiscrete | kCheckOutputs : kCheckAll);
 }
 
 void Simulator::Initialize() {
@@ -204,6 +209,8 @@ void Simulator::AdvanceTo(double t_final) {
                      FormatTime(t_now) + ")");
   Initialize();
   fsal_valid_ = false;  // the user may have changed the context
+  // So may the state be: checked once here, then after each change.
+  if (options_.check_finite) CheckFinite(kCheckContinuous | kCheckDiscrete);
   for (int i = 0; i < context_->num_leaves(); ++i) {
     LeafContext& lc = context_->leaf_at(i);
     lc.system().Reserve(lc, t_final);
@@ -397,7 +404,8 @@ void Simulator::StepRk4(double h, bool check_outputs) {
   x = context_->SetTimeAndWriteContinuousState(t + h);
   for (int i = 0; i < n; ++i) x[i] = x0[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   ++num_steps_;
-  if (options_.check_finite) CheckFinite(check_outputs);
+  if (options_.check_finite)
+    CheckFinite(check_outputs ? kCheckContinuous | kCheckOutputs : kCheckContinuous);
 }
 
 double Simulator::InitialStep(double t_target) {
@@ -472,30 +480,61 @@ bool Simulator::StepDormandPrince(double h, double* err_norm, bool check_outputs
   // The context already sits at (t + h, xnew) from the k7 evaluation.
   fsal_valid_ = true;
   ++num_steps_;
-  if (options_.check_finite) CheckFinite(check_outputs);
+  if (options_.check_finite)
+    CheckFinite(check_outputs ? kCheckContinuous | kCheckOutputs : kCheckContinuous);
   return true;
 }
 
 namespace {
-// Whether any of v[0..n) is NaN or infinite, i.e. has all exponent bits
-// set. Adding 1 just above the mantissa to the exponent bits carries into
-// the sign bit exactly for those, so OR-ing the sums and testing the sign
-// bit finds one: integer operations without a branch per value, which the
-// compiler turns into SIMD code.
-bool AnyNonFinite(const double* v, size_t n) {
+// The OR over v[0..n) of each value's exponent bits plus one just above
+// the mantissa: a NaN or an infinity has all exponent bits set, so the add
+// carries into the sign bit exactly for those, and the result's sign bit
+// says whether any is. Integer operations without a branch per value; the
+// compiler turns the loop into SIMD code, 4 values per instruction in the
+// AVX2 clone that CPUs with AVX2 run.
+__attribute__((target_clones("avx2", "default")))
+uint64_t NonFiniteSignBits(const double* v, size_t n) {
   constexpr uint64_t kExponent = 0x7ff0000000000000ull;
   constexpr uint64_t kExponentOne = 0x0010000000000000ull;
   uint64_t any = 0;
-  for (size_t i = 0; i < n; ++i) {
-    uint64_t bits;
-    std::memcpy(&bits, v + i, sizeof bits);
-    any |= (bits & kExponent) + kExponentOne;
+  if (n < 4) {
+    for (size_t i = 0; i < n; ++i) {
+      uint64_t bits;
+      std::memcpy(&bits, v + i, sizeof bits);
+      any |= (bits & kExponent) + kExponentOne;
+    }
+    return any;
   }
-  return (any >> 63) != 0;
+  // Blocks of four (one AVX2 instruction each, two SSE2 ones); the last
+  // block ends at n and may overlap the one before, which OR allows.
+  using Block = uint64_t __attribute__((vector_size(32)));
+  Block acc = {0, 0, 0, 0};
+  auto add = [&](size_t i) {
+    Block bits;
+    std::memcpy(&bits, v + i, sizeof bits);
+    acc |= (bits & kExponent) + kExponentOne;
+  };
+  for (size_t i = 0; i + 4 < n; i += 4) add(i);
+  add(n - 4);
+  return acc[0] | acc[1] | acc[2] | acc[3];
 }
+bool AnyNonFinite(const double* v, size_t n) { return (NonFiniteSignBits(v, n) >> 63) != 0; }
 }  // namespace
 
-void Simulator::CheckFinite(bool outputs) const {
+void Simulator::CheckFinite(unsigned what) const {
+  // One branch-free pass over each buffer; the message is built elsewhere.
+  const Context& c = *context_;
+  const Eigen::VectorXd& xc = c.continuous_state();
+  const Eigen::VectorXd& xd = c.discrete_state();
+  const bool bad =
+      ((what & kCheckContinuous) && AnyNonFinite(xc.data(), static_cast<size_t>(xc.size()))) ||
+      ((what & kCheckDiscrete) && AnyNonFinite(xd.data(), static_cast<size_t>(xd.size()))) ||
+      ((what & kCheckOutputs) &&
+       AnyNonFinite(c.output_buffer().data(), static_cast<size_t>(c.checked_outputs_size())));
+  if (bad) ThrowNonFinite(what);
+}
+
+void Simulator::ThrowNonFinite(unsigned what) const {
   const Context& c = *context_;
   const FlatSystem& f = c.flat();
   auto state_error = [&](bool continuous, int index, double value) {
@@ -519,14 +558,7 @@ void Simulator::CheckFinite(bool outputs) const {
     }
   };
   const Eigen::VectorXd& xc = c.continuous_state();
-  const Eigen::VectorXd& xd_all = c.discrete_state();
-  const std::vector<double>& out_all = c.output_buffer();
-  // Fast path: one pass over each buffer, one branch.
-  const bool bad = AnyNonFinite(xc.data(), static_cast<size_t>(xc.size())) ||
-                   AnyNonFinite(xd_all.data(), static_cast<size_t>(xd_all.size())) ||
-                   (outputs && AnyNonFinite(out_all.data(),
-                                            static_cast<size_t>(c.checked_outputs_size())));
-  if (!bad) return;
+  const bool outputs = (what & kCheckOutputs) != 0;
   if (!xc.allFinite())
     for (int i = 0; i < xc.size(); ++i)
       if (!std::isfinite(xc[i])) state_error(true, i, xc[i]);
@@ -535,11 +567,11 @@ void Simulator::CheckFinite(bool outputs) const {
     for (int i = 0; i < xd.size(); ++i)
       if (!std::isfinite(xd[i])) state_error(false, i, xd[i]);
   const std::vector<double>& buf = c.output_buffer();
-  Eigen::Map<const Eigen::VectorXd> all(buf.data(), c.checked_outputs_size());
-  if (!outputs || all.allFinite()) return;
-  for (int g = 0; g < static_cast<int>(f.outputs.size()); ++g) {
+  for (int g = 0; outputs && g < static_cast<int>(f.outputs.size()); ++g) {
     const auto& o = f.outputs[g];
     const OutputPort& port = f.leaves[o.leaf].system->get_output_port(o.port);
+    // Only outputs someone reads are checked (they come first).
+    if (c.output_offset(g) >= c.checked_outputs_size()) continue;
     for (int k = 0; k < port.size(); ++k) {
       const double v = buf[c.output_offset(g) + k];
       if (std::isfinite(v)) continue;
@@ -554,6 +586,7 @@ void Simulator::CheckFinite(bool outputs) const {
                             "; the run was stopped");
     }
   }
+  throw std::logic_error("Simulator: a non-finite value was found but not located");
 }
 
 }  // namespace roterr

@@ -107,8 +107,19 @@ class Simulator {
   void StepRk4(double h, bool check_outputs);
   bool StepDormandPrince(double h, double* err_norm, bool check_outputs);
   double InitialStep(double t_target);
-  // Throws naming the first non-finite state (or output, with outputs).
-  void CheckFinite(bool outputs = true) const;
+  // What a finite check covers. Integration changes only the continuous
+  // state and events only the discrete state, so each checks what it
+  // changed (and the outputs, which can read both).
+  enum CheckSet : unsigned {
+    kCheckContinuous = 1,
+    kCheckDiscrete = 2,
+    kCheckOutputs = 4,
+    kCheckAll = 7,
+  };
+  // Throws naming the first non-finite value in `what` (continuous state,
+  // then discrete state, then outputs).
+  void CheckFinite(unsigned what) const;
+  [[noreturn, gnu::cold]] void ThrowNonFinite(unsigned what) const;
   void BeforeStep();
   std::string StateName(int continuous_index) const;
   int LargestErrorIndex() const;

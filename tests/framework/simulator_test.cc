@@ -1,6 +1,7 @@
 #include "roterr/framework/simulator.h"
 
 #include <cmath>
+#include <limits>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 #include "roterr/framework/primitives/gain.h"
 #include "roterr/framework/primitives/integrator.h"
 #include "roterr/framework/primitives/logger.h"
+#include "roterr/framework/primitives/zero_order_hold.h"
 #include "test_blocks.h"
 
 namespace roterr {
@@ -218,6 +220,50 @@ TEST(SimulatorTest, OutputBecomingNanStopsTheRun) {
                  "became nan; the run was stopped");
   }
   EXPECT_EQ(log->log(sim.context()).num_samples(), 7);
+}
+
+// Events change only the discrete state, so the check after them covers it
+// (and names it before the output it came from: states come first).
+TEST(SimulatorTest, DiscreteStateBecomingNanStopsTheRun) {
+  DiagramBuilder b;
+  b.AddSystem("source", std::make_unique<test::NanAfter>(0.5));
+  b.AddSystem("hold", std::make_unique<ZeroOrderHold>(2, 0.1));
+  b.Connect("source.signal", "hold.u");
+  auto d = b.Build();
+  Simulator sim(*d);
+  const std::string e = StopMessage(&sim, 1.0);
+  EXPECT_THAT(e, HasSubstr("Simulator: at t = 0.6 s, discrete state '"));
+  EXPECT_THAT(e, HasSubstr("(index 1) of block 'hold' became nan; the run was stopped"));
+}
+
+// Between two AdvanceTo calls the caller may write any state; the next call
+// checks it before stepping, whatever the integrator would have seen.
+TEST(SimulatorTest, NanWrittenIntoTheStateBetweenCallsIsReported) {
+  DiagramBuilder b;
+  b.AddSystem("hold", std::make_unique<ZeroOrderHold>(2, 0.1));
+  b.AddSystem("x", std::make_unique<test::Oscillator>(3.0, 1.0, 0.0));
+  b.Connect("x.state", "hold.u");
+  auto d = b.Build();
+  for (bool continuous : {true, false}) {
+    SCOPED_TRACE(continuous ? "continuous" : "discrete");
+    Simulator sim(*d);
+    sim.AdvanceTo(0.25);
+    Context& c = sim.context();
+    if (continuous) {
+      Eigen::VectorXd x = c.continuous_state();
+      x[1] = std::numeric_limits<double>::infinity();
+      c.SetTimeAndContinuousState(c.time(), x);
+    } else {
+      Eigen::VectorXd xd = c.discrete_state();
+      xd[0] = std::numeric_limits<double>::quiet_NaN();
+      c.SetDiscreteState(xd);
+    }
+    const std::string e = StopMessage(&sim, 0.5);
+    EXPECT_THAT(e, HasSubstr("Simulator: at t = 0.25 s, "));
+    EXPECT_THAT(e, HasSubstr(continuous ? "continuous state '" : "discrete state '"));
+    EXPECT_THAT(e, HasSubstr(continuous ? "of block 'x' became inf" : "of block 'hold' became nan"));
+    EXPECT_NEAR(sim.context().time(), 0.25, 1e-12);
+  }
 }
 
 // An output that nothing is connected to is never evaluated by the run,
