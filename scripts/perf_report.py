@@ -127,6 +127,7 @@ def main():
 
     # The cascade against hand-written code, ratios measured in one run.
     hw0, hw1 = pl["BM_CascadeVsHandWritten/0"], pl["BM_CascadeVsHandWritten/1"]
+    hw2 = pl["BM_CascadeVsHandWritten/2"]
     hover = pl["BM_CascadeVsHover"]
     build_us = [r["real_time"] for r in pl["BM_CascadeBuild"]]  # in the unit reported
     unit = pl["BM_CascadeBuild"][0]["time_unit"]
@@ -144,6 +145,10 @@ def main():
             f"{spread([r['framework_steps_per_s'] for r in hw1], rate)} | "
             f"{spread([r['hand_steps_per_s'] for r in hw1], rate)} (hand-written) | "
             f"{reps_of(hw1, 'ratio')} |",
+            f"| `BM_CascadeVsHandWritten/2`: as /0 with the finite check off | "
+            f"{spread([r['framework_steps_per_s'] for r in hw2], rate)} | "
+            f"{spread([r['hand_steps_per_s'] for r in hw2], rate)} (hand-written) | "
+            f"{reps_of(hw2, 'ratio')} |",
             f"| `BM_CascadeVsHover`: speed as a fraction of the hover loop's | "
             f"cascade {reps_of(hover, 'cascade_vs_hover')} | "
             f"{spread([r['hover_steps_per_s'] for r in hover], rate)} (hover loop) | "
@@ -154,6 +159,11 @@ def main():
     goals = [
         f"- Framework / hand-written, no logger, with the monitor: at most {r0:.2f} "
         f"(goal: at most 1.5 in every repetition): **{'met' if r0 <= 1.5 else 'not met'}**.",
+        f"- The finite check (`check_finite`, on by default) costs "
+        f"{statistics.mean(r['ratio'] for r in hw0) - statistics.mean(r['ratio'] for r in hw2):.2f} "
+        f"of the no-logger ratio (mean of /0 minus mean of /2). A diagram's `simulation` can "
+        f"set `check_finite` to false to save it; a NaN is then no longer caught where it "
+        f"appears, with its block and value named.",
         f"- Framework / hand-written, logging every 1 ms: at most {r1:.2f} "
         f"(goal: at most 2.5): **{'met' if r1 <= 2.5 else 'not met'}**.",
         f"- Full cascade against the simple hover loop: at least {h:.2f} of its speed "

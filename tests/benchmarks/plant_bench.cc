@@ -248,10 +248,12 @@ BENCHMARK(BM_CascadeBuild)->Unit(benchmark::kMicrosecond);
 // Framework / hand-written time for the same 5 s run (diagram built once,
 // outside the timing). Arg 0: no logger, the sweep measures' monitor every
 // step (goal: ratio <= 1.5). Arg 1: the logger recording every 1 ms
-// (goal: ratio <= 2.5). Counters: steps per second of both, and the ratio.
+// (goal: ratio <= 2.5). Arg 2: as 0 with the finite check off, which shows
+// what that check costs. Counters: steps per second of both, and the ratio.
 void BM_CascadeVsHandWritten(benchmark::State& state) {
-  const bool log = state.range(0) != 0;
-  const CascadeConfig c = LongRun(log);
+  const bool log = state.range(0) == 1;
+  CascadeConfig c = LongRun(log);
+  if (state.range(0) == 2) c.simulator.check_finite = false;
   const Cascade cascade = BuildCascade(c);
   double t_framework = 0, t_hand = 0;
   int64_t steps = 0;
@@ -275,9 +277,11 @@ void BM_CascadeVsHandWritten(benchmark::State& state) {
   state.counters["framework_steps_per_s"] = static_cast<double>(steps) / t_framework;
   state.counters["hand_steps_per_s"] = static_cast<double>(steps) / t_hand;
   state.counters["ratio"] = t_framework / t_hand;
-  state.SetLabel(log ? "logger every 1 ms" : "no logger, monitor every step");
+  state.SetLabel(log ? "logger every 1 ms"
+                     : c.simulator.check_finite ? "no logger, monitor every step"
+                                                : "no logger, monitor every step, no finite check");
 }
-BENCHMARK(BM_CascadeVsHandWritten)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CascadeVsHandWritten)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // The speed of the full cascade (framework, no logger, monitor) and of the
 // hand-written cascade as fractions of the simple hover loop's speed
