@@ -492,7 +492,23 @@ namespace {
 // says whether any is. Integer operations without a branch per value; the
 // compiler turns the loop into SIMD code, 4 values per instruction in the
 // AVX2 clone that CPUs with AVX2 run.
-__attribute__((target_clones("avx2", "default")))
+// target_clones dispatches through an ifunc, which the sanitizer runtimes
+// cannot serve before they start (ThreadSanitizer crashes at load):
+// sanitized builds keep the default code only.
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+#define ROTERR_NO_SIMD_CLONES 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer) || __has_feature(address_sanitizer) || \
+    __has_feature(memory_sanitizer)
+#define ROTERR_NO_SIMD_CLONES 1
+#endif
+#endif
+#ifdef ROTERR_NO_SIMD_CLONES
+#define ROTERR_SIMD_CLONES
+#else
+#define ROTERR_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+#endif
+ROTERR_SIMD_CLONES
 uint64_t NonFiniteSignBits(const double* v, size_t n) {
   constexpr uint64_t kExponent = 0x7ff0000000000000ull;
   constexpr uint64_t kExponentOne = 0x0010000000000000ull;
