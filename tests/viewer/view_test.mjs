@@ -168,6 +168,21 @@ check(fs.statSync(screenshotPath).size > 20000, `screenshot written to ${screens
 
 check(errors.length === 0, `no console errors (${errors.join(" | ")})`);
 check(requests.length === 0, `no network requests (${requests.join(" ")})`);
+
+// A high-density screen (2 device pixels per CSS pixel): the scene's
+// drawing buffer has the screen's pixels and fills its panel.
+const hidpi = await browser.newPage({ viewport: { width: 1400, height: 800 }, deviceScaleFactor: 2 });
+await hidpi.goto(url.pathToFileURL(page_file).href);
+await hidpi.waitForFunction(() => window.roterrView && window.roterrView.ready, null, { timeout: 60000 });
+const dims = await hidpi.evaluate(() => {
+  const div = document.getElementById("scene"), c = div.querySelector("canvas");
+  return { cw: c.width, ch: c.height, sw: c.clientWidth, sh: c.clientHeight,
+           dw: div.clientWidth, dh: div.clientHeight };
+});
+check(dims.cw === 2 * dims.dw && dims.ch === 2 * dims.dh && dims.sw === dims.dw && dims.sh === dims.dh,
+      `at 2 device pixels per CSS pixel the scene is ${dims.cw} x ${dims.ch} pixels shown at ` +
+      `${dims.sw} x ${dims.sh} in a ${dims.dw} x ${dims.dh} panel`);
+await hidpi.close();
 await browser.close();
 if (failures) {
   console.log(`${failures} check(s) failed`);

@@ -32,10 +32,12 @@
   // canvas gets its size before its context exists (resizing a drawing
   // buffer is one), no multisampling or stencil buffer, and one flat-colour
   // shader program for every object (below).
+  // (three.js takes the canvas's size as the renderer's size in CSS
+  // pixels; a high-density screen then resizes it once, to its pixels.)
   const canvas = document.createElement("canvas");
   const pixelRatio = window.devicePixelRatio || 1;
-  canvas.width = Math.floor(sceneDiv.clientWidth * pixelRatio);
-  canvas.height = Math.floor(sceneDiv.clientHeight * pixelRatio);
+  canvas.width = sceneDiv.clientWidth;
+  canvas.height = sceneDiv.clientHeight;
   canvas.style.width = sceneDiv.clientWidth + "px";
   canvas.style.height = sceneDiv.clientHeight + "px";
   sceneDiv.appendChild(canvas);
@@ -49,7 +51,7 @@
   // colour, optionally translucent): one tiny program to compile instead
   // of three.js's line and mesh programs, which took a quarter of the load
   // in software WebGL. The small vehicles look the same.
-  const FLAT_VERTEX = "precision mediump float;\nuniform mat4 modelViewMatrix;\nuniform mat4 projectionMatrix;\n" +
+  const FLAT_VERTEX = "precision highp float;\nuniform mat4 modelViewMatrix;\nuniform mat4 projectionMatrix;\n" +
     "attribute vec3 position;\nvoid main() { gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0); }";
   const FLAT_FRAGMENT = "precision mediump float;\nuniform vec3 color;\nuniform float opacity;\n" +
     "void main() { gl_FragColor = vec4(color, opacity); }";
