@@ -486,12 +486,6 @@ bool Simulator::StepDormandPrince(double h, double* err_norm, bool check_outputs
 }
 
 namespace {
-// The OR over v[0..n) of each value's exponent bits plus one just above
-// the mantissa: a NaN or an infinity has all exponent bits set, so the add
-// carries into the sign bit exactly for those, and the result's sign bit
-// says whether any is. Integer operations without a branch per value; the
-// compiler turns the loop into SIMD code, 4 values per instruction in the
-// AVX2 clone that CPUs with AVX2 run.
 // target_clones dispatches through an ifunc, which the sanitizer runtimes
 // cannot serve before they start (ThreadSanitizer crashes at load):
 // sanitized builds keep the default code only.
@@ -508,6 +502,12 @@ namespace {
 #else
 #define ROTERR_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
 #endif
+// The OR over v[0..n) of each value's exponent bits plus one just above
+// the mantissa: a NaN or an infinity has all exponent bits set, so the add
+// carries into the sign bit exactly for those, and the result's sign bit
+// says whether any is. Integer operations without a branch per value; the
+// compiler turns the loop into SIMD code, 4 values per instruction in the
+// AVX2 clone that CPUs with AVX2 run.
 ROTERR_SIMD_CLONES
 uint64_t NonFiniteSignBits(const double* v, size_t n) {
   constexpr uint64_t kExponent = 0x7ff0000000000000ull;

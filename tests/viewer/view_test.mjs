@@ -109,7 +109,12 @@ check(vs.find((v) => v.label === "B").visible, "toggling B on shows it again");
 // A picture at t = 1 s that is not blank: pixel statistics of the scene.
 await page.evaluate(() => { window.roterrView.setTime(1.0); });
 await page.waitForTimeout(300);
-const stats = await page.evaluate(() => {
+// Each shown run is drawn in its own colour too: the scene has pixels of
+// it (its trail and body), not just a material that says so. One read of
+// the scene's pixels serves both checks.
+const shownColours = (await page.evaluate(() => window.roterrView.vehicles()))
+  .filter((v) => v.visible).map((v) => v.color);
+const stats = await page.evaluate((shown) => {
   const c = document.querySelector("#scene canvas");
   const tmp = document.createElement("canvas");
   tmp.width = c.width; tmp.height = c.height;
@@ -122,31 +127,18 @@ const stats = await page.evaluate(() => {
     if (d[i] < 240 || d[i + 1] < 240 || d[i + 2] < 240) nonWhite++;
     colours.add((d[i] >> 4) * 256 + (d[i + 1] >> 4) * 16 + (d[i + 2] >> 4));
   }
-  return { fraction: nonWhite / (d.length / 4 / 7), colours: colours.size };
-});
-check(stats.fraction > 0.01 && stats.colours > 20,
-      `the scene is drawn: ${(100 * stats.fraction).toFixed(1)} % non-white pixels, ${stats.colours} colours`);
-// Each shown run is drawn in its own colour: the scene has pixels of it
-// (its trail and body), not just a material that says so.
-const shownColours = (await page.evaluate(() => window.roterrView.vehicles()))
-  .filter((v) => v.visible).map((v) => v.color);
-const colourCounts = await page.evaluate((colours) => {
-  const c = document.querySelector("#scene canvas");
-  const tmp = document.createElement("canvas");
-  tmp.width = c.width; tmp.height = c.height;
-  const g = tmp.getContext("2d");
-  g.drawImage(c, 0, 0);
-  const d = g.getImageData(0, 0, tmp.width, tmp.height).data;
-  const rgb = colours.map((h) => [1, 3, 5].map((k) => parseInt(h.slice(k, k + 2), 16)));
+  const rgb = shown.map((h) => [1, 3, 5].map((k) => parseInt(h.slice(k, k + 2), 16)));
   const counts = rgb.map(() => 0);
   for (let i = 0; i < d.length; i += 4)
     rgb.forEach((q, j) => {
       if (Math.abs(d[i] - q[0]) <= 6 && Math.abs(d[i + 1] - q[1]) <= 6 && Math.abs(d[i + 2] - q[2]) <= 6) counts[j]++;
     });
-  return counts;
+  return { fraction: nonWhite / (d.length / 4 / 7), colours: colours.size, counts };
 }, shownColours);
-check(shownColours.length > 0 && colourCounts.every((n) => n >= 20),
-      `every shown run is drawn in its colour: ${shownColours.map((c, j) => `${c} ${colourCounts[j]} px`).join(", ")}`);
+check(stats.fraction > 0.01 && stats.colours > 20,
+      `the scene is drawn: ${(100 * stats.fraction).toFixed(1)} % non-white pixels, ${stats.colours} colours`);
+check(shownColours.length > 0 && stats.counts.every((n) => n >= 20),
+      `every shown run is drawn in its colour: ${shownColours.map((c, j) => `${c} ${stats.counts[j]} px`).join(", ")}`);
 // The plots are drawn too (their canvases are CPU-backed): each has lines
 // in colour (axes and labels are grey), in several of the metrics' hues.
 const plotStats = await page.evaluate(() => [...document.querySelectorAll("#plots canvas")].map((c) => {
