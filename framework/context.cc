@@ -150,10 +150,18 @@ void Context::Init() {
     if (slot.source_output >= 0) consumed[slot.source_output] = true;
   for (int g : f.root_output)
     if (g >= 0) consumed[g] = true;
+  // Outputs that view state in place come last and are never checked here:
+  // the state itself is.
+  auto group_of = [&](int g) {
+    const auto& o = f.outputs[g];
+    const OutputPort& port = f.leaves[o.leaf].system->get_output_port(o.port);
+    if (port.state_view() != OutputPort::StateView::kNone) return 2;
+    return consumed[g] ? 0 : 1;
+  };
   int off = 0;
-  for (bool first_pass : {true, false}) {
+  for (int group = 0; group < 3; ++group) {
     for (int g = 0; g < n_out; ++g) {
-      if (consumed[g] != first_pass) continue;
+      if (group_of(g) != group) continue;
       const auto& o = f.outputs[g];
       const LeafSystem& s = *f.leaves[o.leaf].system;
       const OutputPort& port = s.get_output_port(o.port);
@@ -162,7 +170,7 @@ void Context::Init() {
       if (port.type() == PortType::kAbstract)
         out_abstract_[g] = s.AllocateAbstractOutput(o.port);
     }
-    if (first_pass) checked_outputs_size_ = off;
+    if (group == 0) checked_outputs_size_ = off;
   }
   out_values_.assign(off, 0.0);
   // Cache entries.
@@ -453,10 +461,12 @@ int Context::OutputIndex(const OutputPort& port) const {
   if (port.type() == PortType::kAbstract)
     throw InputError("output port '" + port.FullName() +
                      "' is abstract; use EvalAbstractOutput");
-  // Whoever looks an output up reads it: the finite check covers it from now.
+  // Whoever looks an output up reads it: the finite check covers it from
+  // now (a view of the state is covered by the state's check).
   const int g = it->second;
   const int end = out_offset_[g] + port.size();
-  if (end > checked_outputs_size_) checked_outputs_size_ = end;
+  if (port.state_view() == OutputPort::StateView::kNone && end > checked_outputs_size_)
+    checked_outputs_size_ = end;
   return g;
 }
 

@@ -223,7 +223,8 @@ class Context {
   const std::vector<double>& output_buffer() const { return out_values_; }
   /// The leading part of output_buffer() that anything can read: the
   /// outputs feeding an input or exported, and those looked up with
-  /// OutputIndex (or EvalOutput). The rest is never evaluated.
+  /// OutputIndex (or EvalOutput). The rest is never evaluated, or views
+  /// state in place (its space in the buffer is unused).
   int checked_outputs_size() const { return checked_outputs_size_; }
   int output_offset(int g) const { return out_offset_[g]; }
   /// Marks every cached value stale.

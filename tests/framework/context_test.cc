@@ -113,6 +113,22 @@ TEST(ContextTest, CacheIsInvalidatedByStateChanges) {
   EXPECT_EQ(x.y().Eval(*c)[0], 3.0);
 }
 
+// The simulator's finite check scans the outputs that something reads.
+// Outputs that view the state in place (an integrator's, a hold's) are
+// covered by the check of the state itself, so they lie outside that part
+// of the buffer, even once looked up.
+TEST(ContextTest, TheFiniteCheckScansComputedOutputsNotStateViews) {
+  const Loop loop = BuildLoop();
+  auto c = loop.diagram->CreateDefaultContext();
+  const int k_y = c->OutputIndex(loop.diagram->GetSubsystem("k").get_output_port(0));
+  EXPECT_EQ(c->output_offset(k_y), 0);
+  EXPECT_EQ(c->checked_outputs_size(), 1);  // k.y only: x.y and zoh.y are views
+  const int x_y = c->OutputIndex(loop.x->y());
+  EXPECT_GE(c->output_offset(x_y), 1);
+  EXPECT_EQ(c->checked_outputs_size(), 1);
+  EXPECT_EQ(c->EvalGlobalOutput(x_y)[0], 1.0);  // read from the state
+}
+
 // Before the fix, mutable_abstract_state() left the cached output of a
 // block that reads its abstract state stale.
 TEST(ContextTest, CacheIsInvalidatedByAbstractStateChanges) {
