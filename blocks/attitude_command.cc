@@ -46,12 +46,12 @@ AttitudeCommand::AttitudeCommand(const AttitudeCommandParams& params) {
   SetInputDefault(*j_, Eigen::Vector3d::Zero());
   SetInputDefault(*s_, Eigen::Vector3d::Zero());
   SetInputDefault(*a_ref_, Eigen::Vector3d::Zero());
-  command_ = DeclareCacheEntry(15, &AttitudeCommand::CalcCommand);
-  // The vector ports pass their calc methods as template arguments.
-  DeclareRotationOutputPort("R_WD", &AttitudeCommand::CalcAttitude);
-  DeclareScalarOutputPort("thrust_N", &AttitudeCommand::CalcThrust);
-  DeclareVectorOutputPort<&AttitudeCommand::CalcRate>("w_des_B", 3, PortDeps::All(), xyz);
-  DeclareVectorOutputPort<&AttitudeCommand::CalcAccel>("alpha_des_B", 3, PortDeps::All(), xyz);
+  // One solve gives all four outputs: they view its cache entry in place.
+  const int command = DeclareCacheEntry(16, &AttitudeCommand::CalcCommand);
+  DeclareCacheOutputPort("R_WD", command, 0, 9, PortType::kRotation);
+  DeclareCacheOutputPort("thrust_N", command, 15, 1, PortType::kScalar);
+  DeclareCacheOutputPort("w_des_B", command, 9, 3, PortType::kVector, xyz);
+  DeclareCacheOutputPort("alpha_des_B", command, 12, 3, PortType::kVector, xyz);
 }
 
 void AttitudeCommand::CalcCommand(const LeafContext& c, VectorOut command) const {
@@ -63,6 +63,8 @@ void AttitudeCommand::CalcCommand(const LeafContext& c, VectorOut command) const
   const Eigen::Matrix3d R_WD =
       DesiredAttitudeFromThrustAndYaw(ThrustDirection(f_W, R_WB.col(2)), yaw[0]);
   Eigen::Map<Eigen::Matrix3d>(command.data()) = R_WD;
+  const double u = p.thrust_mode == ThrustMode::kProjectZ ? f_W.dot(R_WB.col(2)) : f_W.norm();
+  command[15] = std::clamp(p.mass_kg * u, p.thrust_min_N, p.thrust_max_N);
   if (!p.tracking_feedforward) {
     Eigen::Map<Eigen::Matrix<double, 6, 1>>(command.data() + 9).setZero();
     return;
@@ -76,29 +78,6 @@ void AttitudeCommand::CalcCommand(const LeafContext& c, VectorOut command) const
   const Eigen::Matrix3d R_BD = R_WB.transpose() * R_WD;
   Eigen::Map<Eigen::Vector3d>(command.data() + 9) = R_BD * r.w_D;
   Eigen::Map<Eigen::Vector3d>(command.data() + 12) = R_BD * r.alpha_D;
-}
-
-void AttitudeCommand::CalcAttitude(const LeafContext& c,
-                                   Eigen::Map<Eigen::Matrix3d> R_WD) const {
-  R_WD = Eigen::Map<const Eigen::Matrix3d>(c.EvalCache(command_).data());
-}
-
-double AttitudeCommand::CalcThrust(const LeafContext& c) const {
-  const auto& p = c.params<AttitudeCommandParams>();
-  const Eigen::Vector3d f_W =
-      a_des_->EvalFixed<3>(c) + p.gravity_mps2 * Eigen::Vector3d::UnitZ();
-  const double u = p.thrust_mode == ThrustMode::kProjectZ
-                       ? f_W.dot(R_WB_->EvalRotation(c).col(2))
-                       : f_W.norm();
-  return std::clamp(p.mass_kg * u, p.thrust_min_N, p.thrust_max_N);
-}
-
-void AttitudeCommand::CalcRate(const LeafContext& c, VectorOut w_des_B) const {
-  Eigen::Map<Eigen::Vector3d>(w_des_B.data()) = c.EvalCache(command_).segment<3>(9);
-}
-
-void AttitudeCommand::CalcAccel(const LeafContext& c, VectorOut alpha_des_B) const {
-  Eigen::Map<Eigen::Vector3d>(alpha_des_B.data()) = c.EvalCache(command_).segment<3>(12);
 }
 
 }  // namespace roterr

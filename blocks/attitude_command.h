@@ -54,16 +54,11 @@ class AttitudeCommand final : public LeafSystem {
   const OutputPort& alpha_des_output() const { return get_output_port(3); }
 
  private:
-  // The cache entry the three attitude outputs share: R_WD (9, column-
-  // major), then w_des_B and alpha_des_B (3 each), computed once per
-  // context change.
+  // The cache entry all four outputs view in place: R_WD (9, column-
+  // major), w_des_B and alpha_des_B (3 each), then the thrust (1),
+  // computed once per context change.
   void CalcCommand(const LeafContext& c, VectorOut command) const;
-  void CalcAttitude(const LeafContext& c, Eigen::Map<Eigen::Matrix3d> R_WD) const;
-  double CalcThrust(const LeafContext& c) const;
-  void CalcRate(const LeafContext& c, VectorOut w_des_B) const;
-  void CalcAccel(const LeafContext& c, VectorOut alpha_des_B) const;
   const InputPort *a_des_, *R_WB_, *yaw_, *j_, *s_, *a_ref_;
-  int command_ = -1;
 };
 
 }  // namespace roterr

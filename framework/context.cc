@@ -43,6 +43,10 @@ VectorOut LeafContext::mutable_discrete_state() {
   return VectorOut(root_->xd_.data() + xd_start_, xd_size_);
 }
 
+VectorIn LeafContext::cache_values(int index) const {
+  return VectorIn(cache_[index].data, cache_[index].calc->size);
+}
+
 const AbstractValue& LeafContext::EvalAbstractInput(int i) const {
   return root_->EvalAbstractSlot(first_slot_ + i);
 }
@@ -141,38 +145,6 @@ void Context::Init() {
   out_offset_.resize(n_out);
   outs_.resize(n_out);
   out_abstract_.resize(n_out);
-  // Outputs something reads (a block's input, an exported output) come
-  // first in the buffer, so the simulator's finite check covers them as one
-  // prefix; others are evaluated only when looked up (OutputIndex), which
-  // extends the prefix to them.
-  std::vector<bool> consumed(n_out, false);
-  for (const auto& slot : f.slots)
-    if (slot.source_output >= 0) consumed[slot.source_output] = true;
-  for (int g : f.root_output)
-    if (g >= 0) consumed[g] = true;
-  // Outputs that view state in place come last and are never checked here:
-  // the state itself is.
-  auto group_of = [&](int g) {
-    const auto& o = f.outputs[g];
-    const OutputPort& port = f.leaves[o.leaf].system->get_output_port(o.port);
-    if (port.state_view() != OutputPort::StateView::kNone) return 2;
-    return consumed[g] ? 0 : 1;
-  };
-  int off = 0;
-  for (int group = 0; group < 3; ++group) {
-    for (int g = 0; g < n_out; ++g) {
-      if (group_of(g) != group) continue;
-      const auto& o = f.outputs[g];
-      const LeafSystem& s = *f.leaves[o.leaf].system;
-      const OutputPort& port = s.get_output_port(o.port);
-      out_offset_[g] = off;
-      off += port.size();
-      if (port.type() == PortType::kAbstract)
-        out_abstract_[g] = s.AllocateAbstractOutput(o.port);
-    }
-    if (group == 0) checked_outputs_size_ = off;
-  }
-  out_values_.assign(off, 0.0);
   // Cache entries.
   first_cache_.resize(n_leaves);
   int n_cache = 0, cache_size = 0;
@@ -183,7 +155,43 @@ void Context::Init() {
     for (int k = 0; k < s.num_cache_entries(); ++k) cache_size += s.cache_calc(k).size;
   }
   cache_entries_.resize(n_cache);
-  cache_values_.assign(cache_size, 0.0);
+  // One buffer holds the outputs' values and the cache entries'. Outputs
+  // something reads (a block's input, an exported output) come first, then
+  // the cache entries (outputs may view them), so the simulator's finite
+  // check covers both as one prefix; then the outputs evaluated only when
+  // looked up (OutputIndex extends the prefix to them); then the outputs
+  // that view state or a cache entry in place, which take no values of
+  // their own here.
+  std::vector<bool> consumed(n_out, false);
+  for (const auto& slot : f.slots)
+    if (slot.source_output >= 0) consumed[slot.source_output] = true;
+  for (int g : f.root_output)
+    if (g >= 0) consumed[g] = true;
+  auto group_of = [&](int g) {
+    const auto& o = f.outputs[g];
+    const OutputPort& port = f.leaves[o.leaf].system->get_output_port(o.port);
+    if (port.state_view() != OutputPort::StateView::kNone || port.cache_entry() >= 0) return 2;
+    return consumed[g] ? 0 : 1;
+  };
+  int off = 0;
+  for (int group = 0; group < 3; ++group) {
+    for (int g = 0; g < n_out; ++g) {
+      if (group_of(g) != group) continue;
+      const auto& o = f.outputs[g];
+      const LeafSystem& s = *f.leaves[o.leaf].system;
+      const OutputPort& port = s.get_output_port(o.port);
+      out_offset_[g] = off;
+      if (group < 2) off += port.size();
+      if (port.type() == PortType::kAbstract)
+        out_abstract_[g] = s.AllocateAbstractOutput(o.port);
+    }
+    if (group == 0) {
+      cache_start_ = off;
+      off += cache_size;
+      checked_outputs_size_ = off;
+    }
+  }
+  out_values_.assign(off, 0.0);
 
   // What each value can depend on, through feedthrough: bit 0 time or
   // continuous state, bit 1 discrete state. A block's own calcs may read
@@ -271,7 +279,7 @@ void Context::RebindLeaves() {
       OutEntry& e = cache_entries_[first_cache_[i] + k];
       e.epoch = 0;
       e.stamp = StampFor(cache_deps_[first_cache_[i] + k]);
-      e.data = cache_values_.data() + cache_offset;
+      e.data = out_values_.data() + cache_start_ + cache_offset;
       e.leaf = &leaves_[i];
       e.calc = &sys.cache_calc(k);
       cache_offset += e.calc->size;
@@ -300,6 +308,12 @@ void Context::RebindLeaves() {
       outs_[g].data = base + port.state_offset();
       outs_[g].epoch = UINT64_MAX;
     }
+    if (port.cache_entry() >= 0) {
+      // Its calc brings the entry up to date; the values are the entry's.
+      const OutEntry& e = cache_entries_[first_cache_[o.leaf] + port.cache_entry()];
+      outs_[g].stamp = e.stamp;
+      outs_[g].data = e.data + port.cache_offset();
+    }
   }
   for (size_t s = 0; s < slots_.size(); ++s) {
     const auto& slot = f.slots[s];
@@ -310,7 +324,13 @@ void Context::RebindLeaves() {
     if (is_fixed_[s]) {
       e.value = fixed_[s].data();  // null for abstract fixed values
     } else if (slot.source_output >= 0) {
-      e.out = &outs_[slot.source_output];
+      const int g = slot.source_output;
+      const auto& o = f.outputs[g];
+      const int cache = f.leaves[o.leaf].system->get_output_port(o.port).cache_entry();
+      // An input reading a view of a cache entry brings the entry itself up
+      // to date: no call of the view's calc in between.
+      e.out = cache >= 0 ? &cache_entries_[first_cache_[o.leaf] + cache] : &outs_[g];
+      e.value = outs_[g].data;
     } else if (port.has_default()) {
       e.value = port.default_value().data();
     }
@@ -462,10 +482,15 @@ int Context::OutputIndex(const OutputPort& port) const {
     throw InputError("output port '" + port.FullName() +
                      "' is abstract; use EvalAbstractOutput");
   // Whoever looks an output up reads it: the finite check covers it from
-  // now (a view of the state is covered by the state's check).
+  // now (a view of the state or of a cache entry is covered by the check of
+  // the state or of the cache buffer).
+  // `port` may be a diagram's export: what it views is the leaf's port's.
   const int g = it->second;
-  const int end = out_offset_[g] + port.size();
-  if (port.state_view() == OutputPort::StateView::kNone && end > checked_outputs_size_)
+  const auto& o = flat_->outputs[g];
+  const OutputPort& leaf_port = flat_->leaves[o.leaf].system->get_output_port(o.port);
+  const int end = out_offset_[g] + leaf_port.size();
+  if (leaf_port.state_view() == OutputPort::StateView::kNone && leaf_port.cache_entry() < 0 &&
+      end > checked_outputs_size_)
     checked_outputs_size_ = end;
   return g;
 }

@@ -31,7 +31,9 @@ struct OutEntry {
   const LeafContext* leaf = nullptr;
   const OutputCalc* calc = nullptr;
 };
-// One per leaf input: the output it reads, or a fixed/default value.
+// One per leaf input: the entry to bring up to date before reading (the
+// output it reads, or for a view of a cache entry that entry; null for a
+// fixed or default value) and where the value is.
 struct SlotEntry {
   OutEntry* out = nullptr;
   const double* value = nullptr;
@@ -102,6 +104,8 @@ class LeafContext {
   /// Cache entry `index` of this leaf (LeafSystem::DeclareCacheEntry),
   /// computed if the context changed since it last was.
   inline VectorIn EvalCache(int index) const;
+  /// Cache entry `index`'s values as they are, without computing them.
+  VectorIn cache_values(int index) const;
 
   /// Input port `i` of this leaf (the port's own Eval is the usual way).
   inline const double* EvalInput(int i) const;
@@ -212,7 +216,6 @@ class Context {
         o.calc->fn(*o.calc, *o.leaf, o.data);
         o.epoch = *o.stamp;
       }
-      return o.data;
     }
     if (s.value != nullptr) return s.value;
     ThrowNoValue(slot);
@@ -222,11 +225,16 @@ class Context {
   /// The numeric output cache, for the simulator's finite-value check.
   const std::vector<double>& output_buffer() const { return out_values_; }
   /// The leading part of output_buffer() that anything can read: the
-  /// outputs feeding an input or exported, and those looked up with
-  /// OutputIndex (or EvalOutput). The rest is never evaluated, or views
-  /// state in place (its space in the buffer is unused).
+  /// outputs feeding an input or exported, the blocks' cache entries, and
+  /// the outputs looked up with OutputIndex (or EvalOutput). The rest is
+  /// never evaluated. Outputs that view state or a cache entry in place
+  /// have no values of their own in the buffer (output_data(g) is where
+  /// they are).
   int checked_outputs_size() const { return checked_outputs_size_; }
   int output_offset(int g) const { return out_offset_[g]; }
+  /// Where output g's values are, without evaluating it: in the buffer, or
+  /// in the state or cache entry it views.
+  const double* output_data(int g) const { return outs_[g].data; }
   /// Marks every cached value stale.
   void Invalidate() {
     ++epoch_;
@@ -282,8 +290,9 @@ class Context {
   mutable std::vector<OutEntry> outs_;
   mutable std::vector<std::unique_ptr<AbstractValue>> out_abstract_;
 
-  // Cache entries of all leaves (DeclareCacheEntry), leaf by leaf.
-  mutable std::vector<double> cache_values_;
+  // Cache entries of all leaves (DeclareCacheEntry), leaf by leaf; their
+  // values are in out_values_ from cache_start_.
+  int cache_start_ = 0;
   mutable std::vector<OutEntry> cache_entries_;
   std::vector<int> first_cache_;  // per leaf
   // What each global output and each cache entry can depend on: bit 0
@@ -333,7 +342,6 @@ inline const double* LeafContext::EvalInput(int i) const {
       o.calc->fn(*o.calc, *o.leaf, o.data);
       o.epoch = *o.stamp;
     }
-    return o.data;
   }
   if (s.value != nullptr) return s.value;
   root_->ThrowNoValue(first_slot_ + i);

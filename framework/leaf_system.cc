@@ -114,6 +114,42 @@ OutputPort& LeafSystem::DeclareDiscreteStateOutputPort(
   return port;
 }
 
+OutputPort& LeafSystem::DeclareCacheOutputPort(std::string name, int cache, int offset,
+                                               int size, PortType type,
+                                               std::vector<std::string> components) {
+  const std::string where = "block '" + PathName() + "': output port '" + name + "'";
+  if (cache < 0 || cache >= num_cache_entries())
+    throw InputError(where + " views cache entry " + std::to_string(cache) + ", but the block has " +
+                     std::to_string(num_cache_entries()) +
+                     " (declare the entry first, with DeclareCacheEntry)");
+  const int entry_size = cache_calcs_[cache].size;
+  if (offset < 0 || size <= 0 || offset + size > entry_size)
+    throw InputError(where + " views [" + std::to_string(offset) + ", " +
+                     std::to_string(offset + size) + ") of cache entry " + std::to_string(cache) +
+                     ", which has " + std::to_string(entry_size) + " numbers");
+  if (type == PortType::kAbstract || (type == PortType::kScalar && size != 1) ||
+      (type == PortType::kRotation && size != 9))
+    throw InputError(where + ": a cache view is a vector, a scalar (size 1) or a rotation "
+                     "(size 9), not " + std::string(PortTypeName(type)) + " of size " +
+                     std::to_string(size));
+  OutputCalc calc;
+  calc.fn = &LeafSystem::CacheViewTrampoline;
+  calc.self = this;
+  calc.size = size;
+  std::memcpy(calc.method, &cache, sizeof cache);
+  OutputPort& port = AddOutput(std::move(name), type, size, std::move(components),
+                               typeid(void), PortDeps::All(), calc);
+  port.cache_entry_ = cache;
+  port.cache_offset_ = offset;
+  return port;
+}
+
+void LeafSystem::CacheViewTrampoline(const OutputCalc& c, const LeafContext& ctx, double*) {
+  int cache;
+  std::memcpy(&cache, c.method, sizeof cache);
+  ctx.EvalCache(cache);
+}
+
 void LeafSystem::DeclareContinuousState(const Eigen::VectorXd& initial,
                                         std::vector<std::string> names) {
   xc0_ = initial;

@@ -194,6 +194,18 @@ class LeafSystem : public System {
     return static_cast<int>(cache_calcs_.size()) - 1;
   }
 
+  /// An output that is `size` numbers of cache entry `cache` (the index
+  /// DeclareCacheEntry returned) from `offset`: read in place, with no calc
+  /// method and no copy. Several outputs computed together (an attitude, a
+  /// rate and a thrust from one solve) become one entry and views of it.
+  /// `type` is kVector, kScalar (size 1) or kRotation (size 9, column-major).
+  /// Like every output of a block with cache entries, it depends on all the
+  /// block's inputs. Throws InputError for an entry not declared yet or a
+  /// slice outside it.
+  OutputPort& DeclareCacheOutputPort(std::string name, int cache, int offset, int size,
+                                     PortType type = PortType::kVector,
+                                     std::vector<std::string> components = {});
+
   /// Declares that none of the block's calc methods, updates or cache
   /// entries reads the context's time: its outputs change only with its
   /// inputs, state and parameters. A context then keeps them across a
@@ -330,6 +342,9 @@ class LeafSystem : public System {
     std::memcpy(&m, c.method, sizeof(M));
     (static_cast<const S*>(c.self)->*m)(ctx, Eigen::Map<Eigen::Matrix3d>(out));
   }
+  // A cache view's calc: brings the entry up to date (the output's values
+  // are the entry's own); the entry's index is kept in `method`.
+  static void CacheViewTrampoline(const OutputCalc& c, const LeafContext& ctx, double*);
   void AddEvent(PeriodicEvent e);
 
   std::vector<OutputCalc> calcs_;

@@ -130,6 +130,11 @@ class OutputPort : public PortBase {
   enum class StateView { kNone, kContinuous, kDiscrete };
   StateView state_view() const { return state_view_; }
   int state_offset() const { return state_offset_; }
+  /// Outputs that are a slice of one of their block's cache entries
+  /// (LeafSystem::DeclareCacheOutputPort) are read in place as well: the
+  /// entry's index (-1 for other outputs), and where the slice starts.
+  int cache_entry() const { return cache_entry_; }
+  int cache_offset() const { return cache_offset_; }
 
   Eigen::Map<const Eigen::VectorXd> Eval(const Context& context) const;
   Eigen::Map<const Eigen::Matrix3d> EvalRotation(const Context& context) const;
@@ -141,6 +146,8 @@ class OutputPort : public PortBase {
   PortDeps deps_;
   StateView state_view_ = StateView::kNone;
   int state_offset_ = 0;
+  int cache_entry_ = -1;
+  int cache_offset_ = 0;
 };
 
 }  // namespace roterr

@@ -582,14 +582,16 @@ void Simulator::ThrowNonFinite(unsigned what) const {
   if (!xd.allFinite())
     for (int i = 0; i < xd.size(); ++i)
       if (!std::isfinite(xd[i])) state_error(false, i, xd[i]);
-  const std::vector<double>& buf = c.output_buffer();
   for (int g = 0; outputs && g < static_cast<int>(f.outputs.size()); ++g) {
     const auto& o = f.outputs[g];
     const OutputPort& port = f.leaves[o.leaf].system->get_output_port(o.port);
-    // Only outputs someone reads are checked (they come first).
-    if (c.output_offset(g) >= c.checked_outputs_size()) continue;
+    // The outputs someone reads (they come first in the buffer), and the
+    // views of cache entries (checked with the entries).
+    const bool cache_view = port.cache_entry() >= 0;
+    if (!cache_view && c.output_offset(g) >= c.checked_outputs_size()) continue;
+    const double* values = c.output_data(g);
     for (int k = 0; k < port.size(); ++k) {
-      const double v = buf[c.output_offset(g) + k];
+      const double v = values[k];
       if (std::isfinite(v)) continue;
       char vs[32];
       std::snprintf(vs, sizeof(vs), "%g", v);
@@ -600,6 +602,22 @@ void Simulator::ThrowNonFinite(unsigned what) const {
                             " s, output '" + f.OutputName(g) +
                             "' component " + comp + " became " + vs +
                             "; the run was stopped");
+    }
+  }
+  // A part of a cache entry that no output views.
+  for (int i = 0; outputs && i < c.num_leaves(); ++i) {
+    const LeafContext& lc = c.leaf_at(i);
+    for (int e = 0; e < lc.system().num_cache_entries(); ++e) {
+      const VectorIn values = lc.cache_values(e);
+      for (int k = 0; k < values.size(); ++k) {
+        if (std::isfinite(values[k])) continue;
+        char vs[32];
+        std::snprintf(vs, sizeof(vs), "%g", values[k]);
+        throw SimulationError("Simulator: at t = " + FormatTime(c.time()) +
+                              " s, cache entry " + std::to_string(e) + " of block '" +
+                              f.leaves[i].path + "' value " + std::to_string(k) +
+                              " became " + vs + "; the run was stopped");
+      }
     }
   }
   throw std::logic_error("Simulator: a non-finite value was found but not located");

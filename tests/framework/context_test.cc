@@ -1,5 +1,6 @@
 #include "roterr/framework/context.h"
 
+#include <cmath>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -127,6 +128,17 @@ TEST(ContextTest, TheFiniteCheckScansComputedOutputsNotStateViews) {
   EXPECT_GE(c->output_offset(x_y), 1);
   EXPECT_EQ(c->checked_outputs_size(), 1);
   EXPECT_EQ(c->EvalGlobalOutput(x_y)[0], 1.0);  // read from the state
+  // Also when read through a diagram's export of it: a view has no values
+  // in the buffer, and the checked part must not reach past its end.
+  DiagramBuilder b;
+  auto* x = b.AddSystem("x", std::make_unique<Integrator>(2));
+  b.ExportInput(x->get_input_port(0), "u");
+  b.ExportOutput(x->y(), "x");
+  auto d = b.Build();
+  auto cx = d->CreateDefaultContext();
+  EXPECT_EQ(d->get_output_port(0).Eval(*cx).size(), 2);
+  EXPECT_EQ(cx->checked_outputs_size(), 0);
+  EXPECT_TRUE(cx->output_buffer().empty());
 }
 
 // Before the fix, mutable_abstract_state() left the cached output of a
@@ -236,6 +248,41 @@ class CachedSum final : public LeafSystem {
   int sum_ = -1;
 };
 
+// One cache entry (sin u, cos u, u^2) and outputs that view it in place:
+// "sc" the first two numbers, "c" the cosine alone. Counts its
+// computations.
+class SinCosViews final : public LeafSystem {
+ public:
+  SinCosViews() {
+    DeclareTimeIndependent();
+    u_ = &DeclareVectorInputPort("u", 1);
+    const int entry = DeclareCacheEntry(3, &SinCosViews::CalcEntry);
+    DeclareCacheOutputPort("sc", entry, 0, 2, PortType::kVector, {"sin", "cos"});
+    DeclareCacheOutputPort("c", entry, 1, 1, PortType::kScalar);
+  }
+  mutable int computed = 0;
+
+ private:
+  void CalcEntry(const LeafContext& c, VectorOut e) const {
+    ++computed;
+    const double u = u_->Eval(c)[0];
+    e << std::sin(u), std::cos(u), u * u;
+  }
+  const InputPort* u_;
+};
+
+// Declares one cache entry of 3 numbers and a view of it as given.
+class CacheViewDeclaration final : public LeafSystem {
+ public:
+  CacheViewDeclaration(int entry, int offset, int size, PortType type) {
+    DeclareCacheEntry(3, &CacheViewDeclaration::CalcEntry);
+    DeclareCacheOutputPort("y", entry, offset, size, type);
+  }
+
+ private:
+  void CalcEntry(const LeafContext&, VectorOut e) const { e.setZero(); }
+};
+
 // Reads the time although it said it would not.
 class LyingClock final : public LeafSystem {
  public:
@@ -271,6 +318,64 @@ TEST(CacheEntryTest, OutputsSeeEveryInputTheirEntriesRead) {
   c->SetDiscreteState(Eigen::VectorXd::Constant(1, 1.0));  // input 0 changes
   EXPECT_EQ(y.Eval(*c)[0], 31.0);
   EXPECT_EQ(sum->computed, 3);
+}
+
+TEST(CacheEntryTest, OutputsViewTheirEntryInPlaceComputedOnce) {
+  DiagramBuilder b;
+  auto* views = b.AddSystem("views", std::make_unique<SinCosViews>());
+  auto* gain = b.AddSystem("gain", std::make_unique<Gain>(2, 10.0));
+  b.Connect("views.sc", "gain.u");
+  b.ExportInput(views->get_input_port(0), "u");
+  b.ExportOutput(views->get_output_port(1), "c");
+  b.ExportOutput(gain->get_output_port(0), "y");
+  auto d = b.Build();
+  auto c = d->CreateDefaultContext();
+  c->FixInput(d->get_input_port(0), 0.5);
+  // Through a connected input (the gain) and read directly (exported).
+  EXPECT_EQ(d->get_output_port(1).Eval(*c)[0], 10 * std::sin(0.5));
+  EXPECT_EQ(d->get_output_port(1).Eval(*c)[1], 10 * std::cos(0.5));
+  EXPECT_EQ(d->get_output_port(0).Eval(*c)[0], std::cos(0.5));
+  EXPECT_EQ(views->computed, 1);  // one entry for both views
+  const int sc = c->OutputIndex(views->get_output_port(0));
+  EXPECT_EQ(c->EvalGlobalOutput(sc)[1], std::cos(0.5));
+  EXPECT_EQ(views->computed, 1);
+  // A change of the input reaches both views through the entry.
+  c->FixInput(d->get_input_port(0), -1.0);
+  EXPECT_EQ(d->get_output_port(0).Eval(*c)[0], std::cos(-1.0));
+  EXPECT_EQ(d->get_output_port(1).Eval(*c)[0], 10 * std::sin(-1.0));
+  EXPECT_EQ(views->computed, 2);
+  // A clone views its own entry.
+  auto copy = c->Clone();
+  copy->FixInput(d->get_input_port(0), 2.0);
+  EXPECT_EQ(d->get_output_port(0).Eval(*copy)[0], std::cos(2.0));
+  EXPECT_EQ(d->get_output_port(0).Eval(*c)[0], std::cos(-1.0));
+  // Views take no room in the finite check's part of the buffer beyond
+  // the entry itself (3 numbers) and the gain's output (2), also when read
+  // through the diagram's export of one.
+  EXPECT_EQ(c->checked_outputs_size(), 5);
+  EXPECT_LE(c->checked_outputs_size(), static_cast<int>(c->output_buffer().size()));
+}
+
+TEST(CacheEntryTest, ACacheViewOutsideItsEntryIsAnError) {
+  auto message = [](int entry, int offset, int size, PortType type) {
+    try {
+      CacheViewDeclaration block(entry, offset, size, type);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(1, 0, 1, PortType::kVector)
+                .find("views cache entry 1, but the block has 1 (declare the entry first"),
+            std::string::npos)
+      << message(1, 0, 1, PortType::kVector);
+  EXPECT_NE(message(0, 2, 2, PortType::kVector)
+                .find("views [2, 4) of cache entry 0, which has 3 numbers"),
+            std::string::npos)
+      << message(0, 2, 2, PortType::kVector);
+  EXPECT_NE(message(0, 0, 2, PortType::kScalar).find("not scalar of size 2"), std::string::npos)
+      << message(0, 0, 2, PortType::kScalar);
+  EXPECT_EQ(message(0, 0, 3, PortType::kVector), "no error");
 }
 
 TEST(CacheEntryTest, ATimeIndependentBlockThatReadsTimeIsAnError) {

@@ -236,6 +236,51 @@ TEST(SimulatorTest, DiscreteStateBecomingNanStopsTheRun) {
   EXPECT_THAT(e, HasSubstr("(index 1) of block 'hold' became nan; the run was stopped"));
 }
 
+// A cache entry (sqrt(0.5 - u), u) with one output viewing `viewed` of its
+// two numbers in place.
+class SqrtEntry final : public LeafSystem {
+ public:
+  explicit SqrtEntry(int viewed) {
+    DeclareTimeIndependent();
+    u_ = &DeclareVectorInputPort("u", 1);
+    const int entry = DeclareCacheEntry(2, &SqrtEntry::CalcEntry);
+    DeclareCacheOutputPort("y", entry, viewed, 1);
+  }
+
+ private:
+  void CalcEntry(const LeafContext& c, VectorOut e) const {
+    const double u = u_->Eval(c)[0];
+    e << std::sqrt(0.5 - u), u;
+  }
+  const InputPort* u_;
+};
+
+// Outputs that view a cache entry are checked with the entry: a NaN in the
+// viewed part is named as the output, one elsewhere as the entry.
+TEST(SimulatorTest, CacheEntryBecomingNanStopsTheRun) {
+  for (int viewed : {0, 1}) {
+    SCOPED_TRACE(viewed);
+    DiagramBuilder b;
+    b.AddSystem("rate", std::make_unique<Constant>(Eigen::VectorXd::Ones(1)));
+    b.AddSystem("x", std::make_unique<Integrator>(1));
+    auto* entry = b.AddSystem("entry", std::make_unique<SqrtEntry>(viewed));
+    b.Connect("rate.y", "x.u");
+    b.Connect("x.y", "entry.u");
+    auto d = b.Build();
+    SimulatorOptions opt;
+    opt.step_s = 0.1;
+    Simulator sim(*d, nullptr, opt);
+    const int g = sim.context().OutputIndex(entry->get_output_port(0));
+    sim.set_monitor([&](const Simulator& s) { s.context().EvalGlobalOutput(g); }, 1);
+    const std::string e = StopMessage(&sim, 1.0);
+    // sqrt of a negative number is a NaN with the sign bit set here.
+    EXPECT_THAT(e, HasSubstr(viewed == 0 ? "output 'entry.y' component 0 became "
+                                         : "cache entry 0 of block 'entry' value 0 became "));
+    EXPECT_THAT(e, HasSubstr("nan; the run was stopped"));
+    EXPECT_LT(sim.context().time(), 0.75);
+  }
+}
+
 // Between two AdvanceTo calls the caller may write any state; the next call
 // checks it before stepping, whatever the integrator would have seen.
 TEST(SimulatorTest, NanWrittenIntoTheStateBetweenCallsIsReported) {
