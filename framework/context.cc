@@ -482,9 +482,9 @@ int Context::OutputIndex(const OutputPort& port) const {
     throw InputError("output port '" + port.FullName() +
                      "' is abstract; use EvalAbstractOutput");
   // Whoever looks an output up reads it: the finite check covers it from
-  // now (a view of the state or of a cache entry is covered by the check of
-  // the state or of the cache buffer).
-  // `port` may be a diagram's export: what it views is the leaf's port's.
+  // now. A view of the state or of a cache entry is covered already (by the
+  // state's check, or as part of the checked prefix); `port` may be a
+  // diagram's export, so what it views is read from the leaf's port.
   const int g = it->second;
   const auto& o = flat_->outputs[g];
   const OutputPort& leaf_port = flat_->leaves[o.leaf].system->get_output_port(o.port);
