@@ -343,13 +343,36 @@ Eigen::Vector3d MetricE(const Eigen::Matrix3d& R_WB,
   // half-angle sines from the decomposition's sines and cosines instead of
   // from the angles: no atan2 and no sin where |yaw error| <= pi/2.
   const Eigen::Matrix3d R_e = ErrorRotation(R_WB, R_WD);
-  const Tilt tilt = TiltOf(R_e);
-  // 2 sin(rho / 2) = sqrt(2 (1 - cos rho)).
-  Eigen::Vector3d e_R = std::sqrt(2.0 * tilt.one_minus_cos) * tilt.n;
-  // The yaw remainder's entries give 2 r sin(psi) and 2 r cos(psi).
-  const Eigen::Matrix3d R_yaw = R_e * tilt.R.transpose();
-  const double s = R_yaw(1, 0) - R_yaw(0, 1);
-  const double c = R_yaw(0, 0) + R_yaw(1, 1);
+  Eigen::Vector3d e_R;
+  double s, c;  // proportional to sin(psi) and cos(psi), psi the yaw angle
+  const double zx = R_e(2, 0), zy = R_e(2, 1), zz = R_e(2, 2);
+  const double rr = zx * zx + zy * zy + zz * zz;
+  if (zz > 0.0 && rr > 1e-300) {
+    // Tilt below a quarter turn, straight from R_e's entries. With
+    // z = (zx, zy, zz) = R_e^T e3, r = |z|, sin(rho) = |(zx, zy)| / r and
+    // cos(rho) = zz / r:
+    //   2 sin(rho / 2) n_tv = (zy, -zx) sqrt(2 / (r (r + zz))),
+    // no cancellation since zz > 0, and no division by |(zx, zy)|.
+    const double r = std::sqrt(rr);
+    const double k = std::sqrt(2.0 / (r * (r + zz)));
+    e_R = Eigen::Vector3d(zy * k, -zx * k, 0.0);
+    // R_e = R_yaw R_tv with quaternions q_yaw = (cos(psi/2), 0, 0,
+    // sin(psi/2)) and q_tv = (cos(rho/2), sin(rho/2) n_tv), n_tv.z() = 0:
+    // R_e's quaternion has w = cos(psi/2) cos(rho/2) and z = sin(psi/2)
+    // cos(rho/2), so R_e(1,0) - R_e(0,1) = 4 w z and R_e(0,0) + R_e(1,1) =
+    // 2 (w^2 - z^2) are 2 sin(psi) and 2 cos(psi) times cos^2(rho/2), which
+    // is at least 1/2 here: the yaw remainder R_yaw is never formed.
+    s = R_e(1, 0) - R_e(0, 1);
+    c = R_e(0, 0) + R_e(1, 1);
+  } else {
+    const Tilt tilt = TiltOf(R_e);
+    // 2 sin(rho / 2) = sqrt(2 (1 - cos rho)).
+    e_R = std::sqrt(2.0 * tilt.one_minus_cos) * tilt.n;
+    // The yaw remainder's entries give 2 sin(psi) and 2 cos(psi).
+    const Eigen::Matrix3d R_yaw = R_e * tilt.R.transpose();
+    s = R_yaw(1, 0) - R_yaw(0, 1);
+    c = R_yaw(0, 0) + R_yaw(1, 1);
+  }
   if (c >= 0.0) {
     // |psi| <= pi/2: 2 sin(psi / 2) = 2 sin(psi) / sqrt(2 (1 + cos psi)),
     // with sin psi = s / h, cos psi = c / h; its sign is psi's (n_yaw).

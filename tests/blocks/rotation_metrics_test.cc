@@ -1028,7 +1028,9 @@ TEST(MetricETest, HalfAngleFormsEqualTheAngleForm) {
   };
   double worst = 0;
   int n = 0;
-  for (double magnitude : {1e-9, 1e-4, 0.3, 1.5, 3.0, 3.14159, 3.1415926535}) {
+  // 1.5707 and 1.5709 put tilts on both sides of a quarter turn, where
+  // MetricE changes from its direct form to the decomposition.
+  for (double magnitude : {1e-9, 1e-4, 0.3, 1.5, 1.5707, 1.5709, 3.0, 3.14159, 3.1415926535}) {
     for (int i = 0; i < 300; ++i) {
       const Eigen::Matrix3d R_WD = RandomRotation(rng);
       // Random error rotations, pure yaws and tilt-then-yaw ones.
@@ -1045,7 +1047,7 @@ TEST(MetricETest, HalfAngleFormsEqualTheAngleForm) {
       ++n;
     }
   }
-  EXPECT_EQ(n, 2100);
+  EXPECT_EQ(n, 2700);
   EXPECT_LT(worst, 1e-14);
 }
 
