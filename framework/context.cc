@@ -389,7 +389,7 @@ void Context::SetDiscreteState(const Eigen::VectorXd& x) {
     throw InputError("Context::SetDiscreteState: size " +
                      std::to_string(x.size()) + ", the system has " +
                      std::to_string(xd_.size()) + " discrete states");
-  xd_ = x;
+  detail::CopyScalars(x.data(), x.size(), xd_.data());
   InvalidateDiscrete();
 }
 

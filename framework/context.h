@@ -38,6 +38,22 @@ struct SlotEntry {
   OutEntry* out = nullptr;
   const double* value = nullptr;
 };
+// Copies n doubles one at a time, as 8-byte loads and stores. A value the
+// step before has just written is then read back from the store buffer
+// (store-to-load forwarding); a library memmove's wide loads spanning
+// several narrower stores must wait for them to reach the cache instead,
+// and the holds' copies are on the path from the controller to the next
+// step's derivatives. The empty asm keeps the compiler from turning the
+// loop back into memmove or into wide vector moves.
+inline void CopyScalars(const double* from, Eigen::Index n, double* to) {
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double v = from[i];
+#if defined(__GNUC__) && defined(__x86_64__)
+    asm("" : "+x"(v));
+#endif
+    to[i] = v;
+  }
+}
 }  // namespace detail
 
 /// One leaf's view of a Context: its time, state, parameters and inputs.

@@ -1,7 +1,5 @@
 #include "roterr/framework/primitives/zero_order_hold.h"
 
-#include <algorithm>
-
 namespace roterr {
 
 ZeroOrderHold::ZeroOrderHold(int size, double period_s, double offset_s)
@@ -23,9 +21,9 @@ ZeroOrderHold::ZeroOrderHold(int size, double period_s, double offset_s,
 }
 
 void ZeroOrderHold::Sample(const LeafContext& context, VectorOut next) const {
-  // A plain copy: the sizes match by construction.
-  const double* u_now = context.EvalInput(u().index());
-  std::copy_n(u_now, next.size(), next.data());
+  // A plain copy (the sizes match by construction), value by value: see
+  // detail::CopyScalars.
+  detail::CopyScalars(context.EvalInput(u().index()), next.size(), next.data());
 }
 
 }  // namespace roterr
