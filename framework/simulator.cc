@@ -41,6 +41,18 @@ constexpr double kE1 = 71.0 / 57600, kE3 = -71.0 / 16695, kE4 = 71.0 / 1920,
 // Times closer than this (relative) are the same event time.
 double TimeTolerance(double t) { return 1e-12 * std::max(1.0, std::abs(t)); }
 
+// A value's exponent bits plus one just above the mantissa: a NaN or an
+// infinity has all exponent bits set, so the add carries into the sign bit
+// exactly for those. ORed over many values, the sign bit says whether any
+// is, with integer operations and no branch per value.
+constexpr uint64_t kExponent = 0x7ff0000000000000ull;
+constexpr uint64_t kExponentOne = 0x0010000000000000ull;
+inline uint64_t NonFiniteBit(double v) {
+  uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  return (bits & kExponent) + kExponentOne;
+}
+
 }  // namespace
 
 void SimulatorOptions::Validate() const {
@@ -71,7 +83,10 @@ Simulator::Simulator(const System& system, std::unique_ptr<Context> context,
                      system.PathName() + "'");
   for (int i = 0; i < context_->num_leaves(); ++i) {
     const LeafContext& lc = context_->leaf_at(i);
-    for (const auto& e : lc.system().periodic_events()) events_.push_back({i, &e});
+    for (const auto& e : lc.system().periodic_events()) {
+      events_.push_back({i, &e});
+      if (e.kind == PeriodicEvent::Kind::kPublish) ++num_publish_events_;
+    }
     if (lc.num_continuous_states() > 0) stateful_.push_back(&lc);
   }
   const int n = static_cast<int>(context_->continuous_state().size());
@@ -180,14 +195,16 @@ void Simulator::FireEvents(double t, bool scheduled) {
   }
   // A publish that changes what outputs read (abstract state of a block
   // with outputs) invalidates the cache: the FSAL derivative is stale then.
-  const uint64_t epoch_before = context_->epoch();
-  for (const Event& ev : events_) {
-    if (ev.event->kind != PeriodicEvent::Kind::kPublish) continue;
-    if (!due(ev)) continue;
-    Located(*context_, ev.leaf, "the periodic publish",
-            [&] { ev.event->publish(context_->leaf_at(ev.leaf)); });
+  if (num_publish_events_ > 0) {
+    const uint64_t epoch_before = context_->epoch();
+    for (const Event& ev : events_) {
+      if (ev.event->kind != PeriodicEvent::Kind::kPublish) continue;
+      if (!due(ev)) continue;
+      Located(*context_, ev.leaf, "the periodic publish",
+              [&] { ev.event->publish(context_->leaf_at(ev.leaf)); });
+    }
+    if (context_->epoch() != epoch_before) fsal_valid_ = false;
   }
-  if (context_->epoch() != epoch_before) fsal_valid_ = false;
   // A scheduled firing follows a step that checked the continuous state
   // (AdvanceTo checks it on entry too), and events change only the
   // discrete state.
@@ -222,20 +239,25 @@ void Simulator::AdvanceTo(double t_final) {
     ev.k_next = NextIndexOf(*ev.event, context_->time());
     ev.next_s = ev.event->offset_s + ev.k_next * ev.event->period_s;
   }
+  double t_event = std::numeric_limits<double>::infinity();
+  for (const Event& ev : events_) t_event = std::min(t_event, ev.next_s);
+  const double t_final_tol = TimeTolerance(t_final);
   while (context_->time() < t_final) {
-    double t_event = std::numeric_limits<double>::infinity();
-    for (const Event& ev : events_) t_event = std::min(t_event, ev.next_s);
-    const bool event_first = t_event <= t_final + TimeTolerance(t_final);
+    const bool event_first = t_event <= t_final + t_final_tol;
     const double t_target = event_first ? t_event : t_final;
     IntegrateTo(t_target, event_first);
     if (!event_first) continue;
     FireEvents(t_target, /*scheduled=*/true);
-    // The events that fired move on by one period.
+    // The events that fired move on by one period; the next firing is the
+    // earliest of them all.
     const double tol = TimeTolerance(t_target);
+    t_event = std::numeric_limits<double>::infinity();
     for (Event& ev : events_) {
-      if (std::abs(ev.next_s - t_target) > tol) continue;
-      ev.k_next += 1;
-      ev.next_s = ev.event->offset_s + ev.k_next * ev.event->period_s;
+      if (std::abs(ev.next_s - t_target) <= tol) {
+        ev.k_next += 1;
+        ev.next_s = ev.event->offset_s + ev.k_next * ev.event->period_s;
+      }
+      t_event = std::min(t_event, ev.next_s);
     }
   }
 }
@@ -402,10 +424,21 @@ void Simulator::StepRk4(double h, bool check_outputs) {
   EvalDerivativesAtContext(&k4_);
   const double h6 = h / 6.0;
   x = context_->SetTimeAndWriteContinuousState(t + h);
-  for (int i = 0; i < n; ++i) x[i] = x0[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   ++num_steps_;
-  if (options_.check_finite)
-    CheckFinite(check_outputs ? kCheckContinuous | kCheckOutputs : kCheckContinuous);
+  if (!options_.check_finite) {
+    for (int i = 0; i < n; ++i) x[i] = x0[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    return;
+  }
+  // The new state's finite check in the loop that writes it: the values
+  // are in registers, not read back from memory in a second pass.
+  uint64_t any = 0;
+  for (int i = 0; i < n; ++i) {
+    const double xi = x0[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    x[i] = xi;
+    any |= NonFiniteBit(xi);
+  }
+  if ((any >> 63) != 0) ThrowNonFinite(kCheckContinuous);
+  if (check_outputs) CheckFinite(kCheckOutputs);
 }
 
 double Simulator::InitialStep(double t_target) {
@@ -502,16 +535,10 @@ namespace {
 #else
 #define ROTERR_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
 #endif
-// The OR over v[0..n) of each value's exponent bits plus one just above
-// the mantissa: a NaN or an infinity has all exponent bits set, so the add
-// carries into the sign bit exactly for those, and the result's sign bit
-// says whether any is. Integer operations without a branch per value; the
-// compiler turns the loop into SIMD code, 4 values per instruction in the
-// AVX2 clone that CPUs with AVX2 run.
+// NonFiniteBit ORed over v[0..n); the compiler turns the loop into SIMD
+// code, 4 values per instruction in the AVX2 clone that CPUs with AVX2 run.
 ROTERR_SIMD_CLONES
 uint64_t NonFiniteSignBits(const double* v, size_t n) {
-  constexpr uint64_t kExponent = 0x7ff0000000000000ull;
-  constexpr uint64_t kExponentOne = 0x0010000000000000ull;
   uint64_t any = 0;
   if (n < 4) {
     for (size_t i = 0; i < n; ++i) {

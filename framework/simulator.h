@@ -130,6 +130,7 @@ class Simulator {
   SimulatorOptions options_;
   bool initialized_ = false;
   std::vector<Event> events_;
+  int num_publish_events_ = 0;
   std::vector<const LeafContext*> stateful_;  // leaves with continuous state
   int64_t num_steps_ = 0;
   int64_t num_rejected_ = 0;
