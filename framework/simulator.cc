@@ -403,6 +403,28 @@ void Simulator::BeforeStep() {
              "capped by step_s needs a larger step_s)"));
 }
 
+namespace {
+// RK4's stage and final combinations over raw arrays. The state never
+// overlaps the stage buffers, and saying so (restrict) spares the loops
+// their run-time overlap tests.
+void Rk4Stage(double* __restrict x, const double* __restrict x0, double a,
+              const double* __restrict k, int n) {
+  for (int i = 0; i < n; ++i) x[i] = x0[i] + a * k[i];
+}
+// Returns NonFiniteBit ORed over the new state.
+uint64_t Rk4Final(double* __restrict x, const double* __restrict x0, double h6,
+                  const double* __restrict k1, const double* __restrict k2,
+                  const double* __restrict k3, const double* __restrict k4, int n) {
+  uint64_t any = 0;
+  for (int i = 0; i < n; ++i) {
+    const double xi = x0[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    x[i] = xi;
+    any |= NonFiniteBit(xi);
+  }
+  return any;
+}
+}  // namespace
+
 void Simulator::StepRk4(double h, bool check_outputs) {
   // Plain loops over raw arrays, stages written straight into the
   // context's state: for the state sizes of block diagrams this is
@@ -413,30 +435,18 @@ void Simulator::StepRk4(double h, bool check_outputs) {
   const double *k1 = k1_.data(), *k2 = k2_.data(), *k3 = k3_.data(), *k4 = k4_.data();
   std::copy_n(context_->continuous_state().data(), n, x0);
   EvalDerivativesAtContext(&k1_);
-  double* x = context_->SetTimeAndWriteContinuousState(t + 0.5 * h);
-  for (int i = 0; i < n; ++i) x[i] = x0[i] + 0.5 * h * k1[i];
+  Rk4Stage(context_->SetTimeAndWriteContinuousState(t + 0.5 * h), x0, 0.5 * h, k1, n);
   EvalDerivativesAtContext(&k2_);
-  x = context_->SetTimeAndWriteContinuousState(t + 0.5 * h);
-  for (int i = 0; i < n; ++i) x[i] = x0[i] + 0.5 * h * k2[i];
+  Rk4Stage(context_->SetTimeAndWriteContinuousState(t + 0.5 * h), x0, 0.5 * h, k2, n);
   EvalDerivativesAtContext(&k3_);
-  x = context_->SetTimeAndWriteContinuousState(t + h);
-  for (int i = 0; i < n; ++i) x[i] = x0[i] + h * k3[i];
+  Rk4Stage(context_->SetTimeAndWriteContinuousState(t + h), x0, h, k3, n);
   EvalDerivativesAtContext(&k4_);
-  const double h6 = h / 6.0;
-  x = context_->SetTimeAndWriteContinuousState(t + h);
-  ++num_steps_;
-  if (!options_.check_finite) {
-    for (int i = 0; i < n; ++i) x[i] = x0[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-    return;
-  }
-  // The new state's finite check in the loop that writes it: the values
+  // The new state's finite check is in the loop that writes it: the values
   // are in registers, not read back from memory in a second pass.
-  uint64_t any = 0;
-  for (int i = 0; i < n; ++i) {
-    const double xi = x0[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-    x[i] = xi;
-    any |= NonFiniteBit(xi);
-  }
+  const uint64_t any = Rk4Final(context_->SetTimeAndWriteContinuousState(t + h), x0, h / 6.0,
+                                k1, k2, k3, k4, n);
+  ++num_steps_;
+  if (!options_.check_finite) return;
   if ((any >> 63) != 0) ThrowNonFinite(kCheckContinuous);
   if (check_outputs) CheckFinite(kCheckOutputs);
 }
@@ -550,15 +560,23 @@ uint64_t NonFiniteSignBits(const double* v, size_t n) {
   }
   // Blocks of four (one AVX2 instruction each, two SSE2 ones); the last
   // block ends at n and may overlap the one before, which OR allows.
+  // Two blocks per iteration into two accumulators, so the loop's own
+  // count and branch are paid once per eight values.
   using Block = uint64_t __attribute__((vector_size(32)));
-  Block acc = {0, 0, 0, 0};
-  auto add = [&](size_t i) {
+  Block acc = {0, 0, 0, 0}, acc2 = {0, 0, 0, 0};
+  auto add = [&](Block* a, size_t i) {
     Block bits;
     std::memcpy(&bits, v + i, sizeof bits);
-    acc |= (bits & kExponent) + kExponentOne;
+    *a |= (bits & kExponent) + kExponentOne;
   };
-  for (size_t i = 0; i + 4 < n; i += 4) add(i);
-  add(n - 4);
+  size_t i = 0;
+  for (; i + 8 < n; i += 8) {
+    add(&acc, i);
+    add(&acc2, i + 4);
+  }
+  if (i + 4 < n) add(&acc2, i);
+  add(&acc, n - 4);
+  acc |= acc2;
   return acc[0] | acc[1] | acc[2] | acc[3];
 }
 bool AnyNonFinite(const double* v, size_t n) { return (NonFiniteSignBits(v, n) >> 63) != 0; }

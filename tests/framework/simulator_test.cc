@@ -204,6 +204,52 @@ TEST(SimulatorTest, StateBecomingInfiniteStopsTheRun) {
   EXPECT_LT(sim.context().time(), 1.2);
 }
 
+// The finite check scans the state and the outputs in blocks of values;
+// a bad value is found wherever it sits, for buffers shorter than one
+// block, one block, several and a part.
+TEST(SimulatorTest, TheFiniteCheckFindsABadStateAtEveryIndex) {
+  int runs = 0;
+  for (int n = 1; n <= 19; ++n) {
+    for (int k = 0; k < n; ++k) {
+      test::BlowUpAt blow(n, k);
+      SimulatorOptions opt;
+      opt.step_s = 0.01;
+      Simulator sim(blow, nullptr, opt);
+      const std::string e = StopMessage(&sim, 2.0);
+      EXPECT_THAT(e, HasSubstr("continuous state 's" + std::to_string(k) + "' (index " +
+                               std::to_string(k) + ") of block '<BlowUpAt>' became "))
+          << "n = " << n << ", k = " << k;
+      ++runs;
+    }
+  }
+  EXPECT_EQ(runs, 190);
+}
+
+TEST(SimulatorTest, TheFiniteCheckFindsABadOutputValueAtEveryIndex) {
+  int runs = 0;
+  for (int n = 1; n <= 19; ++n) {
+    for (int k = 0; k < n; ++k) {
+      for (double bad : {std::numeric_limits<double>::quiet_NaN(),
+                         std::numeric_limits<double>::infinity(),
+                         -std::numeric_limits<double>::infinity()}) {
+        DiagramBuilder b;
+        b.AddSystem("source", std::make_unique<test::BadValueAt>(n, k, bad));
+        b.AddSystem("log", std::make_unique<Logger>(
+                               std::vector<LogChannel>{{"y", PortType::kVector, n, {}}}, 0.1));
+        b.Connect("source.y", "log.y");
+        auto d = b.Build();
+        Simulator sim(*d);
+        const std::string e = StopMessage(&sim, 1.0);
+        EXPECT_THAT(e, HasSubstr("at t = 0.6 s, output 'source.y' component " +
+                                 std::to_string(k) + " became "))
+            << "n = " << n << ", k = " << k << ", value " << bad;
+        ++runs;
+      }
+    }
+  }
+  EXPECT_EQ(runs, 570);
+}
+
 TEST(SimulatorTest, OutputBecomingNanStopsTheRun) {
   DiagramBuilder b;
   b.AddSystem("source", std::make_unique<test::NanAfter>(0.5));

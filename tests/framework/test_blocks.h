@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "roterr/framework/leaf_system.h"
 
@@ -26,6 +28,45 @@ class BlowUp final : public LeafSystem {
   void DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot) const override {
     xdot[0] = c.continuous_state()[0] * c.continuous_state()[0];
   }
+};
+
+/// n states, all 0 but state k, which starts at 1 and obeys x' = x^2: it
+/// alone becomes infinite, at t = 1.
+class BlowUpAt final : public LeafSystem {
+ public:
+  BlowUpAt(int n, int k) : k_(k) {
+    std::vector<std::string> names;
+    for (int i = 0; i < n; ++i) names.push_back("s" + std::to_string(i));
+    Eigen::VectorXd x0 = Eigen::VectorXd::Zero(n);
+    x0[k] = 1.0;
+    DeclareContinuousState(x0, names);
+  }
+  std::string type_name() const override { return "BlowUpAt"; }
+
+ private:
+  void DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot) const override {
+    xdot.setZero();
+    xdot[k_] = c.continuous_state()[k_] * c.continuous_state()[k_];
+  }
+  int k_;
+};
+
+/// An output of n values, all 0 but value k, which becomes `bad` once
+/// t > 0.5.
+class BadValueAt final : public LeafSystem {
+ public:
+  BadValueAt(int n, int k, double bad) : k_(k), bad_(bad) {
+    DeclareVectorOutputPort("y", n, &BadValueAt::CalcY, PortDeps::None());
+  }
+  std::string type_name() const override { return "BadValueAt"; }
+
+ private:
+  void CalcY(const LeafContext& c, VectorOut y) const {
+    y.setZero();
+    if (c.time() > 0.5) y[k_] = bad_;
+  }
+  int k_;
+  double bad_;
 };
 
 /// Outputs NaN once t > t_bad (and 0 before), with no state of its own.
