@@ -129,7 +129,8 @@ void Located(const Context& c, int leaf, const char* doing, F&& f) {
 
 }  // namespace
 
-void Simulator::EvalDerivativesAtContext(Eigen::VectorXd* xdot) {
+__attribute__((always_inline)) inline void Simulator::EvalDerivativesAtContext(
+    Eigen::VectorXd* xdot) {
   ++num_derivatives_;
   double* out = xdot->data();
   const LeafContext* current = nullptr;
