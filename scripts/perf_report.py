@@ -2,8 +2,8 @@
 """Measures and writes the numbers of docs/performance.md.
 
 Runs the two benchmark programs (Google Benchmark, JSON output, 3
-repetitions each) and `roterr reproduce` (Simbody plant with the figures,
-and the rigid-body plant without), then replaces every block between
+repetitions each), the two ratio benchmarks again in 8 separate runs, and
+`roterr reproduce` (both plants, with and without the figures), then replaces every block between
 `<!-- BEGIN perf: NAME -->` and `<!-- END perf: NAME -->` of the doc with
 tables made from what they printed, each stating the commit, the processor
 (lscpu's model name) and the commands. Timings vary between machines and
@@ -23,6 +23,7 @@ import tempfile
 import time
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
+PHASE_RUNS = 8
 BLOCK = re.compile(r"<!-- BEGIN perf: (\w+) -->\n.*?<!-- END perf: \1 -->\n", re.S)
 
 
@@ -177,6 +178,31 @@ def main():
                          "same 5 s run (experiment 3, metric E, rigid-body plant, diagram "
                          "built once).\n\n" + "\n".join(rows) + "\n\n" + "\n".join(goals) +
                          "\n")
+
+    # The two ratio goals again, in separate runs a few seconds apart: the
+    # machine's slow and fast phases move them more than one run's
+    # repetitions show.
+    phase_cmd = [str(pl_cmd), "--benchmark_filter=CascadeVsHandWritten/0$|CascadeVsHover",
+                 "--benchmark_format=json"]
+    rows = ["| run | framework / hand-written (goal <= 1.5) | cascade / hover (goal >= 0.4) "
+            "| hand-written / hover |", "|---|---|---|---|"]
+    met_ratio = met_hover = met_both = 0
+    for run in range(1, PHASE_RUNS + 1):
+        out = subprocess.run(phase_cmd, check=True, capture_output=True, text=True).stdout
+        got = {b["run_name"]: b for b in json.loads(out)["benchmarks"]}
+        ratio = got["BM_CascadeVsHandWritten/0"]["ratio"]
+        cvh = got["BM_CascadeVsHover"]["cascade_vs_hover"]
+        hvh = got["BM_CascadeVsHover"]["hand_vs_hover"]
+        rows.append(f"| {run} | {ratio:.2f} | {cvh:.2f} | {hvh:.2f} |")
+        met_ratio += ratio <= 1.5
+        met_hover += cvh >= 0.4
+        met_both += ratio <= 1.5 and cvh >= 0.4
+    blocks["phases"] = (
+        f"Measured at {where} with `{pl_cmd.relative_to(ROOT)} "
+        f"--benchmark_filter='CascadeVsHandWritten/0$|CascadeVsHover'`, run {PHASE_RUNS} "
+        "times one after the other.\n\n" + "\n".join(rows) + "\n\n"
+        f"- Framework / hand-written at most 1.5 in {met_ratio} of {PHASE_RUNS} runs; "
+        f"cascade / hover at least 0.4 in {met_hover}; both in {met_both}.\n")
 
     rows = ["| command | simulations (s) | whole job (s) |", "|---|---|---|"]
     with tempfile.TemporaryDirectory() as work:
