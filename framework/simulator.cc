@@ -405,51 +405,79 @@ void Simulator::BeforeStep() {
 }
 
 namespace {
-// RK4's stage and final combinations over raw arrays. The state never
-// overlaps the stage buffers, and saying so (restrict) spares the loops
-// their run-time overlap tests.
+// RK4's stage and final combinations over raw arrays, of N values (a
+// compile-time size: the loops are unrolled with no run-time remainder; 0
+// for the run-time size n). The state never overlaps the stage buffers,
+// and saying so (restrict) spares the loops their run-time overlap tests.
+template <int N>
 void Rk4Stage(double* __restrict x, const double* __restrict x0, double a,
               const double* __restrict k, int n) {
-  for (int i = 0; i < n; ++i) x[i] = x0[i] + a * k[i];
+  const int m = N > 0 ? N : n;
+  for (int i = 0; i < m; ++i) x[i] = x0[i] + a * k[i];
 }
 // Returns NonFiniteBit ORed over the new state.
+template <int N>
 uint64_t Rk4Final(double* __restrict x, const double* __restrict x0, double h6,
                   const double* __restrict k1, const double* __restrict k2,
                   const double* __restrict k3, const double* __restrict k4, int n) {
+  const int m = N > 0 ? N : n;
   uint64_t any = 0;
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < m; ++i) {
     const double xi = x0[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     x[i] = xi;
     any |= NonFiniteBit(xi);
   }
   return any;
 }
+template <int N>
+void CopyState(const double* __restrict from, double* __restrict to, int n) {
+  const int m = N > 0 ? N : n;
+  for (int i = 0; i < m; ++i) to[i] = from[i];
+}
 }  // namespace
+
+template <int N>
+void Simulator::StepRk4Sized(double h, bool check_outputs) {
+  const double t = context_->time();
+  const int n = static_cast<int>(x0_.size());
+  double* x0 = x0_.data();
+  const double *k1 = k1_.data(), *k2 = k2_.data(), *k3 = k3_.data(), *k4 = k4_.data();
+  CopyState<N>(context_->continuous_state().data(), x0, n);
+  EvalDerivativesAtContext(&k1_);
+  Rk4Stage<N>(context_->SetTimeAndWriteContinuousState(t + 0.5 * h), x0, 0.5 * h, k1, n);
+  EvalDerivativesAtContext(&k2_);
+  Rk4Stage<N>(context_->SetTimeAndWriteContinuousState(t + 0.5 * h), x0, 0.5 * h, k2, n);
+  EvalDerivativesAtContext(&k3_);
+  Rk4Stage<N>(context_->SetTimeAndWriteContinuousState(t + h), x0, h, k3, n);
+  EvalDerivativesAtContext(&k4_);
+  // The new state's finite check is in the loop that writes it: the values
+  // are in registers, not read back from memory in a second pass.
+  const uint64_t any = Rk4Final<N>(context_->SetTimeAndWriteContinuousState(t + h), x0,
+                                   h / 6.0, k1, k2, k3, k4, n);
+  ++num_steps_;
+  if (!options_.check_finite) return;
+  if ((any >> 63) != 0) ThrowNonFinite(kCheckContinuous);
+  if (check_outputs) CheckFinite(kCheckOutputs);
+}
 
 void Simulator::StepRk4(double h, bool check_outputs) {
   // Plain loops over raw arrays, stages written straight into the
   // context's state: for the state sizes of block diagrams this is
   // measurably cheaper than Eigen's dynamic-size expressions and copies.
-  const double t = context_->time();
-  const int n = static_cast<int>(x0_.size());
-  double* x0 = x0_.data();
-  const double *k1 = k1_.data(), *k2 = k2_.data(), *k3 = k3_.data(), *k4 = k4_.data();
-  std::copy_n(context_->continuous_state().data(), n, x0);
-  EvalDerivativesAtContext(&k1_);
-  Rk4Stage(context_->SetTimeAndWriteContinuousState(t + 0.5 * h), x0, 0.5 * h, k1, n);
-  EvalDerivativesAtContext(&k2_);
-  Rk4Stage(context_->SetTimeAndWriteContinuousState(t + 0.5 * h), x0, 0.5 * h, k2, n);
-  EvalDerivativesAtContext(&k3_);
-  Rk4Stage(context_->SetTimeAndWriteContinuousState(t + h), x0, h, k3, n);
-  EvalDerivativesAtContext(&k4_);
-  // The new state's finite check is in the loop that writes it: the values
-  // are in registers, not read back from memory in a second pass.
-  const uint64_t any = Rk4Final(context_->SetTimeAndWriteContinuousState(t + h), x0, h / 6.0,
-                                k1, k2, k3, k4, n);
-  ++num_steps_;
-  if (!options_.check_finite) return;
-  if ((any >> 63) != 0) ThrowNonFinite(kCheckContinuous);
-  if (check_outputs) CheckFinite(kCheckOutputs);
+  // States of up to 16 values get loops of their exact size.
+  switch (x0_.size()) {
+#define ROTERR_RK4_CASE(N)            \
+  case N:                             \
+    StepRk4Sized<N>(h, check_outputs); \
+    return;
+    ROTERR_RK4_CASE(1) ROTERR_RK4_CASE(2) ROTERR_RK4_CASE(3) ROTERR_RK4_CASE(4)
+    ROTERR_RK4_CASE(5) ROTERR_RK4_CASE(6) ROTERR_RK4_CASE(7) ROTERR_RK4_CASE(8)
+    ROTERR_RK4_CASE(9) ROTERR_RK4_CASE(10) ROTERR_RK4_CASE(11) ROTERR_RK4_CASE(12)
+    ROTERR_RK4_CASE(13) ROTERR_RK4_CASE(14) ROTERR_RK4_CASE(15) ROTERR_RK4_CASE(16)
+#undef ROTERR_RK4_CASE
+    default:
+      StepRk4Sized<0>(h, check_outputs);
+  }
 }
 
 double Simulator::InitialStep(double t_target) {

@@ -105,6 +105,8 @@ class Simulator {
   // state.
   void IntegrateTo(double t_target, bool events_follow);
   void StepRk4(double h, bool check_outputs);
+  template <int N>
+  void StepRk4Sized(double h, bool check_outputs);
   bool StepDormandPrince(double h, double* err_norm, bool check_outputs);
   double InitialStep(double t_target);
   // What a finite check covers. Integration changes only the continuous
