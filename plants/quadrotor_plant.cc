@@ -203,6 +203,17 @@ void RigidBodyQuadrotorPlant::EngineInitialState(const PlantInitialState& s,
   SetRigidBodyState(s.p_W, s.v_W, s.R_WB, s.w_B, x);
 }
 
+void RigidBodyQuadrotorPlant::DoCalcTimeDerivatives(const LeafContext& c,
+                                                    VectorOut xdot) const {
+  if (!ideal_thrust_motors()) {
+    QuadrotorPlant::DoCalcTimeDerivatives(c, xdot);
+    return;
+  }
+  model_.Derivatives(c.continuous_state().data(),
+                     Eigen::Vector4d(rotor_thrust_cmd_input().EvalFixed<4>(c)),
+                     external_force_input().EvalFixed<3>(c), xdot.data());
+}
+
 void RigidBodyQuadrotorPlant::EngineDerivatives(const LeafContext&, const double* x,
                                                 const Eigen::Vector4d& thrust_N,
                                                 const Eigen::Vector3d& f_ext_N_W,

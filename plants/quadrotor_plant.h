@@ -93,8 +93,12 @@ class QuadrotorPlant : public LeafSystem {
   /// output (no round trip through R_WB).
   virtual Eigen::Quaterniond EngineQuaternionWB(const double* x) const = 0;
 
- private:
+  /// Thrust motors with no lag and no speed conversion: the rotor thrusts
+  /// are the command input itself.
+  bool ideal_thrust_motors() const { return ideal_thrust_motors_; }
   void DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot) const override;
+
+ private:
   Eigen::Vector4d ActualThrust(const LeafContext& c) const;
   Eigen::Vector4d SpeedCommand(const LeafContext& c) const;
   void CalcPosition(const LeafContext& c, VectorOut y) const;
@@ -130,6 +134,9 @@ class RigidBodyQuadrotorPlant final : public QuadrotorPlant {
   void EngineOutputs(const double* x, Eigen::Vector3d* p_W, Eigen::Vector3d* v_W,
                      Eigen::Matrix3d* R_WB, Eigen::Vector3d* w_B) const override;
   Eigen::Quaterniond EngineQuaternionWB(const double* x) const override;
+  // With ideal thrust motors, the model straight from the inputs (no
+  // engine dispatch); otherwise the plant's motor models.
+  void DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot) const override;
 
   RigidBodyModel model_;
 };
