@@ -2,7 +2,7 @@
 """Measures and writes the numbers of docs/performance.md.
 
 Runs the two benchmark programs (Google Benchmark, JSON output, 3
-repetitions each), the two ratio benchmarks again in 8 separate runs, and
+repetitions each), the two ratio benchmarks again in 4 runs pinned to each CPU, and
 `roterr reproduce` (both plants, with and without the figures), then replaces every block between
 `<!-- BEGIN perf: NAME -->` and `<!-- END perf: NAME -->` of the doc with
 tables made from what they printed, each stating the commit, the processor
@@ -14,6 +14,7 @@ Usage: scripts/perf_report.py [--build build/release] [--doc docs/performance.md
 """
 import argparse
 import json
+import os
 import pathlib
 import re
 import statistics
@@ -23,7 +24,7 @@ import tempfile
 import time
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-PHASE_RUNS = 8
+PHASE_ROUNDS = 4  # runs per CPU in the phases block
 BLOCK = re.compile(r"<!-- BEGIN perf: (\w+) -->\n.*?<!-- END perf: \1 -->\n", re.S)
 
 
@@ -179,29 +180,35 @@ def main():
                          "built once).\n\n" + "\n".join(rows) + "\n\n" + "\n".join(goals) +
                          "\n")
 
-    # The two ratio goals again, in separate runs a few seconds apart: the
-    # machine's slow and fast phases move them more than one run's
-    # repetitions show.
+    # The two ratio goals again, in separate runs pinned to each CPU in
+    # turn: on a shared VM one CPU can run slower than the other for a
+    # while (a busy neighbour on the host), which one run's repetitions,
+    # all on one CPU, do not show.
     phase_cmd = [str(pl_cmd), "--benchmark_filter=CascadeVsHandWritten/0$|CascadeVsHover",
                  "--benchmark_format=json"]
-    rows = ["| run | framework / hand-written (goal <= 1.5) | cascade / hover (goal >= 0.4) "
-            "| hand-written / hover |", "|---|---|---|---|"]
-    met_ratio = met_hover = met_both = 0
-    for run in range(1, PHASE_RUNS + 1):
-        out = subprocess.run(phase_cmd, check=True, capture_output=True, text=True).stdout
-        got = {b["run_name"]: b for b in json.loads(out)["benchmarks"]}
-        ratio = got["BM_CascadeVsHandWritten/0"]["ratio"]
-        cvh = got["BM_CascadeVsHover"]["cascade_vs_hover"]
-        hvh = got["BM_CascadeVsHover"]["hand_vs_hover"]
-        rows.append(f"| {run} | {ratio:.2f} | {cvh:.2f} | {hvh:.2f} |")
-        met_ratio += ratio <= 1.5
-        met_hover += cvh >= 0.4
-        met_both += ratio <= 1.5 and cvh >= 0.4
+    cpus = sorted(os.sched_getaffinity(0))
+    rows = ["| run | CPU | framework / hand-written (goal <= 1.5) | cascade / hover (goal >= 0.4) "
+            "| hand-written / hover |", "|---|---|---|---|---|"]
+    met_ratio = met_hover = met_both = runs = 0
+    for _ in range(PHASE_ROUNDS):
+        for cpu in cpus:
+            out = subprocess.run(phase_cmd, check=True, capture_output=True, text=True,
+                                 preexec_fn=lambda c=cpu: os.sched_setaffinity(0, {c})).stdout
+            got = {b["run_name"]: b for b in json.loads(out)["benchmarks"]}
+            ratio = got["BM_CascadeVsHandWritten/0"]["ratio"]
+            cvh = got["BM_CascadeVsHover"]["cascade_vs_hover"]
+            hvh = got["BM_CascadeVsHover"]["hand_vs_hover"]
+            runs += 1
+            rows.append(f"| {runs} | {cpu} | {ratio:.2f} | {cvh:.2f} | {hvh:.2f} |")
+            met_ratio += ratio <= 1.5
+            met_hover += cvh >= 0.4
+            met_both += ratio <= 1.5 and cvh >= 0.4
     blocks["phases"] = (
         f"Measured at {where} with `{pl_cmd.relative_to(ROOT)} "
-        f"--benchmark_filter='CascadeVsHandWritten/0$|CascadeVsHover'`, run {PHASE_RUNS} "
-        "times one after the other.\n\n" + "\n".join(rows) + "\n\n"
-        f"- Framework / hand-written at most 1.5 in {met_ratio} of {PHASE_RUNS} runs; "
+        f"--benchmark_filter='CascadeVsHandWritten/0$|CascadeVsHover'`, {runs} runs one after "
+        f"the other, each pinned to one CPU, the CPUs ({', '.join(map(str, cpus))}) in turn."
+        "\n\n" + "\n".join(rows) + "\n\n"
+        f"- Framework / hand-written at most 1.5 in {met_ratio} of {runs} runs; "
         f"cascade / hover at least 0.4 in {met_hover}; both in {met_both}.\n")
 
     rows = ["| command | simulations (s) | whole job (s) |", "|---|---|---|"]
