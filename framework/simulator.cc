@@ -415,8 +415,8 @@ void Rk4Stage(double* __restrict x, const double* __restrict x0, double a,
   const int m = N > 0 ? N : n;
   for (int i = 0; i < m; ++i) x[i] = x0[i] + a * k[i];
 }
-// Returns NonFiniteBit ORed over the new state.
-template <int N>
+// With kCheck, returns NonFiniteBit ORed over the new state (0 without).
+template <int N, bool kCheck>
 uint64_t Rk4Final(double* __restrict x, const double* __restrict x0, double h6,
                   const double* __restrict k1, const double* __restrict k2,
                   const double* __restrict k3, const double* __restrict k4, int n) {
@@ -425,7 +425,7 @@ uint64_t Rk4Final(double* __restrict x, const double* __restrict x0, double h6,
   for (int i = 0; i < m; ++i) {
     const double xi = x0[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     x[i] = xi;
-    any |= NonFiniteBit(xi);
+    if constexpr (kCheck) any |= NonFiniteBit(xi);
   }
   return any;
 }
@@ -452,11 +452,14 @@ void Simulator::StepRk4Sized(double h, bool check_outputs) {
   EvalDerivativesAtContext(&k4_);
   // The new state's finite check is in the loop that writes it: the values
   // are in registers, not read back from memory in a second pass.
-  const uint64_t any = Rk4Final<N>(context_->SetTimeAndWriteContinuousState(t + h), x0,
-                                   h / 6.0, k1, k2, k3, k4, n);
+  double* x = context_->SetTimeAndWriteContinuousState(t + h);
   ++num_steps_;
-  if (!options_.check_finite) return;
-  if ((any >> 63) != 0) ThrowNonFinite(kCheckContinuous);
+  if (!options_.check_finite) {
+    Rk4Final<N, false>(x, x0, h / 6.0, k1, k2, k3, k4, n);
+    return;
+  }
+  if ((Rk4Final<N, true>(x, x0, h / 6.0, k1, k2, k3, k4, n) >> 63) != 0)
+    ThrowNonFinite(kCheckContinuous);
   if (check_outputs) CheckFinite(kCheckOutputs);
 }
 

@@ -94,7 +94,8 @@ class Simulator {
   };
   void EvalDerivatives(double t, const Eigen::VectorXd& x,
                        Eigen::VectorXd* xdot);
-  void EvalDerivativesAtContext(Eigen::VectorXd* xdot);
+  // Defined in simulator.cc, inlined into the integrators' stages.
+  inline void EvalDerivativesAtContext(Eigen::VectorXd* xdot);
   // The index k of the first firing of e after t (beyond its tolerance).
   static double NextIndexOf(const PeriodicEvent& e, double t);
   // Fires the events due at t: with `scheduled`, those whose next_s is t

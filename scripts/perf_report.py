@@ -182,8 +182,8 @@ def main():
 
     # The two ratio goals again, in separate runs pinned to each CPU in
     # turn: on a shared VM one CPU can run slower than the other for a
-    # while (a busy neighbour on the host), which one run's repetitions,
-    # all on one CPU, do not show.
+    # while (something outside the VM), which one run's repetitions, all
+    # on one CPU, do not show.
     phase_cmd = [str(pl_cmd), "--benchmark_filter=CascadeVsHandWritten/0$|CascadeVsHover",
                  "--benchmark_format=json"]
     cpus = sorted(os.sched_getaffinity(0))

@@ -1027,9 +1027,9 @@ TEST(MetricETest, HalfAngleFormsEqualTheAngleForm) {
                            2.0 * std::sin(0.5 * d.rho_yaw) * d.n_yaw);
   };
   double worst = 0;
-  int n = 0;
-  // 1.5707 and 1.5709 put tilts on both sides of a quarter turn, where
-  // MetricE changes from its direct form to the decomposition.
+  // 1.5707 and 1.5709 add tilt-then-yaw rotations just below and just
+  // above a quarter turn of tilt, where MetricE changes from its direct
+  // form to the decomposition.
   for (double magnitude : {1e-9, 1e-4, 0.3, 1.5, 1.5707, 1.5709, 3.0, 3.14159, 3.1415926535}) {
     for (int i = 0; i < 300; ++i) {
       const Eigen::Matrix3d R_WD = RandomRotation(rng);
@@ -1044,10 +1044,8 @@ TEST(MetricETest, HalfAngleFormsEqualTheAngleForm) {
       }
       const Eigen::Matrix3d R_WB = R_WD * R_e;
       worst = std::max(worst, (MetricE(R_WB, R_WD) - angle_form(R_WB, R_WD)).norm());
-      ++n;
     }
   }
-  EXPECT_EQ(n, 2700);
   EXPECT_LT(worst, 1e-14);
 }
 

@@ -204,29 +204,39 @@ TEST(SimulatorTest, StateBecomingInfiniteStopsTheRun) {
   EXPECT_LT(sim.context().time(), 1.2);
 }
 
-// The finite check scans the state and the outputs in blocks of values;
-// a bad value is found wherever it sits, for buffers shorter than one
-// block, one block, several and a part.
+// A bad value is found wherever it sits: in a state the RK4 step has just
+// written (its check is in the step's final loop, of each state size up to
+// 16 and of the general one above), in a state written between two calls
+// (the scan on entry to AdvanceTo), and in an output (the scan of the
+// output buffer, in blocks of values: shorter than one block, one block,
+// several and a part).
 TEST(SimulatorTest, TheFiniteCheckFindsABadStateAtEveryIndex) {
-  int runs = 0;
   for (int n = 1; n <= 19; ++n) {
     for (int k = 0; k < n; ++k) {
-      test::BlowUpAt blow(n, k);
+      const std::string name = "continuous state 's" + std::to_string(k) + "' (index " +
+                               std::to_string(k) + ") of block '<BlowUpAt>' became ";
       SimulatorOptions opt;
       opt.step_s = 0.01;
-      Simulator sim(blow, nullptr, opt);
-      const std::string e = StopMessage(&sim, 2.0);
-      EXPECT_THAT(e, HasSubstr("continuous state 's" + std::to_string(k) + "' (index " +
-                               std::to_string(k) + ") of block '<BlowUpAt>' became "))
-          << "n = " << n << ", k = " << k;
-      ++runs;
+      test::BlowUpAt blow(n, k);
+      {
+        Simulator sim(blow, nullptr, opt);
+        EXPECT_THAT(StopMessage(&sim, 2.0), HasSubstr(name)) << "n = " << n << ", k = " << k;
+      }
+      {
+        // Written between two calls, well before the blow-up.
+        Simulator sim(blow, nullptr, opt);
+        sim.AdvanceTo(0.1);
+        Eigen::VectorXd x = sim.context().continuous_state();
+        x[k] = std::numeric_limits<double>::quiet_NaN();
+        sim.context().SetTimeAndContinuousState(sim.context().time(), x);
+        EXPECT_THAT(StopMessage(&sim, 0.2), HasSubstr(name + "nan"))
+            << "between calls, n = " << n << ", k = " << k;
+      }
     }
   }
-  EXPECT_EQ(runs, 190);
 }
 
 TEST(SimulatorTest, TheFiniteCheckFindsABadOutputValueAtEveryIndex) {
-  int runs = 0;
   for (int n = 1; n <= 19; ++n) {
     for (int k = 0; k < n; ++k) {
       for (double bad : {std::numeric_limits<double>::quiet_NaN(),
@@ -243,11 +253,9 @@ TEST(SimulatorTest, TheFiniteCheckFindsABadOutputValueAtEveryIndex) {
         EXPECT_THAT(e, HasSubstr("at t = 0.6 s, output 'source.y' component " +
                                  std::to_string(k) + " became "))
             << "n = " << n << ", k = " << k << ", value " << bad;
-        ++runs;
       }
     }
   }
-  EXPECT_EQ(runs, 570);
 }
 
 TEST(SimulatorTest, OutputBecomingNanStopsTheRun) {
