@@ -14,8 +14,9 @@ packages=(
   chromium
 )
 # clang and its sanitizer runtime build the fuzz target; scripts/test.sh
-# skips fuzzing without them, everything else builds with g++.
-optional=(clang libclang-rt-14-dev)
+# skips fuzzing without them, everything else builds with g++. llvm brings
+# llvm-symbolizer, which names the functions in sanitizer reports.
+optional=(clang libclang-rt-14-dev llvm)
 
 missing=()
 # Node.js and npm for roterr view (Debian's, unless the machine has them).

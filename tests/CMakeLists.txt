@@ -163,6 +163,12 @@ if(ROTERR_HAVE_MPI)
             ${PROJECT_SOURCE_DIR}/diagrams/sweeps/so3_recovery.json
             ${CMAKE_CURRENT_BINARY_DIR}/sweep_mpi)
   set_tests_properties(sweep_mpi PROPERTIES TIMEOUT 600)
+  if(ROTERR_SANITIZE)
+    # Open MPI's libraries keep no frame pointers: the fast unwinder stops
+    # at their first frame, and LeakSanitizer's reports of what MPI_Init
+    # keeps would name no library for tests/sanitizers/lsan.supp to match.
+    set_tests_properties(sweep_mpi PROPERTIES ENVIRONMENT "ASAN_OPTIONS=fast_unwind_on_malloc=0")
+  endif()
 else()
   message(STATUS "roterr: MPI not found; the sweep_mpi test is skipped")
 endif()
