@@ -211,11 +211,14 @@ void Simulator::FireEvents(double t, bool scheduled) {
   // discrete state.
   if (options_.check_finite)
     CheckFinite(scheduled ? kCheckDiscrete | kCheckOutputs : kCheckAll);
+  outputs_unchecked_ = false;
 }
 
 void Simulator::Initialize() {
-  if (initialized_) return;
   initialized_ = true;
+  reached_s_ = context_->time();
+  h_next_ = 0.0;
+  fsal_valid_ = false;
   FireEvents(context_->time(), /*scheduled=*/false);
 }
 
@@ -225,7 +228,10 @@ void Simulator::AdvanceTo(double t_final) {
     throw InputError("Simulator::AdvanceTo: t (" + FormatTime(t_final) +
                      ") must be finite and >= the context's time (" +
                      FormatTime(t_now) + ")");
-  Initialize();
+  // A context set back before where this simulator left it starts a new
+  // run: its start-time events fire again (as Initialize() does when
+  // called).
+  if (!initialized_ || t_now < reached_s_) Initialize();
   fsal_valid_ = false;  // the user may have changed the context
   // So may the state be: checked once here, then after each change.
   if (options_.check_finite) CheckFinite(kCheckContinuous | kCheckDiscrete);
@@ -261,6 +267,12 @@ void Simulator::AdvanceTo(double t_final) {
       t_event = std::min(t_event, ev.next_s);
     }
   }
+  // An event within rounding above t_final fired at its own time (so runs
+  // in pieces and in one call fire it alike); the run still ends at the
+  // time asked for, never past it, so the same AdvanceTo(t) again is a
+  // no-op.
+  if (context_->time() > t_final) context_->SetTime(t_final);
+  reached_s_ = context_->time();
 }
 
 void Simulator::IntegrateTo(double t_target, bool events_follow) {
@@ -444,6 +456,13 @@ void Simulator::StepRk4Sized(double h, bool check_outputs) {
   const double *k1 = k1_.data(), *k2 = k2_.data(), *k3 = k3_.data(), *k4 = k4_.data();
   CopyState<N>(context_->continuous_state().data(), x0, n);
   EvalDerivativesAtContext(&k1_);
+  // The first stage computes the outputs at the state the step before
+  // accepted: they are checked here, not the step before's fourth-stage
+  // values, which no accepted state has.
+  if (outputs_unchecked_) {
+    outputs_unchecked_ = false;
+    CheckFinite(kCheckOutputs);
+  }
   Rk4Stage<N>(context_->SetTimeAndWriteContinuousState(t + 0.5 * h), x0, 0.5 * h, k1, n);
   EvalDerivativesAtContext(&k2_);
   Rk4Stage<N>(context_->SetTimeAndWriteContinuousState(t + 0.5 * h), x0, 0.5 * h, k2, n);
@@ -460,7 +479,9 @@ void Simulator::StepRk4Sized(double h, bool check_outputs) {
   }
   if ((Rk4Final<N, true>(x, x0, h / 6.0, k1, k2, k3, k4, n) >> 63) != 0)
     ThrowNonFinite(kCheckContinuous);
-  if (check_outputs) CheckFinite(kCheckOutputs);
+  // Without events next (which check everything), the next step's first
+  // stage checks the outputs at this new state.
+  outputs_unchecked_ = check_outputs;
 }
 
 void Simulator::StepRk4(double h, bool check_outputs) {

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -61,10 +62,16 @@ class Simulator {
   const Context& context() const { return *context_; }
   const SimulatorOptions& options() const { return options_; }
 
-  /// Fires the events due at the context's current time. AdvanceTo calls
-  /// it on first use; call it yourself to see the state after them.
+  /// Fires the events due at the context's current time (the start of a
+  /// run: a hold samples, a logger records). AdvanceTo calls it on first
+  /// use and whenever the context's time was set back before where the
+  /// simulator left it (a context reset to t = 0 for a new run); call it
+  /// yourself to see the state after them, or to start over at the same
+  /// time.
   void Initialize();
-  /// Advances to time `t` (>= the context's time).
+  /// Advances to time `t` (>= the context's time). The context ends at `t`
+  /// exactly, also when an event falls within rounding above `t` (it fires
+  /// at its own time, then the context's time is set to `t`).
   void AdvanceTo(double t);
 
   /// Calls `monitor(*this)` between integration steps, once every
@@ -132,6 +139,8 @@ class Simulator {
   std::unique_ptr<Context> context_;
   SimulatorOptions options_;
   bool initialized_ = false;
+  // Where the last AdvanceTo (or Initialize) left the context's time.
+  double reached_s_ = -std::numeric_limits<double>::infinity();
   std::vector<Event> events_;
   int num_publish_events_ = 0;
   std::vector<const LeafContext*> stateful_;  // leaves with continuous state
@@ -143,6 +152,9 @@ class Simulator {
   int64_t monitor_every_ = 1000;
   int64_t steps_since_monitor_ = 0;
   bool fsal_valid_ = false;
+  // RK4: the step before ended at a state whose outputs no event checked;
+  // the next step's first stage computes them and checks them.
+  bool outputs_unchecked_ = false;
   // Scratch, allocated once.
   Eigen::VectorXd x0_, xt_, k1_, k2_, k3_, k4_, k5_, k6_, k7_, xnew_, err_;
   Eigen::VectorXd xd_next_;

@@ -258,6 +258,113 @@ TEST(SimulatorTest, TheFiniteCheckFindsABadOutputValueAtEveryIndex) {
   }
 }
 
+// A context reset to its start for a second run: the start-time events
+// (the tick at t = 0, the log sample at t = 0) fire again, as in the first.
+TEST(SimulatorTest, ARunFromAResetContextFiresItsStartEventsAgain) {
+  DiagramBuilder b;
+  auto* ticks = b.AddSystem("ticks", std::make_unique<test::TickCounter>(0.25, 0.0));
+  b.AddSystem("x", std::make_unique<test::Oscillator>(3.0, 1.0, 0.0));
+  auto* log = b.AddSystem(
+      "log", std::make_unique<Logger>(
+                 std::vector<LogChannel>{LogChannel::Like(ticks->get_output_port(0))}, 0.5));
+  b.Connect("ticks.ticks", "log.ticks");
+  auto d = b.Build();
+  Simulator sim(*d);
+  auto fresh = d->CreateDefaultContext();
+  sim.AdvanceTo(1.0);
+  const Eigen::VectorXd first_xc = sim.context().continuous_state();
+  const Eigen::VectorXd first_xd = sim.context().discrete_state();
+  EXPECT_EQ(first_xd[0], 5);  // t = 0, 0.25, 0.5, 0.75, 1.0
+  EXPECT_EQ(log->log(sim.context()).num_samples(), 3);
+  // Back to the start: time, state and the log's record.
+  Context& c = sim.context();
+  c.SetTime(0.0);
+  c.SetContinuousState(fresh->continuous_state());
+  c.SetDiscreteState(fresh->discrete_state());
+  c.leaf(*log).mutable_abstract_state<LogData>() = fresh->leaf(*log).abstract_state<LogData>();
+  sim.AdvanceTo(1.0);
+  EXPECT_EQ(sim.context().discrete_state(), first_xd);
+  EXPECT_EQ(sim.context().continuous_state(), first_xc);
+  const LogData& data = log->log(sim.context());
+  ASSERT_EQ(data.num_samples(), 3);
+  EXPECT_EQ(data.times[0], 0.0);
+  // Initialize() by hand before AdvanceTo fires the start events once, not
+  // twice.
+  c.SetTime(0.0);
+  c.SetDiscreteState(fresh->discrete_state());
+  sim.Initialize();
+  EXPECT_EQ(sim.context().discrete_state()[0], 1);
+  sim.AdvanceTo(0.5);
+  EXPECT_EQ(sim.context().discrete_state()[0], 3);  // 0, 0.25, 0.5
+}
+
+// An event a rounding error above the time asked for fires at that time:
+// the run ends exactly there, and asking for the same time again is a
+// no-op rather than an error.
+TEST(SimulatorTest, AnEventJustAboveTheEndFiresAtTheEnd) {
+  const double t_end = 0.3;
+  const double t_event = std::nextafter(t_end, 1.0);  // within the tolerance
+  ASSERT_GT(t_event, t_end);
+  for (IntegratorType type : {IntegratorType::kRk4, IntegratorType::kDormandPrince}) {
+    DiagramBuilder b;
+    auto* ticks = b.AddSystem("ticks", std::make_unique<test::TickCounter>(1.0, t_event));
+    b.AddSystem("x", std::make_unique<test::Oscillator>(3.0, 1.0, 0.0));
+    auto d = b.Build();
+    SimulatorOptions opt;
+    opt.integrator = type;
+    Simulator sim(*d, nullptr, opt);
+    sim.AdvanceTo(t_end);
+    EXPECT_EQ(sim.context().time(), t_end);
+    EXPECT_EQ(sim.context().leaf(*ticks).discrete_state()[0], 1);
+    EXPECT_NO_THROW(sim.AdvanceTo(t_end));
+    EXPECT_EQ(sim.context().leaf(*ticks).discrete_state()[0], 1);
+    sim.AdvanceTo(1.2);
+    EXPECT_EQ(sim.context().leaf(*ticks).discrete_state()[0], 1);  // next at 1.3
+  }
+}
+
+// y = x except NaN within 1e-9 of `bad`, for x' = x from x = 1: with RK4's
+// step of 0.1, `bad` is the accepted state at t = 0.1, which no stage
+// reaches (stage 4 is 1e-4 away). The check must see y at the accepted
+// state, as the next step computes it; the fourth stage's y is finite.
+class NanAtState final : public LeafSystem {
+ public:
+  explicit NanAtState(double bad) : bad_(bad) {
+    DeclareContinuousState(Eigen::VectorXd::Ones(1), {"x"});
+    DeclareVectorOutputPort("y", 1, &NanAtState::CalcY, PortDeps::None());
+  }
+  std::string type_name() const override { return "NanAtState"; }
+
+ private:
+  void CalcY(const LeafContext& c, VectorOut y) const {
+    const double x = c.continuous_state()[0];
+    y[0] = std::abs(x - bad_) < 1e-9 ? std::numeric_limits<double>::quiet_NaN() : x;
+  }
+  void DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot) const override {
+    xdot = c.continuous_state();
+  }
+  double bad_;
+};
+
+TEST(SimulatorTest, Rk4ChecksOutputsAtTheAcceptedState) {
+  const double h = 0.1;
+  // RK4 on x' = x: x1 = 1 + h + h^2/2 + h^3/6 + h^4/24.
+  const double x1 = 1 + h + h * h / 2 + h * h * h / 6 + h * h * h * h / 24;
+  DiagramBuilder b;
+  b.AddSystem("src", std::make_unique<NanAtState>(x1));
+  b.AddSystem("sink", std::make_unique<Integrator>(1));
+  b.Connect("src.y", "sink.u");
+  auto d = b.Build();
+  SimulatorOptions opt;
+  opt.step_s = h;
+  Simulator sim(*d, nullptr, opt);
+  // Before, the step's output check read stage 4's y (finite); the NaN
+  // reached the sink's state a step later and was reported there.
+  EXPECT_EQ(StopMessage(&sim, 1.0),
+            "Simulator: at t = 0.1 s, output 'src.y' component 0 became nan; the run was "
+            "stopped");
+}
+
 TEST(SimulatorTest, OutputBecomingNanStopsTheRun) {
   DiagramBuilder b;
   b.AddSystem("source", std::make_unique<test::NanAfter>(0.5));
