@@ -17,6 +17,15 @@ option(ROTERR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(ROTERR_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(ROTERR_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
 option(ROTERR_BUILD_FUZZ "Build the diagram loader's libFuzzer target (clang)" OFF)
+# Checked builds record what each calc reads and throw when it reads an
+# input it did not declare; on by default in Debug builds (the debug, asan,
+# tsan and fuzz presets), off in Release, where they would cost time.
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set(ROTERR_CHECKS_DEFAULT ON)
+else()
+  set(ROTERR_CHECKS_DEFAULT OFF)
+endif()
+option(ROTERR_CHECKS "Check blocks' declared reads and types at run time" ${ROTERR_CHECKS_DEFAULT})
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -19,6 +19,11 @@ function(roterr_add_library name)
   elseif(ROTERR_SANITIZE_THREAD)
     target_link_options(roterr_${name} INTERFACE -fsanitize=thread)
   endif()
+  if(ROTERR_CHECKS)
+    # The core's promise checks (undeclared reads, loops through cache
+    # entries, parameter types), for this library and whatever links it.
+    target_compile_definitions(roterr_${name} PUBLIC ROTERR_CHECKED)
+  endif()
   target_link_libraries(roterr_${name} PUBLIC ${ARG_PUBLIC_DEPS}
                         PRIVATE ${ARG_PRIVATE_DEPS} $<BUILD_INTERFACE:roterr_warnings>)
   file(RELATIVE_PATH rel "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}")

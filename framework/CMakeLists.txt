@@ -1,7 +1,7 @@
 roterr_add_library(framework
   SOURCES
     context.cc csv_writer.cc diagram.cc diagram_builder.cc dot_export.cc
-    leaf_system.cc parameters.cc port.cc simulator.cc system.cc
+    leaf_system.cc parameters.cc port.cc simulator.cc system.cc type_name.cc
     primitives/adder.cc primitives/constant.cc primitives/gain.cc
     primitives/integrator.cc primitives/logger.cc
     primitives/zero_order_hold.cc primitives/saturation.cc primitives/first_order_lag.cc
@@ -10,7 +10,7 @@ roterr_add_library(framework
   HEADERS
     abstract_value.h context.h csv_writer.h diagram.h diagram_builder.h
     dot_export.h errors.h flat_system.h leaf_system.h output_calc.h parameters.h
-    port.h
+    port.h type_name.h
     simulator.h system.h
     primitives/adder.h primitives/constant.h primitives/gain.h
     primitives/integrator.h primitives/logger.h primitives/zero_order_hold.h

@@ -7,6 +7,7 @@
 #include "roterr/framework/errors.h"
 #include "roterr/framework/leaf_system.h"
 #include "roterr/framework/system.h"
+#include "roterr/framework/type_name.h"
 
 namespace roterr {
 
@@ -21,10 +22,25 @@ void LeafContext::ThrowNoAbstractState() const {
 }
 
 void LeafContext::ThrowReadsTime() const {
-  throw std::logic_error("block '" + root_->flat().leaves[leaf_].path + "' (" +
+  throw ContractError("block '" + root_->flat().leaves[leaf_].path + "' (" +
                          system_->type_name() +
                          ") declared itself independent of time "
                          "(DeclareTimeIndependent) but reads the context's time");
+}
+
+void LeafContext::ThrowWrongType(const char* what, const std::type_info& asked) const {
+  const std::type_info* held = nullptr;
+  const std::string w = what;
+  if (w == "params") held = params_type_;
+  else if (w == "scratch") held = scratch_type_;
+  else held = abstract_type_;
+  const std::string block = "block '" + root_->flat().leaves[leaf_].path + "' (" +
+                            system_->type_name() + ")";
+  if (held == nullptr)
+    throw ContractError(block + ": " + w + "<" + TypeName(asked) + ">() but the block declared no " +
+                        (w == "params" ? "parameters (DeclareParameters)" : w));
+  throw ContractError(block + ": " + w + "<" + TypeName(asked) + ">() but the block declared " +
+                      (w == "params" ? "its parameters" : "it") + " as " + TypeName(*held));
 }
 
 void LeafContext::ThrowNoScratch() const {
@@ -48,6 +64,9 @@ VectorIn LeafContext::cache_values(int index) const {
 }
 
 const AbstractValue& LeafContext::EvalAbstractInput(int i) const {
+#ifdef ROTERR_CHECKED
+  Context::CheckRead(*this, i);
+#endif
   return root_->EvalAbstractSlot(first_slot_ + i);
 }
 
@@ -229,16 +248,11 @@ void Context::Init() {
       const OutputPort& port = port_of(g);
       if (port.state_view() != OutputPort::StateView::kNone) continue;
       const int leaf = f.outputs[g].leaf;
+      const LeafSystem& s = *f.leaves[leaf].system;
       uint8_t d = out_deps_[g];
-      // An output of a block with cache entries may read any of them, and
-      // they may read any input: it depends on all the block's inputs,
-      // whatever its PortDeps say.
-      if (port.deps().all || f.leaves[leaf].system->num_cache_entries() > 0) {
-        const int n_in = f.leaves[leaf].system->num_input_ports();
-        for (int i = 0; i < n_in; ++i) d |= input_deps(leaf, i);
-      } else {
-        for (int i : port.deps().inputs) d |= input_deps(leaf, i);
-      }
+      // The builder's loop search uses the same rule (OutputReadsInput).
+      for (int i = 0; i < s.num_input_ports(); ++i)
+        if (s.OutputReadsInput(f.outputs[g].port, i)) d |= input_deps(leaf, i);
       if (d != out_deps_[g]) {
         out_deps_[g] = d;
         changed = true;
@@ -253,6 +267,7 @@ void Context::Init() {
     for (int k = 0; k < f.leaves[i].system->num_cache_entries(); ++k)
       cache_deps_[first_cache_[i] + k] = d;
   }
+  in_progress_.assign(n_out + n_cache, 0);
   const int n_slots = static_cast<int>(f.slots.size());
   slots_.resize(n_slots);
   fixed_.resize(n_slots);
@@ -266,8 +281,11 @@ void Context::RebindLeaves() {
   for (int i = 0; i < static_cast<int>(leaves_.size()); ++i) {
     leaves_[i].root_ = this;
     leaves_[i].params_ = params_[i] ? params_[i]->data() : nullptr;
+    leaves_[i].params_type_ = params_[i] ? &params_[i]->type_info() : nullptr;
     leaves_[i].abstract_ = abstract_[i] ? abstract_[i]->mutable_data() : nullptr;
+    leaves_[i].abstract_type_ = abstract_[i] ? &abstract_[i]->type_info() : nullptr;
     leaves_[i].scratch_ = scratch_[i].get();
+    leaves_[i].scratch_type_ = scratch_[i] ? f.leaves[i].system->scratch_type() : nullptr;
   }
   for (size_t i = 0; i < leaves_.size(); ++i)
     leaves_[i].slots_ = slots_.data() + leaves_[i].first_slot_;
@@ -338,6 +356,7 @@ void Context::RebindLeaves() {
 }
 
 const uint64_t* Context::StampFor(uint8_t deps) const {
+  if (caching_disabled_) return &epoch_;
   switch (deps) {
     case 0:  // parameters and fixed inputs only (a set point)
       return &rare_epoch_;
@@ -366,6 +385,7 @@ std::unique_ptr<Context> Context::Clone() const {
         fixed_abstract_[s] ? fixed_abstract_[s]->Clone() : nullptr;
   // Outputs looked up in this context stay covered by the finite check.
   c->checked_outputs_size_ = checked_outputs_size_;
+  c->caching_disabled_ = caching_disabled_;
   c->RebindLeaves();
   return c;
 }
@@ -450,12 +470,109 @@ void Context::FixAbstractInput(const InputPort& port,
   Invalidate();
 }
 
+namespace {
+
+// Checked builds: the calcs running in this thread, innermost last. A frame
+// is an output (or cache entry) of a leaf: `output` is the leaf's output
+// port, or -1 for a cache entry, which may read anything.
+struct CalcFrame {
+  const Context* context;
+  int id;  // index into the context's outputs, then its cache entries
+  const LeafContext* leaf;
+  int output;
+};
+thread_local std::vector<CalcFrame> calc_stack;
+
+// Pushes a frame for the length of a calc and marks the entry in progress;
+// an exception from the calc pops it too.
+class CalcScope {
+ public:
+  CalcScope(CalcFrame frame, uint8_t* in_progress) : in_progress_(in_progress) {
+    calc_stack.push_back(frame);
+    *in_progress_ = 1;
+  }
+  ~CalcScope() {
+    *in_progress_ = 0;
+    calc_stack.pop_back();
+  }
+  CalcScope(const CalcScope&) = delete;
+  CalcScope& operator=(const CalcScope&) = delete;
+
+ private:
+  uint8_t* in_progress_;
+};
+
+}  // namespace
+
+std::string Context::EntryName(const OutEntry& o) const {
+  if (&o >= outs_.data() && &o < outs_.data() + outs_.size())
+    return flat_->OutputName(static_cast<int>(&o - outs_.data()));
+  const int k = static_cast<int>(&o - cache_entries_.data());
+  const int leaf = o.leaf->leaf_;
+  return "'" + flat_->leaves[leaf].path + "' cache entry " + std::to_string(k - first_cache_[leaf]);
+}
+
+void Context::CheckedCalc(OutEntry& o) {
+  const Context& c = *o.leaf->root_;
+  const bool is_output = &o >= c.outs_.data() && &o < c.outs_.data() + c.outs_.size();
+  const int id = is_output ? static_cast<int>(&o - c.outs_.data())
+                           : static_cast<int>(c.outs_.size() + (&o - c.cache_entries_.data()));
+  if (c.in_progress_[id]) {
+    // The entry is being computed and its own calc, through others, asks
+    // for it again: spell the chain from its first frame.
+    std::string loop;
+    bool on = false;
+    for (const CalcFrame& f : calc_stack) {
+      if (f.context == &c && f.id == id) on = true;
+      if (!on || f.context != &c) continue;
+      const OutEntry& e = f.id < static_cast<int>(c.outs_.size())
+                              ? c.outs_[f.id]
+                              : c.cache_entries_[f.id - c.outs_.size()];
+      loop += c.EntryName(e) + " -> ";
+    }
+    loop += c.EntryName(o);
+    throw ContractError("algebraic loop found while computing: " + loop +
+                        " (a value that reads itself; the diagram's PortDeps do not show it)");
+  }
+  const int port = is_output ? c.flat_->outputs[id].port : -1;
+  CalcScope scope({&c, id, o.leaf, port}, &c.in_progress_[id]);
+  o.calc->fn(*o.calc, *o.leaf, o.data);
+}
+
+void Context::CheckRead(const LeafContext& leaf, int input) {
+  if (calc_stack.empty()) return;
+  const CalcFrame& f = calc_stack.back();
+  if (f.leaf != &leaf || f.output < 0) return;
+  const LeafSystem& s = *leaf.system_;
+  if (s.OutputReadsInput(f.output, input)) return;
+  const OutputPort& out = s.get_output_port(f.output);
+  const InputPort& in = s.get_input_port(input);
+  throw ContractError("block '" + leaf.root_->flat().leaves[leaf.leaf_].path + "' (" +
+                      s.type_name() + "): the calc of output '" + out.name() + "' reads input '" +
+                      in.name() + "' (input " + std::to_string(input) +
+                      "), which the output's PortDeps do not name; name it in PortDeps::On({...}) "
+                      "or use PortDeps::All(), or the context keeps a stale '" + out.name() +
+                      "' when '" + in.name() + "' changes");
+}
+
+void Context::DisableCaching() {
+  caching_disabled_ = true;
+  RebindLeaves();
+  Invalidate();
+}
+
 const AbstractValue& Context::EvalGlobalAbstractOutput(int g) const {
   OutEntry& e = outs_[g];
   if (e.epoch < epoch_) {
     const auto& o = flat_->outputs[g];
-    leaves_[o.leaf].system_->CalcAbstractOutput(o.port, leaves_[o.leaf],
-                                                out_abstract_[g].get());
+    const LeafContext& lc = leaves_[o.leaf];
+#ifdef ROTERR_CHECKED
+    if (in_progress_[g])
+      throw ContractError("algebraic loop found while computing abstract output " +
+                          flat_->OutputName(g) + ": its calc reads it again");
+    CalcScope scope({this, static_cast<int>(g), &lc, o.port}, &in_progress_[g]);
+#endif
+    lc.system_->CalcAbstractOutput(o.port, lc, out_abstract_[g].get());
     e.epoch = epoch_;
   }
   return *out_abstract_[g];

@@ -2,6 +2,8 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <typeinfo>
 #include <vector>
 
 #include <Eigen/Core>
@@ -38,6 +40,10 @@ struct SlotEntry {
   OutEntry* out = nullptr;
   const double* value = nullptr;
 };
+// Brings entry `o` up to date: computes it when the changes it can depend
+// on moved past its epoch. Checked builds (ROTERR_CHECKED) go through the
+// context, which records what each calc reads and finds re-entry.
+inline void Refresh(OutEntry& o);
 // Copies n doubles one at a time, as 8-byte loads and stores. A value the
 // step before has just written is then read back from the store buffer
 // (store-to-load forwarding); a library memmove's wide loads spanning
@@ -60,10 +66,11 @@ inline void CopyScalars(const double* from, Eigen::Index n, double* to) {
 /// Leaf calc methods receive this; it is cheap and never allocates.
 class LeafContext {
  public:
+  /// The context's time. Throws ContractError for a block that declared
+  /// itself independent of time (LeafSystem::DeclareTimeIndependent) and
+  /// reads it anyway.
   inline double time() const;
   const LeafSystem& system() const { return *system_; }
-  /// Throws std::logic_error for a block that declared itself independent
-  /// of time (LeafSystem::DeclareTimeIndependent) and reads it anyway.
   /// Where this leaf's states start in the whole context's state vectors.
   int continuous_state_start() const { return xc_start_; }
   int num_continuous_states() const { return xc_size_; }
@@ -75,9 +82,15 @@ class LeafContext {
   inline VectorIn discrete_state() const;
   VectorOut mutable_discrete_state();
 
-  /// The leaf's parameters (the type its DeclareParameters used).
+  /// The leaf's parameters (the type its DeclareParameters used). Checked
+  /// builds throw ContractError naming both types for another P, and for a
+  /// block without parameters; release builds do not check (it is on the
+  /// path of every calc).
   template <typename P>
   const P& params() const {
+#ifdef ROTERR_CHECKED
+    if (params_type_ == nullptr || typeid(P) != *params_type_) ThrowWrongType("params", typeid(P));
+#endif
     return *static_cast<const P*>(params_);
   }
   /// Replaces the parameters after validating them; throws InputError.
@@ -92,10 +105,12 @@ class LeafContext {
   ParamValue GetParam(const std::string& name) const;
 
   /// The leaf's abstract state (the type its DeclareAbstractState used).
-  /// Throws InputError if the leaf declared none.
+  /// Throws InputError if the leaf declared none, ContractError naming both
+  /// types for another T.
   template <typename T>
   const T& abstract_state() const {
     if (abstract_ == nullptr) ThrowNoAbstractState();
+    if (typeid(T) != *abstract_type_) ThrowWrongType("abstract_state", typeid(T));
     return *static_cast<const T*>(abstract_);
   }
   /// The same, for writing. Invalidates the context's cache of output
@@ -105,15 +120,18 @@ class LeafContext {
   template <typename T>
   T& mutable_abstract_state() {
     if (abstract_ == nullptr) ThrowNoAbstractState();
+    if (typeid(T) != *abstract_type_) ThrowWrongType("mutable_abstract_state", typeid(T));
     if (abstract_feeds_outputs_) InvalidateRoot();
     return *static_cast<T*>(abstract_);
   }
 
   /// The leaf's per-context work memory (LeafSystem::DeclareScratch), for
-  /// writing from const calc methods. Throws InputError if it declared none.
+  /// writing from const calc methods. Throws InputError if it declared none,
+  /// ContractError naming both types for another T.
   template <typename T>
   T& scratch() const {
     if (scratch_ == nullptr) ThrowNoScratch();
+    if (typeid(T) != *scratch_type_) ThrowWrongType("scratch", typeid(T));
     return *static_cast<T*>(scratch_);
   }
 
@@ -134,6 +152,7 @@ class LeafContext {
   [[noreturn]] void ThrowNoAbstractState() const;
   [[noreturn]] void ThrowNoScratch() const;
   [[noreturn]] void ThrowReadsTime() const;
+  [[noreturn]] void ThrowWrongType(const char* what, const std::type_info& asked) const;
 
   Context* root_ = nullptr;
   const LeafSystem* system_ = nullptr;
@@ -144,7 +163,10 @@ class LeafContext {
   const detail::SlotEntry* slots_ = nullptr;  // this leaf's input slots
   detail::OutEntry* cache_ = nullptr;         // this leaf's cache entries
   const void* params_ = nullptr;
+  const std::type_info* params_type_ = nullptr;
   void* abstract_ = nullptr;
+  const std::type_info* abstract_type_ = nullptr;
+  const std::type_info* scratch_type_ = nullptr;
   bool abstract_feeds_outputs_ = false;  // the leaf has output ports
   bool time_independent_ = false;        // LeafSystem::time_independent()
   void* scratch_ = nullptr;
@@ -152,8 +174,10 @@ class LeafContext {
 
 /// All the data of one run of a system: time, continuous and discrete state,
 /// parameters, abstract state, fixed input values, the cache of output
-/// values and the blocks' scratch (work memory such as a Simbody State). A system can have many contexts; each may run in its own thread.
-/// Any change of time, state, parameters or inputs invalidates the cache.
+/// values and the blocks' scratch (work memory such as a Simbody State). A
+/// system can have many contexts; each may run in its own thread. A change
+/// of time, state, parameters or inputs invalidates the cached values that
+/// can depend on it (see docs/architecture.md).
 class Context {
  public:
   /// Use System::CreateDefaultContext.
@@ -217,25 +241,10 @@ class Context {
   /// Internal (used by LeafContext and the simulator).
   const double* EvalGlobalOutput(int g) const {
     OutEntry& o = outs_[g];
-    if (o.epoch < *o.stamp) {
-      o.calc->fn(*o.calc, *o.leaf, o.data);
-      o.epoch = *o.stamp;
-    }
+    detail::Refresh(o);
     return o.data;
   }
   const AbstractValue& EvalGlobalAbstractOutput(int g) const;
-  const double* EvalSlot(int slot) const {
-    const SlotEntry& s = slots_[slot];
-    if (s.out != nullptr) {
-      OutEntry& o = *s.out;
-      if (o.epoch < *o.stamp) {
-        o.calc->fn(*o.calc, *o.leaf, o.data);
-        o.epoch = *o.stamp;
-      }
-    }
-    if (s.value != nullptr) return s.value;
-    ThrowNoValue(slot);
-  }
   const AbstractValue& EvalAbstractSlot(int slot) const;
   const FlatSystem& flat() const { return *flat_; }
   /// The numeric output cache, for the simulator's finite-value check.
@@ -276,12 +285,32 @@ class Context {
   /// simulator).
   uint64_t epoch() const { return epoch_; }
 
+  /// Switches the cache's lazy reuse off: every value is computed again
+  /// after any change of the context, whatever it depends on (a value read
+  /// twice with nothing changed in between is still computed once). A run
+  /// must give the same numbers bit for bit either way; comparing the two
+  /// is how tests find an output that reads something it did not declare.
+  /// Clones keep the setting.
+  void DisableCaching();
+  bool caching_disabled() const { return caching_disabled_; }
+
+  /// Checked builds (ROTERR_CHECKED): computes `o` (an output or cache
+  /// entry of this context), recording which calc is running so that its
+  /// reads are checked against its declaration, and throwing ContractError
+  /// naming the loop when `o` is already being computed.
+  static void CheckedCalc(detail::OutEntry& o);
+  /// Checked builds: throws ContractError when the calc running now is an
+  /// output of `leaf` whose declaration does not name input `input`.
+  static void CheckRead(const LeafContext& leaf, int input);
+
  private:
   friend class LeafContext;
   void Init();
   void RebindLeaves();
   std::vector<int> SlotsOf(const InputPort& port) const;
   [[noreturn]] void ThrowNoValue(int slot) const;
+  // "path.port" or "path cache entry k" of an output or cache entry.
+  std::string EntryName(const detail::OutEntry& o) const;
 
   using OutEntry = detail::OutEntry;
   using SlotEntry = detail::SlotEntry;
@@ -293,6 +322,9 @@ class Context {
   // (and rare ones); rare ones only (parameters, fixed inputs, abstract
   // state): Invalidate() moves them all.
   uint64_t epoch_ = 1, xc_epoch_ = 1, other_epoch_ = 1, rare_epoch_ = 1;
+  bool caching_disabled_ = false;
+  // Checked builds: which outputs (then cache entries) are being computed.
+  mutable std::vector<uint8_t> in_progress_;
   Eigen::VectorXd xc_, xd_;
   std::vector<LeafContext> leaves_;
   std::vector<std::unique_ptr<AbstractValue>> params_;
@@ -341,24 +373,29 @@ inline VectorIn LeafContext::discrete_state() const {
   return VectorIn(root_->xd_.data() + xd_start_, xd_size_);
 }
 
-inline VectorIn LeafContext::EvalCache(int index) const {
-  detail::OutEntry& o = cache_[index];
+inline void detail::Refresh(OutEntry& o) {
   if (o.epoch < *o.stamp) {
+#ifdef ROTERR_CHECKED
+    Context::CheckedCalc(o);
+#else
     o.calc->fn(*o.calc, *o.leaf, o.data);
+#endif
     o.epoch = *o.stamp;
   }
+}
+
+inline VectorIn LeafContext::EvalCache(int index) const {
+  detail::OutEntry& o = cache_[index];
+  detail::Refresh(o);
   return VectorIn(o.data, o.calc->size);
 }
 
 inline const double* LeafContext::EvalInput(int i) const {
+#ifdef ROTERR_CHECKED
+  Context::CheckRead(*this, i);
+#endif
   const detail::SlotEntry& s = slots_[i];
-  if (s.out != nullptr) {
-    detail::OutEntry& o = *s.out;
-    if (o.epoch < *o.stamp) {
-      o.calc->fn(*o.calc, *o.leaf, o.data);
-      o.epoch = *o.stamp;
-    }
-  }
+  if (s.out != nullptr) detail::Refresh(*s.out);
   if (s.value != nullptr) return s.value;
   root_->ThrowNoValue(first_slot_ + i);
 }

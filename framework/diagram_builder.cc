@@ -196,11 +196,9 @@ std::string FindAlgebraicLoop(const FlatSystem& f) {
   for (int g = 0; g < n; ++g) {
     const auto& o = f.outputs[g];
     const LeafSystem& s = *f.leaves[o.leaf].system;
-    const PortDeps& deps = s.get_output_port(o.port).deps();
-    std::vector<int> inputs = deps.inputs;
-    if (deps.all)
-      for (int i = 0; i < s.num_input_ports(); ++i) inputs.push_back(i);
-    for (int i : inputs) {
+    // The context's cache uses the same rule for what an output reads.
+    for (int i = 0; i < s.num_input_ports(); ++i) {
+      if (!s.OutputReadsInput(o.port, i)) continue;
       const int slot = f.leaves[o.leaf].first_slot + i;
       const int src = f.slots[slot].source_output;
       if (src >= 0) adj[src].push_back({g, slot});

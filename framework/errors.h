@@ -20,6 +20,18 @@ class SimulationError : public std::runtime_error {
       : std::runtime_error(what) {}
 };
 
+/// Thrown when a block breaks one of the framework's rules: a calc that reads
+/// an input its output did not declare, a typed access with the wrong type, a
+/// value computed again while it is being computed (a loop through a cache
+/// entry). A bug in the block, not in the user's input: tools map it to exit
+/// code 1. The undeclared-read and re-entry checks run in checked builds
+/// (ROTERR_CHECKED: the debug and sanitizer presets); type checks always run
+/// except for LeafContext::params, which is on every calc's path.
+class ContractError : public std::logic_error {
+ public:
+  explicit ContractError(const std::string& what) : std::logic_error(what) {}
+};
+
 /// Joins names as "a, b, c" for "valid names are: ..." messages.
 template <typename Container>
 std::string JoinNames(const Container& names) {

@@ -1,5 +1,7 @@
 #include "roterr/framework/leaf_system.h"
 
+#include <algorithm>
+
 #include <cxxabi.h>
 
 #include <cmath>
@@ -91,6 +93,14 @@ OutputPort& LeafSystem::AddOutput(
       std::move(components), abstract_type, std::move(deps)));
   calcs_.push_back(calc);
   return *outputs_.back();
+}
+
+bool LeafSystem::OutputReadsInput(int output, int input) const {
+  const OutputPort& port = get_output_port(output);
+  if (port.state_view() != OutputPort::StateView::kNone) return false;
+  if (port.deps().all || num_cache_entries() > 0) return true;
+  const auto& in = port.deps().inputs;
+  return std::find(in.begin(), in.end(), input) != in.end();
 }
 
 OutputPort& LeafSystem::DeclareStateOutputPort(std::string name, int offset,

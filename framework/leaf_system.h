@@ -65,18 +65,20 @@ class LeafSystem : public System {
   /// (DeclareTimeIndependent).
   bool time_independent() const { return time_independent_; }
 
-  /// Whether the block declared per-context scratch (DeclareScratch).
-  bool has_scratch() const { return static_cast<bool>(scratch_make_); }
+  /// The type of the block's scratch (DeclareScratch), or nullptr.
+  const std::type_info* scratch_type() const { return scratch_type_; }
   /// A new scratch object for a new context (nullptr without scratch).
   std::shared_ptr<void> MakeScratch() const {
     return scratch_make_ ? scratch_make_() : nullptr;
   }
 
-  /// Computes output port `port` into `out` (numeric ports).
-  void CalcOutput(int port, const LeafContext& context, double* out) const {
-    const OutputCalc& c = calcs_[port];
-    c.fn(c, context, out);
-  }
+  /// Whether the calc of output `output` may read input `input`: the input
+  /// is in the output's PortDeps, or the output depends on all inputs, or
+  /// the block has cache entries (an output may read them, and they may read
+  /// any input). The one rule that the builder's algebraic-loop search, the
+  /// context's cache and the checked builds' read check all use.
+  bool OutputReadsInput(int output, int input) const;
+
   const OutputCalc& output_calc(int port) const { return calcs_[port]; }
   /// Cache entries (DeclareCacheEntry): how many, and how each is computed.
   int num_cache_entries() const { return static_cast<int>(cache_calcs_.size()); }
@@ -280,6 +282,7 @@ class LeafSystem : public System {
     scratch_make_ = [make = std::move(make)]() -> std::shared_ptr<void> {
       return std::shared_ptr<T>(make());
     };
+    scratch_type_ = &typeid(T);
   }
 
   virtual void DoCalcTimeDerivatives(const LeafContext& context,
@@ -359,6 +362,7 @@ class LeafSystem : public System {
   std::unique_ptr<AbstractValue> params0_;
   std::unique_ptr<AbstractValue> abstract0_;
   std::function<std::shared_ptr<void>()> scratch_make_;
+  const std::type_info* scratch_type_ = nullptr;
   bool time_independent_ = false;
 };
 

@@ -101,11 +101,13 @@ void System::CheckNewPortName(const std::string& name, bool input) const {
 }
 
 const FlatSystem& System::flat() const {
-  if (!flat_) {
+  // Two threads making the first contexts of one leaf both get here; the
+  // flattening runs once and neither sees it half done.
+  std::call_once(flat_once_, [this] {
     auto f = std::make_shared<FlatSystem>();
     DoFlatten(f.get());
-    flat_ = f;
-  }
+    flat_ = std::move(f);
+  });
   return *flat_;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -54,7 +55,8 @@ class System {
   /// A fresh context with every default (state, parameters) filled in.
   std::unique_ptr<Context> CreateDefaultContext() const;
 
-  /// The flattened structure used by contexts and simulators.
+  /// The flattened structure used by contexts and simulators: built once,
+  /// on first use (a diagram's at Build), safely from several threads.
   const FlatSystem& flat() const;
 
  protected:
@@ -69,6 +71,7 @@ class System {
   friend class DiagramBuilder;
   std::string name_;
   const System* parent_ = nullptr;
+  mutable std::once_flag flat_once_;
   mutable std::shared_ptr<const FlatSystem> flat_;
 };
 

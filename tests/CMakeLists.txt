@@ -19,6 +19,7 @@ roterr_add_test(framework_test
   framework/primitives_test.cc
   framework/dot_export_test.cc
   framework/signal_blocks_test.cc
+  framework/contract_test.cc
   LIBS roterr::framework)
 
 # Replaces global operator new to count allocations, so it gets its own
@@ -54,7 +55,7 @@ target_sources(blocks_test PRIVATE blocks/quadrotor_params_schema_test.cc)
 roterr_add_test(diagram_files_test framework/block_registry_test.cc
   diagrams/block_types_test.cc diagrams/diagram_loader_test.cc
   diagrams/paper_diagrams_test.cc diagrams/custom_metric_test.cc
-  diagrams/vehicle_section_test.cc
+  diagrams/vehicle_section_test.cc diagrams/caching_test.cc
   LIBS roterr::diagrams)
 # custom_metric_test flies the docs' example metric (soft_yaw_metric.h).
 target_include_directories(diagram_files_test PRIVATE ${PROJECT_SOURCE_DIR}/docs/examples)
