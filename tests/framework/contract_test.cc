@@ -177,7 +177,7 @@ TEST(ContractTest, AnEntryComputedWhileItIsComputedIsALoopInCheckedBuilds) {
     block.get_output_port(0).Eval(*c);
     FAIL() << "a re-entered cache entry passed";
   } catch (const ContractError& e) {
-    ExpectMessage(e, {"algebraic loop", "'' cache entry 0 -> '' cache entry 0"});
+    ExpectMessage(e, {"algebraic loop", "'<SelfReadingEntry>' cache entry 0 -> '<SelfReadingEntry>' cache entry 0"});
   }
   // The marks were cleared on the way out: the same context still throws
   // the same error rather than a stale one.
