@@ -3,7 +3,8 @@
 /// @file
 /// roterr's common API in one include, for programs that would rather not
 /// pick headers one by one: the systems framework and its primitive blocks,
-/// the quadrotor control blocks and rotational error metrics, the plants,
+/// the quadrotor control blocks, rotational error metrics and environment
+/// blocks (drag, wind, state estimate), the plants,
 /// the cascade builder, the paper's experiments, the diagram-file loader and
 /// sweeps.
 /// Link `roterr::roterr` (all libraries) to use it.
@@ -24,22 +25,32 @@
 #include "roterr/framework/diagram_builder.h"
 #include "roterr/framework/dot_export.h"
 #include "roterr/framework/errors.h"
+#include "roterr/framework/flat_system.h"
 #include "roterr/framework/leaf_system.h"
+#include "roterr/framework/output_calc.h"
+#include "roterr/framework/parallel_for.h"
 #include "roterr/framework/parameters.h"
 #include "roterr/framework/port.h"
 #include "roterr/framework/simulator.h"
 #include "roterr/framework/system.h"
+#include "roterr/framework/type_name.h"
 #include "roterr/framework/primitives/adder.h"
 #include "roterr/framework/primitives/constant.h"
+#include "roterr/framework/primitives/discrete_delay.h"
+#include "roterr/framework/primitives/first_order_lag.h"
 #include "roterr/framework/primitives/gain.h"
 #include "roterr/framework/primitives/integrator.h"
 #include "roterr/framework/primitives/logger.h"
+#include "roterr/framework/primitives/mux.h"
+#include "roterr/framework/primitives/random_source.h"
+#include "roterr/framework/primitives/saturation.h"
 #include "roterr/framework/primitives/zero_order_hold.h"
 
 // Quadrotor control blocks and the math they call.
 #include "roterr/blocks/attitude_command.h"
 #include "roterr/blocks/attitude_command_math.h"
 #include "roterr/blocks/attitude_controller.h"
+#include "roterr/blocks/environment.h"
 #include "roterr/blocks/metric_block.h"
 #include "roterr/blocks/mixer.h"
 #include "roterr/blocks/mixer_math.h"
@@ -51,18 +62,20 @@
 // Plants: the Simbody multibody quadrotor and the rigid-body equations.
 #include "roterr/plants/quadrotor_plant.h"
 #include "roterr/plants/rigid_body_dynamics.h"
+#include "roterr/plants/simbody_check.h"
 #include "roterr/plants/simbody_quadrotor.h"
 
 // Whole diagrams: the cascade builder, the paper's experiments, diagram files.
 #include "roterr/diagrams/block_types.h"
 #include "roterr/diagrams/cascade.h"
 #include "roterr/diagrams/diagram_loader.h"
+#include "roterr/diagrams/diagram_schema.h"
 #include "roterr/diagrams/diagram_spec.h"
 #include "roterr/diagrams/mass_spring_damper.h"
+#include "roterr/diagrams/paper_diagrams.h"
+#include "roterr/diagrams/paper_experiments.h"
 
 // Sweeps: sweep files, per-run measures, running many runs.
 #include "roterr/sweep/measures.h"
 #include "roterr/sweep/sweep_runner.h"
 #include "roterr/sweep/sweep_spec.h"
-#include "roterr/diagrams/paper_diagrams.h"
-#include "roterr/diagrams/paper_experiments.h"

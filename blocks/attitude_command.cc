@@ -11,8 +11,10 @@ const ParamSchema& AttitudeCommandParams::Schema() {
       ParamSchemaBuilder<AttitudeCommandParams>("AttitudeCommandParams")
           .Real("mass_kg", &AttitudeCommandParams::mass_kg, "kg",
                 "vehicle mass (thrust force = m u)", Positive())
+          .FromVehicle()
           .Real("gravity_mps2", &AttitudeCommandParams::gravity_mps2, "m/s^2",
                 "gravity along -z", NonNegative())
+          .FromVehicle()
           .Choice("thrust_mode", &AttitudeCommandParams::thrust_mode,
                   {{"project_z", ThrustMode::kProjectZ}, {"norm", ThrustMode::kNorm}},
                   "project_z: u = f . z_B (current body z); norm: u = |f|")
@@ -24,7 +26,7 @@ const ParamSchema& AttitudeCommandParams::Schema() {
                 "desired body rate and acceleration from jerk and snap")
           .Rule([](const AttitudeCommandParams& p) {
             if (p.thrust_min_N > p.thrust_max_N)
-              throw InputError("AttitudeCommandParams: thrust_min_N (" +
+              throw ParamError("thrust_min_N", "AttitudeCommandParams: thrust_min_N (" +
                                FormatParamValue(p.thrust_min_N) +
                                ") must be <= thrust_max_N (" +
                                FormatParamValue(p.thrust_max_N) + ")");

@@ -14,14 +14,15 @@ const ParamSchema& AttitudeControllerParams::Schema() {
                   "angular velocity gain K_w (diagonal)", NonNegative())
           .Matrix("inertia_kgm2", &AttitudeControllerParams::inertia_kgm2,
                   "kg m^2", "vehicle inertia J (body frame)")
+          .FromVehicle()
           .Real("max_torque_norm_Nm", &AttitudeControllerParams::max_torque_norm_Nm,
                 "N m", "the torque norm is clipped to this", Positive())
           .Rule([](const AttitudeControllerParams& p) {
             const Eigen::Matrix3d& J = p.inertia_kgm2;
             if (!J.isApprox(J.transpose(), 1e-12) || J.llt().info() != Eigen::Success)
-              throw InputError(ParamErrorMessage(
+              throw ParamErrorOf(
                   "AttitudeControllerParams", "inertia_kgm2", Eigen::MatrixXd(J),
-                  "must be symmetric positive definite"));
+                  "must be symmetric positive definite");
           })
           .Build();
   return s;

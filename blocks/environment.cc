@@ -62,6 +62,7 @@ const ParamSchema& WindParams::Schema() {
                 "speed through the turbulence for its time scale; 0: |mean_W|, at least 1",
                 NonNegative())
           .Real("period_s", &P::period_s, "s", "update period of the turbulence", Positive())
+          .Structural()
           .Int("seed", &P::seed, "-", "seed of the turbulence", InRange(0, 2147483647))
           .Build();
   return s;
@@ -69,11 +70,6 @@ const ParamSchema& WindParams::Schema() {
 
 Wind::Wind(const WindParams& p) : period_s_(p.period_s) {
   DeclareParameters(p);
-  const double V = p.airspeed_mps > 0 ? p.airspeed_mps : std::max(1.0, p.mean_W.norm());
-  for (int i = 0; i < 3; ++i) {
-    a_[i] = std::exp(-V * p.period_s / p.length_scale_m[i]);
-    b_[i] = p.turbulence_stddev_mps[i] * std::sqrt(1.0 - a_[i] * a_[i]);
-  }
   DeclareDiscreteState(Eigen::Vector3d::Zero());
   DeclarePeriodicDiscreteUpdate(p.period_s, 0.0, &Wind::Update);
   DeclareVectorOutputPort("wind_W", 3, &Wind::CalcWind, PortDeps::None(), kXyz);
@@ -84,10 +80,19 @@ void Wind::Update(const LeafContext& context, VectorOut next) const {
   const int64_t k = SampleIndex(context, period_s_);
   const auto g = context.discrete_state();
   const uint64_t seed = static_cast<uint64_t>(p.seed);
+  // The filter's constants follow the context's parameters (all tunable but
+  // the period): a = exp(-V T / L), b = sigma sqrt(1 - a^2).
+  const double V = p.airspeed_mps > 0 ? p.airspeed_mps : std::max(1.0, p.mean_W.norm());
   for (int i = 0; i < 3; ++i) {
     const double n = CounterGaussian(seed, k, i);
-    // The first sample from the stationary distribution, N(0, sigma^2).
-    next[i] = k == 0 ? p.turbulence_stddev_mps[i] * n : a_[i] * g[i] + b_[i] * n;
+    const double sigma = p.turbulence_stddev_mps[i];
+    if (k == 0) {
+      // The first sample from the stationary distribution, N(0, sigma^2).
+      next[i] = sigma * n;
+      continue;
+    }
+    const double a = std::exp(-V * period_s_ / p.length_scale_m[i]);
+    next[i] = a * g[i] + sigma * std::sqrt(1.0 - a * a) * n;
   }
 }
 
@@ -110,9 +115,11 @@ const ParamSchema& StateEstimateParams::Schema() {
           .Real("rate_stddev_radps", &P::rate_stddev_radps, "rad/s",
                 "body-rate noise, per component", NonNegative())
           .Real("period_s", &P::period_s, "s", "sample period", Positive())
+          .Structural()
           .Int("delay_steps", &P::delay_steps, "-",
                "samples between measuring and putting out (delay = delay_steps * period_s)",
                InRange(0, 100000))
+          .Structural()
           .Int("seed", &P::seed, "-", "seed of the noise", InRange(0, 2147483647))
           .Build();
   return s;

@@ -49,6 +49,7 @@ struct WindParams {
   /// The speed with which the vehicle crosses the turbulence (m/s), for
   /// its time scale length / airspeed; 0 uses |mean_W| (at least 1 m/s).
   double airspeed_mps = 0;
+  /// The update period (s): structural, fixed when the block is built.
   double period_s = 0.001;
   int seed = 0;
   static const ParamSchema& Schema();
@@ -71,7 +72,8 @@ class Wind final : public LeafSystem {
  private:
   void Update(const LeafContext& context, VectorOut next) const;
   void CalcWind(const LeafContext& context, VectorOut wind_W) const;
-  Eigen::Vector3d a_, b_;
+  // The update period, fixed at construction (structural); every other
+  // parameter is read from the context at each update.
   double period_s_;
 };
 
@@ -84,7 +86,8 @@ struct StateEstimateParams {
   double attitude_stddev_rad = 0.005;
   double rate_stddev_radps = 0.01;
   /// The estimate is sampled every period_s and put out delay_steps samples
-  /// later.
+  /// later. Both are structural: fixed when the block is built (they set the
+  /// update's period and the state's size).
   double period_s = 0.001;
   int delay_steps = 5;
   int seed = 0;

@@ -19,7 +19,7 @@ const ParamSchema& MetricParams::Schema() {
           // value cast from an integer in C++.
           .Rule([](const MetricParams& p) {
             if (p.d_yaw != DYawTerm::kNone && p.d_yaw != DYawTerm::kSin)
-              throw InputError("MetricParams: d_yaw (" +
+              throw ParamError("d_yaw", "MetricParams: d_yaw (" +
                                std::to_string(static_cast<int>(p.d_yaw)) +
                                ") must be one of: none, sin");
           })

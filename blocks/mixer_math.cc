@@ -1,4 +1,5 @@
 #include "roterr/framework/errors.h"
+#include "roterr/framework/parameters.h"
 #include "roterr/blocks/mixer_math.h"
 
 #include <algorithm>
@@ -10,25 +11,19 @@
 namespace roterr {
 namespace {
 
-std::string Str(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-
 void CheckLimits(const char* who, double min_N, double max_N) {
   if (!std::isfinite(min_N)) {
-    throw InputError(std::string(who) + ": rotor_thrust_min_N (" +
-                                Str(min_N) + ") must be finite");
+    throw ParamError("rotor_thrust_min_N", std::string(who) + ": rotor_thrust_min_N (" +
+                                FormatNumber(min_N) + ") must be finite");
   }
   if (!std::isfinite(max_N)) {
-    throw InputError(std::string(who) + ": rotor_thrust_max_N (" +
-                                Str(max_N) + ") must be finite");
+    throw ParamError("rotor_thrust_max_N", std::string(who) + ": rotor_thrust_max_N (" +
+                                FormatNumber(max_N) + ") must be finite");
   }
   if (min_N > max_N) {
-    throw InputError(std::string(who) + ": rotor_thrust_min_N (" +
-                                Str(min_N) + ") must be <= rotor_thrust_max_N (" +
-                                Str(max_N) + ")");
+    throw ParamError("rotor_thrust_min_N", std::string(who) + ": rotor_thrust_min_N (" +
+                                FormatNumber(min_N) + ") must be <= rotor_thrust_max_N (" +
+                                FormatNumber(max_N) + ")");
   }
 }
 

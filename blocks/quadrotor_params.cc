@@ -1,4 +1,5 @@
 #include "roterr/framework/errors.h"
+#include "roterr/framework/parameters.h"
 #include "roterr/blocks/quadrotor_params.h"
 
 #include <algorithm>
@@ -28,26 +29,20 @@ std::string FormatValues(const Eigen::DenseBase<Derived>& m) {
 
 [[noreturn]] void Fail(const std::string& field, const std::string& value,
                        const std::string& requirement) {
-  throw InputError("QuadrotorParams: " + field + " (" + value +
+  throw ParamError(field, "QuadrotorParams: " + field + " (" + value +
                               ") " + requirement);
 }
 
-std::string Str(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-
 void CheckPositive(const char* field, double v) {
-  if (!std::isfinite(v) || !(v > 0.0)) Fail(field, Str(v), "must be finite and > 0");
+  if (!std::isfinite(v) || !(v > 0.0)) Fail(field, FormatNumber(v), "must be finite and > 0");
 }
 
 void CheckNonNegative(const char* field, double v) {
-  if (!std::isfinite(v) || !(v >= 0.0)) Fail(field, Str(v), "must be finite and >= 0");
+  if (!std::isfinite(v) || !(v >= 0.0)) Fail(field, FormatNumber(v), "must be finite and >= 0");
 }
 
 void CheckFinite(const char* field, double v) {
-  if (!std::isfinite(v)) Fail(field, Str(v), "must be finite");
+  if (!std::isfinite(v)) Fail(field, FormatNumber(v), "must be finite");
 }
 
 void ValidateInertia(const Eigen::Matrix3d& J) {
@@ -114,7 +109,7 @@ void QuadrotorParams::Validate() const {
       !(arm_angle_rad < kPi / 2)) {
     // At 0 or pi/2 two rotors share a body axis and roll or pitch torque
     // can no longer be produced independently.
-    Fail("arm_angle_rad", Str(arm_angle_rad),
+    Fail("arm_angle_rad", FormatNumber(arm_angle_rad),
          "must be finite and in (0, pi/2)");
   }
   if (!rotor_positions_m_B.allFinite()) {
@@ -131,8 +126,8 @@ void QuadrotorParams::Validate() const {
           .maxCoeff();
   if (mismatch > 1e-9 * arm_length_m) {
     Fail("rotor_positions_m_B", FormatValues(rotor_positions_m_B),
-         "must match arm_length_m (" + Str(arm_length_m) +
-             ") and arm_angle_rad (" + Str(arm_angle_rad) +
+         "must match arm_length_m (" + FormatNumber(arm_length_m) +
+             ") and arm_angle_rad (" + FormatNumber(arm_angle_rad) +
              ") in x and y; set them with SetArmGeometry()");
   }
   for (int i = 0; i < 4; ++i) {
@@ -156,13 +151,13 @@ void QuadrotorParams::Validate() const {
   CheckFinite("rotor_thrust_max_N", rotor_thrust_max_N);
   CheckFinite("thrust_to_weight", thrust_to_weight);
   if (thrust_to_weight != 0 && thrust_to_weight < 1)
-    Fail("thrust_to_weight", Str(thrust_to_weight),
+    Fail("thrust_to_weight", FormatNumber(thrust_to_weight),
          "must be 0 (use rotor_thrust_max_N) or at least 1 (the vehicle must lift itself)");
   if (rotor_thrust_min_N > RotorThrustMaxN()) {
-    Fail("rotor_thrust_min_N", Str(rotor_thrust_min_N),
+    Fail("rotor_thrust_min_N", FormatNumber(rotor_thrust_min_N),
          std::string("must be <= ") +
              (thrust_to_weight > 0 ? "thrust_to_weight m g / 4 (" : "rotor_thrust_max_N (") +
-             Str(RotorThrustMaxN()) + ")");
+             FormatNumber(RotorThrustMaxN()) + ")");
   }
   CheckPositive("rotor_spin_inertia_kgm2", rotor_spin_inertia_kgm2);
   CheckPositive("rotor_thrust_coefficient", rotor_thrust_coefficient);

@@ -51,10 +51,10 @@ void ReferenceSource::CalcYaw(const LeafContext& c, VectorOut y) const {
 namespace {
 void CheckFinite(const char* who, const char* field, const Eigen::Vector3d& v) {
   if (!v.allFinite())
-    throw InputError(ParamErrorMessage(who, field, Eigen::VectorXd(v), "must be finite"));
+    throw ParamErrorOf(who, field, Eigen::VectorXd(v), "must be finite");
 }
 void CheckFinite(const char* who, const char* field, double v) {
-  if (!std::isfinite(v)) throw InputError(ParamErrorMessage(who, field, v, "must be finite"));
+  if (!std::isfinite(v)) throw ParamErrorOf(who, field, v, "must be finite");
 }
 }  // namespace
 
@@ -104,7 +104,7 @@ MinimumJerkTrajectory::MinimumJerkTrajectory(std::vector<double> times_s,
     CheckFinite("MinimumJerkTrajectory", "yaws_rad", yaws_[i]);
     CheckFinite("MinimumJerkTrajectory", "times_s", times_[i]);
     if (i > 0 && !(times_[i] > times_[i - 1]))
-      throw InputError("MinimumJerkTrajectory: times_s must increase strictly; times_s[" +
+      throw ParamError("times_s", "MinimumJerkTrajectory: times_s must increase strictly; times_s[" +
                        std::to_string(i) + "] (" + FormatParamValue(times_[i]) +
                        ") <= times_s[" + std::to_string(i - 1) + "] (" +
                        FormatParamValue(times_[i - 1]) + ")");

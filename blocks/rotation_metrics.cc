@@ -9,6 +9,8 @@
 
 #include <Eigen/Geometry>
 
+#include "roterr/framework/parameters.h"
+
 namespace roterr {
 namespace {
 
@@ -54,23 +56,17 @@ const MetricNames& NamesOf(MetricId id) {
                               ") is not a valid metric id");
 }
 
-std::string FormatDouble(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
 void ValidateAYaw(double a_yaw) {
   // Written so that NaN fails too.
   if (!(a_yaw >= 0.0 && a_yaw <= 1.0)) {
-    throw InputError("MetricOptions: a_yaw (" +
-                                FormatDouble(a_yaw) + ") must be in [0, 1]");
+    throw ParamError("a_yaw", "MetricOptions: a_yaw (" +
+                                FormatNumber(a_yaw) + ") must be in [0, 1]");
   }
 }
 
 void ValidateDYaw(DYawTerm d_yaw) {
   if (d_yaw != DYawTerm::kNone && d_yaw != DYawTerm::kSin) {
-    throw InputError("MetricOptions: d_yaw (" +
+    throw ParamError("d_yaw", "MetricOptions: d_yaw (" +
                                 std::to_string(static_cast<int>(d_yaw)) +
                                 ") must be kNone or kSin");
   }

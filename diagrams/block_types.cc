@@ -52,9 +52,9 @@ ParamCheck Signs() {
 void CheckBroadcast(const char* who, const char* field, const Eigen::VectorXd& v,
                     int size) {
   if (v.size() != 1 && v.size() != size)
-    throw InputError(ParamErrorMessage(who, field, v,
+    throw ParamErrorOf(who, field, v,
                                        "must have size 1 or size (" +
-                                           std::to_string(size) + ")"));
+                                           std::to_string(size) + ")");
 }
 
 Eigen::VectorXd Broadcast(const Eigen::VectorXd& v, int size) {
@@ -87,6 +87,7 @@ template <typename Outer>
 ParamSchema WithVehicle(const ParamSchema& own) {
   std::vector<ParamField> fields =
       LiftFields<Outer, QuadrotorParams>(QuadrotorParams::Schema(), &Outer::vehicle);
+  for (ParamField& f : fields) f.from_vehicle = true;
   for (const ParamField& f : own.fields()) fields.push_back(f);
   const ParamSchema* own_ptr = &own;
   return ParamSchema(own.struct_name(), fields, [own_ptr](const void* p) {
@@ -129,11 +130,11 @@ const ParamSchema& SaturationBlockParams::Schema() {
             const Eigen::VectorXd lo = Broadcast(p.lower, p.size), hi = Broadcast(p.upper, p.size);
             for (int i = 0; i < p.size; ++i)
               if (lo[i] > hi[i])
-                throw InputError(ParamErrorMessage(
+                throw ParamErrorOf(
                     "SaturationBlockParams", "upper", p.upper,
                     "must be >= lower in every component (component " + std::to_string(i) +
                         ": lower " + FormatParamValue(lo[i]) + ", upper " + FormatParamValue(hi[i]) +
-                        ")"));
+                        ")");
           })
           .Build();
   return s;
@@ -169,9 +170,9 @@ const ParamSchema& DiscreteDelayBlockParams::Schema() {
           .Rule([](const P& p) {
             CheckBroadcast("DiscreteDelayBlockParams", "initial_value", p.initial_value, p.size);
             if (static_cast<double>(p.delay_steps + 1) * p.size > 1e6)
-              throw InputError(ParamErrorMessage(
+              throw ParamErrorOf(
                   "DiscreteDelayBlockParams", "delay_steps", p.delay_steps,
-                  "makes (delay_steps + 1) * size above 1e6 numbers of state"));
+                  "makes (delay_steps + 1) * size above 1e6 numbers of state");
           })
           .Build();
   return s;
@@ -215,9 +216,9 @@ const ParamSchema& RandomSourceBlockParams::Schema() {
           .Real("offset_s", &P::offset_s, "s", "time of the first sample", NonNegative())
           .Rule([](const P& p) {
             if (p.distribution == RandomDistribution::kUniform && !(p.low < p.high))
-              throw InputError(ParamErrorMessage("RandomSourceBlockParams", "high", p.high,
+              throw ParamErrorOf("RandomSourceBlockParams", "high", p.high,
                                                  "must be above low (" + FormatParamValue(p.low) +
-                                                     ")"));
+                                                     ")");
           })
           .Build();
   return s;
@@ -233,9 +234,9 @@ const ParamSchema& AdderBlockParams::Schema() {
                   "one input u0, u1, ... per sign; +1 adds, -1 subtracts", Signs())
           .Rule([](const P& p) {
             if (p.signs.size() < 1 || p.signs.size() > kMaxInputs)
-              throw InputError(ParamErrorMessage(
+              throw ParamErrorOf(
                   "AdderBlockParams", "signs", p.signs,
-                  "must have 1 to " + std::to_string(kMaxInputs) + " entries"));
+                  "must have 1 to " + std::to_string(kMaxInputs) + " entries");
           })
           .Build();
   return s;
@@ -330,17 +331,17 @@ const ParamSchema& MinimumJerkTrajectoryParams::Schema() {
           .Rule([](const P& p) {
             const auto n = p.times_s.size();
             if (n < 2 || n > kMaxWaypoints)
-              throw InputError(ParamErrorMessage(
+              throw ParamErrorOf(
                   "MinimumJerkTrajectoryParams", "times_s", p.times_s,
-                  "must have 2 to " + std::to_string(kMaxWaypoints) + " entries"));
+                  "must have 2 to " + std::to_string(kMaxWaypoints) + " entries");
             if (p.positions_W.size() != 3 * n)
-              throw InputError(ParamErrorMessage(
+              throw ParamErrorOf(
                   "MinimumJerkTrajectoryParams", "positions_W", p.positions_W,
-                  "must have 3 entries per waypoint (" + std::to_string(3 * n) + ")"));
+                  "must have 3 entries per waypoint (" + std::to_string(3 * n) + ")");
             if (p.yaws_rad.size() != n)
-              throw InputError(ParamErrorMessage(
+              throw ParamErrorOf(
                   "MinimumJerkTrajectoryParams", "yaws_rad", p.yaws_rad,
-                  "must have one entry per waypoint (" + std::to_string(n) + ")"));
+                  "must have one entry per waypoint (" + std::to_string(n) + ")");
           })
           .Build();
   return s;
@@ -389,9 +390,9 @@ const ParamSchema& QuadrotorPlantBlockParams::Schema() {
           .Rule([](const P& p) {
             const Eigen::Matrix3d& R = p.initial.R_WB;
             if (const std::string problem = RotationProblem(R); !problem.empty())
-              throw InputError(ParamErrorMessage(
+              throw ParamErrorOf(
                   "QuadrotorPlantBlockParams", "initial_R_WB", Eigen::MatrixXd(R),
-                  "must be a rotation (" + problem + ")"));
+                  "must be a rotation (" + problem + ")");
           })
           .Build();
   static const ParamSchema own = [] {

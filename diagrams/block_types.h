@@ -14,13 +14,10 @@
 namespace roterr {
 
 /// Every block type of the project (framework primitives, quadrotor blocks,
-/// plants), registered once. The type names are what diagram files use:
-///
-///   adder, constant, gain, integrator, zero_order_hold, logger,
-///   metric_<name> (one per metric of Table I, aliases metric_<letter> and
-///   <letter>), position_controller, attitude_command, attitude_controller,
-///   mixer, setpoint_reference, step_reference, minimum_jerk_trajectory,
-///   rigid_body_quadrotor_plant, simbody_quadrotor_plant.
+/// environment blocks, plants), registered once. The type names are what
+/// diagram files use; `roterr blocks` lists them all, with their ports and
+/// parameters (metric types: one per metric of Table I, with the aliases
+/// metric_<letter> and <letter>).
 ///
 /// Each type's parameters are the struct below (or the block's own
 /// `...Params`), with the same names, units and defaults.

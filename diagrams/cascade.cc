@@ -27,14 +27,14 @@ void CascadeConfig::Validate() const {
   simulator.Validate();
   auto positive = [](const char* field, double v) {
     if (!(std::isfinite(v) && v > 0))
-      throw InputError(ParamErrorMessage("CascadeConfig", field, v,
-                                         "must be finite and > 0"));
+      throw ParamErrorOf("CascadeConfig", field, v,
+                                         "must be finite and > 0");
   };
   positive("control_rate_hz", control_rate_hz);
   positive("duration_s", duration_s);
   if (!(std::isfinite(log_period_s) && log_period_s >= 0))
-    throw InputError(ParamErrorMessage("CascadeConfig", "log_period_s", log_period_s,
-                                       "must be finite and >= 0 (0: no logger)"));
+    throw ParamErrorOf("CascadeConfig", "log_period_s", log_period_s,
+                                       "must be finite and >= 0 (0: no logger)");
 }
 
 Cascade BuildCascade(const CascadeConfig& cfg) {

@@ -37,8 +37,6 @@ using internal::Show;
 using internal::StrictSax;
 using json = nlohmann::json;
 
-constexpr size_t kMaxLogSignals = 10000;
-
 // ------------------------------------------------------------ the loader
 
 // One parameter as given: its JSON value and where (path or --set).
@@ -345,7 +343,7 @@ class Loader {
       params.Validate();
     } catch (const InputError& e) {
       std::string where = path;
-      const std::string field = FieldNamedIn(e.what(), params.schema());
+      const std::string field = FieldOf(e, params.schema());
       for (const auto& g : given) if (g.first == field) where = g.second;
       Fail(where, e.what());
     }
@@ -363,7 +361,9 @@ class Loader {
     const BlockParams vehicle = BlockParams::Of(spec_.vehicle);
     const ParamSchema& schema = block->params.schema();
     for (const ParamField& f : vehicle.schema().fields()) {
-      if (!schema.has_field(f.name)) continue;
+      // Only the fields the block declares to follow the vehicle: a block
+      // field that merely shares a name keeps its own value.
+      if (!schema.has_field(f.name) || !schema.field(f.name).from_vehicle) continue;
       bool own = false;
       for (const Entry& e : block_entries) own = own || e.key == f.name;
       if (own) continue;
@@ -421,7 +421,7 @@ class Loader {
     try {
       block.params.Validate();
     } catch (const InputError& e) {
-      const std::string field = FieldNamedIn(e.what(), block.params.schema());
+      const std::string field = FieldOf(e, block.params.schema());
       Fail(field.empty() ? path + "/params" : block.WhereIs(field), e.what());
     }
     spec_.blocks.push_back(std::move(block));

@@ -22,6 +22,8 @@ inline constexpr size_t kMaxBlocks = 10000;
 /// Connections, and exported ports (the builder checks each against all
 /// before it, so the count is kept where that stays fast).
 inline constexpr size_t kMaxConnections = 10000;
+/// At most this many signals in a file's log section.
+inline constexpr size_t kMaxLogSignals = 10000;
 inline constexpr size_t kMaxArrayElements = 1000000;
 
 /// A change applied while loading, as `--set block.param=value` gives it:

@@ -29,10 +29,6 @@ std::string Detail(const std::exception& e) {
   return m;
 }
 
-bool IsWordChar(char c) {
-  return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
-}
-
 }  // namespace
 
 DiagramError::DiagramError(std::string file, std::string where, std::string detail,
@@ -119,28 +115,9 @@ void DiagramSpec::Fail(const std::string& where, const std::string& detail) cons
   throw DiagramError(file, where, detail);
 }
 
-std::string FieldNamedIn(const std::string& message, const ParamSchema& schema) {
-  // Skip the "Struct: " prefix, whose name may contain a field's.
-  const size_t colon = message.find(": ");
-  const size_t from = colon == std::string::npos ? 0 : colon + 2;
-  size_t best = std::string::npos;
-  std::string field;
-  for (const auto& f : schema.fields()) {
-    for (size_t at = message.find(f.name, from); at != std::string::npos;
-         at = message.find(f.name, at + 1)) {
-      const size_t end = at + f.name.size();
-      const bool word = (at == 0 || !IsWordChar(message[at - 1])) &&
-                        (end >= message.size() || !IsWordChar(message[end]));
-      if (word) {
-        if (at < best) {
-          best = at;
-          field = f.name;
-        }
-        break;
-      }
-    }
-  }
-  return field;
+std::string FieldOf(const InputError& error, const ParamSchema& schema) {
+  const auto* param = dynamic_cast<const ParamError*>(&error);
+  return param != nullptr && schema.has_field(param->field()) ? param->field() : std::string();
 }
 
 namespace {
@@ -162,7 +139,7 @@ BuiltDiagram BuildDiagram(const DiagramSpec& spec, const BuildOptions& options) 
     try {
       system = block.type->Make(block.params);
     } catch (const InputError& e) {
-      const std::string field = FieldNamedIn(e.what(), block.type->schema());
+      const std::string field = FieldOf(e, block.type->schema());
       spec.Fail(field.empty() ? block.path : block.WhereIs(field),
                 "block '" + block.name + "' (" + block.type->name + "): " + e.what());
     } catch (const std::exception& e) {
@@ -313,11 +290,10 @@ BuiltDiagram BuildDiagram(const DiagramSpec& spec, const BuildOptions& options) 
   }
   try {
     out.diagram = b.Build(spec.file);
+  } catch (const AlgebraicLoopError& e) {
+    spec.Fail("/connections", Detail(e));
   } catch (const InputError& e) {
-    const std::string detail = Detail(e);
-    spec.Fail(detail.find("algebraic loop") != std::string::npos ? "/connections"
-                                                                 : unconnected_where,
-              detail);
+    spec.Fail(unconnected_where, Detail(e));
   }
   return out;
 }

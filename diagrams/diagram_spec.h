@@ -165,10 +165,11 @@ struct BuiltDiagram {
 /// (an unconnected input: its block; an algebraic loop: /connections).
 BuiltDiagram BuildDiagram(const DiagramSpec& spec, const BuildOptions& options = {});
 
-/// The first field of `schema` named in `message` as a whole word (after
-/// the "Struct: " prefix), or "": how an error of a struct-level rule or of
-/// a block's constructor is traced back to the parameter at fault.
-std::string FieldNamedIn(const std::string& message, const ParamSchema& schema);
+/// The field of `schema` an error is about, or "": how an error of a
+/// field check, a struct-level rule or a block's constructor is traced back
+/// to the parameter at fault. Only a ParamError names its field (by type,
+/// not by its message); any other InputError is the block's as a whole.
+std::string FieldOf(const InputError& error, const ParamSchema& schema);
 
 /// Limits for `roterr run`, so that no file can make a run that does not
 /// end: at most kMaxRunSteps integration steps (duration / step_s) and

@@ -15,7 +15,7 @@ namespace roterr {
 void MassSpringDamperParams::Validate() const {
   auto require = [](bool ok, const char* field, double v, const char* rule) {
     if (!ok)
-      throw InputError(ParamErrorMessage("MassSpringDamperParams", field, v, rule));
+      throw ParamErrorOf("MassSpringDamperParams", field, v, rule);
   };
   require(std::isfinite(mass_kg) && mass_kg > 0, "mass_kg", mass_kg,
           "must be finite and > 0");

@@ -1,12 +1,9 @@
 #include "roterr/diagrams/paper_experiments.h"
 
-#include <atomic>
 #include <cmath>
 #include <exception>
 #include <limits>
-#include <mutex>
 #include <stdexcept>
-#include <thread>
 
 #include <Eigen/Geometry>
 
@@ -124,28 +121,6 @@ RunSummary Summarize(const ExperimentSpec& e, const CascadeRun& run) {
     s.final_yaw_error_deg = std::abs(WrapToPi(yaw - e.goal_yaw_rad)) / kDeg;
   }
   return s;
-}
-
-void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& task) {
-  std::atomic<size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto worker = [&]() {
-    for (size_t i = next++; i < n; i = next++) {
-      try {
-        task(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        next = n;  // stop handing out work
-      }
-    }
-  };
-  const int threads_wanted = std::max(1, std::min<int>(jobs, static_cast<int>(n)));
-  std::vector<std::thread> threads;
-  for (int t = 0; t < threads_wanted; ++t) threads.emplace_back(worker);
-  for (auto& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
 }
 
 std::vector<CascadeRun> RunAll(const std::vector<CascadeConfig>& configs, int jobs) {

@@ -7,6 +7,7 @@
 
 #include "roterr/blocks/rotation_metrics.h"
 #include "roterr/diagrams/cascade.h"
+#include "roterr/framework/parallel_for.h"  // ParallelFor, which RunAll uses
 
 namespace roterr {
 
@@ -69,11 +70,6 @@ struct RunSummary {
 };
 
 RunSummary Summarize(const ExperimentSpec& experiment, const CascadeRun& run);
-
-/// Calls task(i) for i in [0, n), `jobs` threads at a time. The first
-/// exception of any task stops handing out work and is rethrown after all
-/// threads have stopped.
-void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& task);
 
 /// Runs every config, `jobs` at a time, each with its own diagram and
 /// plant; the results are in the order of `configs`. The first error of

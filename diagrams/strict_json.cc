@@ -1,6 +1,5 @@
 #include "roterr/diagrams/strict_json.h"
 
-#include <cstdio>
 
 #include "roterr/diagrams/diagram_spec.h"
 
@@ -61,18 +60,20 @@ json ParseStrict(const std::string& text, const std::string& file,
     throw DiagramError(file, "", detail, line, column);
   }
   if (!sax.syntax_error().empty()) {
-    // nlohmann's message: "[json.exception.parse_error.101] parse error at
-    // line 3, column 14: syntax error while parsing ...".
+    // The place comes from the parser's byte count (the characters it read,
+    // the last being where it stopped), not from its message; the message
+    // ("[json.exception.parse_error.101] parse error at line 3, column 14:
+    // syntax error while parsing ...") gives only the description, shown
+    // whole if its form ever changes.
     const std::string& m = sax.syntax_error();
-    int line = 0, column = 0;
-    const size_t at = m.find("at line ");
-    if (at != std::string::npos)
-      std::sscanf(m.c_str() + at, "at line %d, column %d", &line, &column);
+    const size_t read = sax.error_position();
+    const auto [line, column] = LineColumn(text, read > 0 ? read - 1 : 0);
     std::string detail = m;
-    const size_t colon = m.find(": ", at == std::string::npos ? 0 : at);
+    const size_t lead = m.find("parse error");
+    const size_t colon = lead == std::string::npos ? lead : m.find(": ", lead);
     if (colon != std::string::npos) detail = m.substr(colon + 2);
     if (!where.empty()) throw DiagramError(file, where, "invalid JSON: " + detail);
-    throw DiagramError(file, "", detail, line > 0 ? line : 1, column > 0 ? column : 1);
+    throw DiagramError(file, "", detail, line, column);
   }
   std::string w = where.empty() ? (sax.error_path().empty() ? "/" : sax.error_path())
                                 : where;

@@ -1,7 +1,7 @@
 roterr_add_library(framework
   SOURCES
     context.cc csv_writer.cc diagram.cc diagram_builder.cc dot_export.cc
-    leaf_system.cc parameters.cc port.cc simulator.cc system.cc type_name.cc
+    leaf_system.cc parallel_for.cc parameters.cc port.cc simulator.cc system.cc type_name.cc
     primitives/adder.cc primitives/constant.cc primitives/gain.cc
     primitives/integrator.cc primitives/logger.cc
     primitives/zero_order_hold.cc primitives/saturation.cc primitives/first_order_lag.cc
@@ -9,7 +9,7 @@ roterr_add_library(framework
     block_registry.cc
   HEADERS
     abstract_value.h context.h csv_writer.h diagram.h diagram_builder.h
-    dot_export.h errors.h flat_system.h leaf_system.h output_calc.h parameters.h
+    dot_export.h errors.h flat_system.h leaf_system.h output_calc.h parallel_for.h parameters.h
     port.h type_name.h
     simulator.h system.h
     primitives/adder.h primitives/constant.h primitives/gain.h
@@ -18,3 +18,6 @@ roterr_add_library(framework
     primitives/mux.h primitives/random_source.h
     block_registry.h
   PUBLIC_DEPS Eigen3::Eigen)
+# ParallelFor's threads.
+find_package(Threads REQUIRED)
+target_link_libraries(roterr_framework PUBLIC Threads::Threads)

@@ -75,6 +75,11 @@ void LeafContext::SetParamsUnchecked(const void* p) {
   if (schema == nullptr)
     throw InputError("block '" + root_->flat().leaves[leaf_].path +
                      "' has no parameters");
+  try {
+    system_->CheckContextParams(p);
+  } catch (const InputError& e) {
+    throw InputError("block '" + root_->flat().leaves[leaf_].path + "': " + e.what());
+  }
   // Copy field by field through the schema so the concrete type stays the
   // one DeclareParameters gave.
   void* dst = root_->params_[leaf_]->mutable_data();
@@ -97,6 +102,7 @@ void LeafContext::SetParam(const std::string& name, const ParamValue& value) {
   try {
     schema->Set(dst, name, value);
     schema->Validate(dst);
+    system_->CheckContextParams(dst);
   } catch (const InputError& e) {
     schema->field(name).set(dst, old);
     throw InputError("block '" + path + "': " + e.what());
@@ -186,7 +192,10 @@ void Context::Init() {
     if (slot.source_output >= 0) consumed[slot.source_output] = true;
   for (int g : f.root_output)
     if (g >= 0) consumed[g] = true;
-  auto group_of = [&](int g) {
+  // Which part of the buffer output g goes to: 0 read by an input or
+  // exported, 1 read only when looked up, 2 a view of state or a cache
+  // entry (no values of its own).
+  auto buffer_part = [&](int g) {
     const auto& o = f.outputs[g];
     const OutputPort& port = f.leaves[o.leaf].system->get_output_port(o.port);
     if (port.state_view() != OutputPort::StateView::kNone || port.cache_entry() >= 0) return 2;
@@ -195,7 +204,7 @@ void Context::Init() {
   int off = 0;
   for (int group = 0; group < 3; ++group) {
     for (int g = 0; g < n_out; ++g) {
-      if (group_of(g) != group) continue;
+      if (buffer_part(g) != group) continue;
       const auto& o = f.outputs[g];
       const LeafSystem& s = *f.leaves[o.leaf].system;
       const OutputPort& port = s.get_output_port(o.port);
@@ -361,7 +370,7 @@ const uint64_t* Context::StampFor(uint8_t deps) const {
     case 0:  // parameters and fixed inputs only (a set point)
       return &rare_epoch_;
     case 2:
-      return &other_epoch_;
+      return &xd_epoch_;
     case 1:
       return &xc_epoch_;
     default:

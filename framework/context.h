@@ -264,7 +264,7 @@ class Context {
   void Invalidate() {
     ++epoch_;
     ++xc_epoch_;
-    ++other_epoch_;
+    ++xd_epoch_;
     ++rare_epoch_;
   }
   /// Marks stale what can depend on time or continuous state: outputs of
@@ -279,7 +279,7 @@ class Context {
   /// upstream of the holds, computed from the continuous state, stay.
   void InvalidateDiscrete() {
     ++epoch_;
-    ++other_epoch_;
+    ++xd_epoch_;
   }
   /// Changes whenever anything in the cache is invalidated (for the
   /// simulator).
@@ -318,10 +318,11 @@ class Context {
   const System* system_;
   std::shared_ptr<const FlatSystem> flat_;
   double time_ = 0.0;
-  // Any change; time or continuous state (and rare ones); discrete state
-  // (and rare ones); rare ones only (parameters, fixed inputs, abstract
-  // state): Invalidate() moves them all.
-  uint64_t epoch_ = 1, xc_epoch_ = 1, other_epoch_ = 1, rare_epoch_ = 1;
+  // What moved since a value was computed: epoch_ any change; xc_epoch_
+  // time or continuous state; xd_epoch_ discrete state; rare_epoch_ only
+  // parameters, fixed inputs and abstract state, which Invalidate() marks
+  // by moving all four.
+  uint64_t epoch_ = 1, xc_epoch_ = 1, xd_epoch_ = 1, rare_epoch_ = 1;
   bool caching_disabled_ = false;
   // Checked builds: which outputs (then cache entries) are being computed.
   mutable std::vector<uint8_t> in_progress_;

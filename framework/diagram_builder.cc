@@ -279,7 +279,7 @@ std::unique_ptr<Diagram> DiagramBuilder::Build(std::string name) {
   const std::string loop = FindAlgebraicLoop(flat);
   if (!loop.empty()) {
     for (auto& s : d.systems_) s->parent_ = nullptr;
-    throw InputError("DiagramBuilder: algebraic loop: " + loop);
+    throw AlgebraicLoopError("DiagramBuilder: algebraic loop: " + loop);
   }
   built_ = true;
   return std::move(diagram_);

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace roterr {
 
@@ -10,6 +11,27 @@ namespace roterr {
 class InputError : public std::runtime_error {
  public:
   explicit InputError(const std::string& what) : std::runtime_error(what) {}
+};
+
+/// Bad input about one parameter field: carries the field's name, so a
+/// loader points at it (a JSON path) without reading the message. The
+/// message names the struct, the field and the value, as every InputError
+/// about a parameter does.
+class ParamError : public InputError {
+ public:
+  ParamError(std::string field, const std::string& what)
+      : InputError(what), field_(std::move(field)) {}
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
+};
+
+/// Thrown by DiagramBuilder::Build when outputs that read their inputs
+/// directly close a loop (the message names the ports around it).
+class AlgebraicLoopError : public InputError {
+ public:
+  explicit AlgebraicLoopError(const std::string& what) : InputError(what) {}
 };
 
 /// Thrown when a simulation cannot go on (for example a state became NaN).

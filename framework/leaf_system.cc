@@ -29,6 +29,23 @@ std::string LeafSystem::type_name() const {
   return out;
 }
 
+void LeafSystem::CheckContextParams(const void* params) const {
+  if (param_schema_ == nullptr) return;
+  for (const ParamField& f : param_schema_->fields()) {
+    if (!f.structural) continue;
+    const ParamValue built = f.get(params0_->data()), given = f.get(params);
+    if (!SameParamValue(built, given))
+      throw InputError(param_schema_->struct_name() + ": " + f.name + " is structural: it was " +
+                       FormatParamValue(built) +
+                       " when the block was built and is fixed from then on (it sizes the state "
+                       "or sets an update period), so it cannot become " +
+                       FormatParamValue(given) +
+                       " on a context; set it where the block is made (the diagram file, "
+                       "--set, or the block's constructor)");
+  }
+  if (param_rule_) param_rule_(params);
+}
+
 InputPort& LeafSystem::AddInput(std::string name, PortType type, int size,
                                 std::vector<std::string> components,
                                 std::type_index abstract_type) {

@@ -57,6 +57,11 @@ class LeafSystem : public System {
   /// The parameter schema (nullptr for blocks without parameters).
   const ParamSchema* param_schema() const { return param_schema_; }
   const AbstractValue* default_params() const { return params0_.get(); }
+  /// Checks parameters a context is about to hold against what the block
+  /// was built with: every structural field keeps its value from
+  /// DeclareParameters, and the block's own rule holds. Throws InputError
+  /// naming the struct, the field and the value.
+  void CheckContextParams(const void* params) const;
   const AbstractValue* default_abstract_state() const {
     return abstract0_.get();
   }
@@ -255,12 +260,25 @@ class LeafSystem : public System {
 
   /// Declares the block's parameters: a `...Params` struct with a static
   /// `Schema()`. The values given here are the defaults of new contexts;
-  /// they are validated now.
+  /// they are validated now. Fields the schema marks structural are fixed
+  /// from here on: contexts refuse to change them.
   template <typename P>
   void DeclareParameters(const P& defaults) {
     param_schema_ = &P::Schema();
     param_schema_->Validate(&defaults);
     params0_ = std::make_unique<Value<P>>(defaults);
+  }
+  /// The same, with a rule every value a context is given must also keep,
+  /// for what this block was built with beyond the structural fields (a
+  /// Constant's value keeps the output's size). `rule` throws InputError
+  /// naming the struct, the field and the value (ParamErrorMessage).
+  template <typename P>
+  void DeclareParameters(const P& defaults, std::function<void(const P&)> rule) {
+    DeclareParameters(defaults);
+    rule(defaults);
+    param_rule_ = [rule = std::move(rule)](const void* p) {
+      rule(*static_cast<const P*>(p));
+    };
   }
 
   /// Declares abstract state (any copyable type), e.g. a logger's record.
@@ -360,6 +378,7 @@ class LeafSystem : public System {
   std::vector<PeriodicEvent> events_;
   const ParamSchema* param_schema_ = nullptr;
   std::unique_ptr<AbstractValue> params0_;
+  std::function<void(const void*)> param_rule_;
   std::unique_ptr<AbstractValue> abstract0_;
   std::function<std::shared_ptr<void>()> scratch_make_;
   const std::type_info* scratch_type_ = nullptr;

@@ -1,21 +1,12 @@
 #include "roterr/framework/parameters.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
 namespace roterr {
 namespace {
-
-std::string FormatReal(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.17g", x);
-  // Prefer the short form when it round-trips (0.1 rather than 0.1000...01).
-  char shorter[64];
-  std::snprintf(shorter, sizeof(shorter), "%g", x);
-  if (std::strtod(shorter, nullptr) == x) return shorter;
-  return buf;
-}
 
 bool AllFinite(const ParamValue& v) {
   if (auto* d = std::get_if<double>(&v)) return std::isfinite(*d);
@@ -62,6 +53,26 @@ std::string ValueKindName(const ParamValue& v) {
 
 }  // namespace
 
+std::string FormatNumber(double v) {
+  if (v == 0) return "0";  // also -0.0: one text for zero
+  char buffer[64];
+  const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, r.ptr);
+}
+
+bool SameParamValue(const ParamValue& a, const ParamValue& b) {
+  if (a.index() != b.index()) return false;
+  if (auto* x = std::get_if<Eigen::VectorXd>(&a)) {
+    const auto& y = std::get<Eigen::VectorXd>(b);
+    return x->size() == y.size() && (x->array() == y.array()).all();
+  }
+  if (auto* x = std::get_if<Eigen::MatrixXd>(&a)) {
+    const auto& y = std::get<Eigen::MatrixXd>(b);
+    return x->rows() == y.rows() && x->cols() == y.cols() && (x->array() == y.array()).all();
+  }
+  return a == b;
+}
+
 std::string KindName(ParamKind kind, int rows, int cols) {
   switch (kind) {
     case ParamKind::kReal: return "real";
@@ -81,7 +92,7 @@ std::string KindName(ParamKind kind, int rows, int cols) {
 std::string FormatParamValue(const ParamValue& value) {
   std::ostringstream os;
   switch (value.index()) {
-    case 0: return FormatReal(std::get<double>(value));
+    case 0: return FormatNumber(std::get<double>(value));
     case 1: return std::to_string(std::get<int>(value));
     case 2: return std::get<bool>(value) ? "true" : "false";
     case 3: return "\"" + std::get<std::string>(value) + "\"";
@@ -89,7 +100,7 @@ std::string FormatParamValue(const ParamValue& value) {
       const auto& v = std::get<Eigen::VectorXd>(value);
       os << "[";
       for (int i = 0; i < v.size(); ++i)
-        os << (i ? ", " : "") << FormatReal(v[i]);
+        os << (i ? ", " : "") << FormatNumber(v[i]);
       os << "]";
       return os.str();
     }
@@ -99,7 +110,7 @@ std::string FormatParamValue(const ParamValue& value) {
       for (int r = 0; r < m.rows(); ++r) {
         os << (r ? ", " : "") << "[";
         for (int c = 0; c < m.cols(); ++c)
-          os << (c ? ", " : "") << FormatReal(m(r, c));
+          os << (c ? ", " : "") << FormatNumber(m(r, c));
         os << "]";
       }
       os << "]";
@@ -134,7 +145,7 @@ ParamCheck InRange(double lo, double hi) {
     bool ok = AllReals(
         v, [lo, hi](double x) { return std::isfinite(x) && x >= lo && x <= hi; });
     return ok ? std::string()
-              : "must be in [" + FormatReal(lo) + ", " + FormatReal(hi) + "]";
+              : "must be in [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]";
   };
 }
 
@@ -143,6 +154,11 @@ std::string ParamErrorMessage(const std::string& struct_name,
                               const std::string& rule) {
   return struct_name + ": " + field + " (" + FormatParamValue(value) + ") " +
          rule;
+}
+
+ParamError ParamErrorOf(const std::string& struct_name, const std::string& field,
+                        const ParamValue& value, const std::string& rule) {
+  return ParamError(field, ParamErrorMessage(struct_name, field, value, rule));
 }
 
 ParamSchema::ParamSchema(std::string struct_name, std::vector<ParamField> fields,
@@ -176,7 +192,7 @@ void ParamSchema::Validate(const void* params) const {
     ParamValue v = f.get(params);
     std::string rule = f.check(v);
     if (!rule.empty())
-      throw InputError(ParamErrorMessage(struct_name_, f.name, v, rule));
+      throw ParamErrorOf(struct_name_, f.name, v, rule);
   }
   if (extra_) extra_(params);
 }
@@ -197,29 +213,29 @@ void ParamSchema::Set(void* params, const std::string& name,
   switch (f.kind) {
     case ParamKind::kReal:
       if (auto* n = std::get_if<int>(&v)) v = static_cast<double>(*n);
-      if (!std::holds_alternative<double>(v)) throw InputError(expected());
+      if (!std::holds_alternative<double>(v)) throw ParamError(name, expected());
       break;
     case ParamKind::kInt:
       if (auto* d = std::get_if<double>(&v)) {
         if (std::floor(*d) != *d || std::abs(*d) > 2e9)
-          throw InputError(expected());
+          throw ParamError(name, expected());
         v = static_cast<int>(*d);
       }
-      if (!std::holds_alternative<int>(v)) throw InputError(expected());
+      if (!std::holds_alternative<int>(v)) throw ParamError(name, expected());
       break;
     case ParamKind::kBool:
-      if (!std::holds_alternative<bool>(v)) throw InputError(expected());
+      if (!std::holds_alternative<bool>(v)) throw ParamError(name, expected());
       break;
     case ParamKind::kString:
-      if (!std::holds_alternative<std::string>(v)) throw InputError(expected());
+      if (!std::holds_alternative<std::string>(v)) throw ParamError(name, expected());
       break;
     case ParamKind::kChoice: {
-      if (!std::holds_alternative<std::string>(v)) throw InputError(expected());
+      if (!std::holds_alternative<std::string>(v)) throw ParamError(name, expected());
       const auto& s = std::get<std::string>(v);
       bool ok = false;
       for (const auto& c : f.choices) ok = ok || c == s;
       if (!ok)
-        throw InputError(struct_name_ + ": " + name + " (\"" + s +
+        throw ParamError(name, struct_name_ + ": " + name + " (\"" + s +
                          "\") must be one of: " + JoinNames(f.choices));
       break;
     }
@@ -227,27 +243,27 @@ void ParamSchema::Set(void* params, const std::string& name,
       // A vector is a flat list; a list of one-element rows is a matrix
       // and almost always a slip, so it is refused with the right form.
       if (std::holds_alternative<Eigen::MatrixXd>(v))
-        throw InputError(expected() + "; write a vector as a flat list [a, b, c]");
+        throw ParamError(name, expected() + "; write a vector as a flat list [a, b, c]");
       // A single number is a vector of one, where one number may do.
       if (auto* n = std::get_if<int>(&v)) v = static_cast<double>(*n);
       if (auto* d = std::get_if<double>(&v); d && (f.rows == 1 || f.rows < 0))
         v = Eigen::VectorXd(Eigen::VectorXd::Constant(1, *d));
       auto* vec = std::get_if<Eigen::VectorXd>(&v);
       if (!vec || (f.rows >= 0 && vec->size() != f.rows))
-        throw InputError(expected());
+        throw ParamError(name, expected());
       break;
     }
     case ParamKind::kMatrix: {
       auto* m = std::get_if<Eigen::MatrixXd>(&v);
       if (!m || m->rows() != f.rows || m->cols() != f.cols)
-        throw InputError(expected());
+        throw ParamError(name, expected());
       break;
     }
   }
   if (f.check) {
     std::string rule = f.check(v);
     if (!rule.empty())
-      throw InputError(ParamErrorMessage(struct_name_, name, v, rule));
+      throw ParamErrorOf(struct_name_, name, v, rule);
   }
   f.set(params, v);
 }

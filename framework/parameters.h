@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <variant>
@@ -26,8 +27,17 @@ enum class ParamKind { kReal, kInt, kBool, kChoice, kString, kVector, kMatrix };
 /// Human-readable name of a kind, e.g. "real", "vector(3)".
 std::string KindName(ParamKind kind, int rows, int cols);
 
+/// The one way a number is written, in messages, files and CSV cells: the
+/// shortest text that reads back as the same double (std::to_chars: 0.1,
+/// 1e-07, 123456.7), "0" for both zeros, and "nan", "inf", "-inf".
+std::string FormatNumber(double v);
+
 /// Formats a value for messages: `0.5`, `[1, 2, 3]`, `"sin"`.
 std::string FormatParamValue(const ParamValue& value);
+
+/// Whether two values are the same: same alternative, same size, equal
+/// elements (NaN never equals).
+bool SameParamValue(const ParamValue& a, const ParamValue& b);
 
 /// A check of one field's value: returns "" when the value is fine, else the
 /// rule it breaks ("must be finite and > 0").
@@ -52,6 +62,15 @@ struct ParamField {
   std::function<ParamValue(const void*)> get;
   std::function<void(void*, const ParamValue&)> set;
   ParamCheck check;
+  /// Fixed when the block is built (it sizes the state or an output, or
+  /// sets an event's period): a context refuses to change it, so a run can
+  /// never hold a value its block does not use. Every other field is
+  /// tunable: blocks read it from the context in their calcs.
+  bool structural = false;
+  /// Follows the vehicle: a diagram file's "vehicle" section sets it unless
+  /// the block gives it itself. Declared per field (FromVehicle), never
+  /// inferred from a name; the vehicle must have a field of this name.
+  bool from_vehicle = false;
 };
 
 /// The description of a `...Params` struct: its fields with names, units,
@@ -240,6 +259,23 @@ class ParamSchemaBuilder {
     return *this;
   }
 
+  /// Marks the field declared last as structural (ParamField::structural):
+  ///
+  ///     .Real("period_s", &P::period_s, "s", "update period").Structural()
+  ParamSchemaBuilder& Structural() {
+    if (fields_.empty()) throw std::logic_error("Structural() before any field");
+    fields_.back().structural = true;
+    return *this;
+  }
+
+  /// Marks the field declared last as following the vehicle
+  /// (ParamField::from_vehicle): a diagram's "vehicle" section sets it.
+  ParamSchemaBuilder& FromVehicle() {
+    if (fields_.empty()) throw std::logic_error("FromVehicle() before any field");
+    fields_.back().from_vehicle = true;
+    return *this;
+  }
+
   /// Struct-level rules that involve several fields; `rule` throws
   /// InputError with a message naming the fields and values.
   ParamSchemaBuilder& Rule(std::function<void(const P&)> rule) {
@@ -276,5 +312,10 @@ class ParamSchemaBuilder {
 std::string ParamErrorMessage(const std::string& struct_name,
                               const std::string& field,
                               const ParamValue& value, const std::string& rule);
+/// The error "Struct: field (value) rule" about `field`:
+///
+///     throw ParamErrorOf("GainParams", "k", p.k, "must have size 1 or 3");
+ParamError ParamErrorOf(const std::string& struct_name, const std::string& field,
+                        const ParamValue& value, const std::string& rule);
 
 }  // namespace roterr

@@ -57,7 +57,7 @@ inline uint64_t NonFiniteBit(double v) {
 
 void SimulatorOptions::Validate() const {
   auto bad = [](const char* field, double v, const char* rule) {
-    return InputError(ParamErrorMessage("SimulatorOptions", field, v, rule));
+    return ParamErrorOf("SimulatorOptions", field, v, rule);
   };
   if (!(std::isfinite(step_s) && step_s > 0))
     throw bad("step_s", step_s, "must be finite and > 0");
@@ -217,6 +217,7 @@ void Simulator::FireEvents(double t, bool scheduled) {
 void Simulator::Initialize() {
   initialized_ = true;
   reached_s_ = context_->time();
+  monitored_steps_ = -1;
   h_next_ = 0.0;
   fsal_valid_ = false;
   FireEvents(context_->time(), /*scheduled=*/false);
@@ -393,12 +394,18 @@ void Simulator::set_monitor(std::function<void(const Simulator&)> monitor,
   monitor_ = std::move(monitor);
   monitor_every_ = every_steps;
   steps_since_monitor_ = 0;
+  monitored_steps_ = -1;
 }
 
 void Simulator::BeforeStep() {
-  if (monitor_ && ++steps_since_monitor_ >= monitor_every_) {
-    steps_since_monitor_ = 0;
-    monitor_(*this);
+  // Once per accepted state: a Dormand-Prince trial that was rejected left
+  // the context where the monitor already saw it.
+  if (monitor_ && monitored_steps_ != num_steps_) {
+    monitored_steps_ = num_steps_;
+    if (++steps_since_monitor_ >= monitor_every_) {
+      steps_since_monitor_ = 0;
+      monitor_(*this);
+    }
   }
   if (options_.max_steps == 0 || num_steps_ + num_rejected_ < options_.max_steps) return;
   throw SimulationError(

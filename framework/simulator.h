@@ -74,10 +74,17 @@ class Simulator {
   /// at its own time, then the context's time is set to `t`).
   void AdvanceTo(double t);
 
-  /// Calls `monitor(*this)` between integration steps, once every
-  /// `every_steps` steps (accepted and rejected), for progress reports on
-  /// long runs; it sees the context at a step's end and must not change it.
-  /// An empty function removes the monitor.
+  /// Calls `monitor(*this)` before integration steps, for samples and
+  /// progress reports: before every `every_steps`-th step, counting the
+  /// states steps start from (every_steps = 1: the run's start and the end
+  /// of every accepted step), each time after the events at the context's
+  /// time have fired. A rejected Dormand-Prince trial is not a
+  /// step here (the state it started from was seen already), and the
+  /// short steps that land on events are steps, so samples are not evenly
+  /// spaced in time: weigh by time where time matters. The context at the
+  /// end of AdvanceTo(t) is not seen (the next AdvanceTo's first call sees
+  /// it); the monitor must not change the context. An empty function
+  /// removes the monitor.
   void set_monitor(std::function<void(const Simulator&)> monitor,
                    int64_t every_steps = 1000);
   /// The step the integrator takes next (RK4: step_s; Dormand-Prince: its
@@ -151,6 +158,7 @@ class Simulator {
   std::function<void(const Simulator&)> monitor_;
   int64_t monitor_every_ = 1000;
   int64_t steps_since_monitor_ = 0;
+  int64_t monitored_steps_ = -1;  // num_steps_ when the monitor last looked
   bool fsal_valid_ = false;
   // RK4: the step before ended at a state whose outputs no event checked;
   // the next step's first stage computes them and checks them.

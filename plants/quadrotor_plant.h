@@ -148,13 +148,6 @@ enum class RotorModel {
   kBodies,  ///< four rotor bodies on pin joints (gyroscopic effects)
 };
 
-/// The Simbody multibody plant. Simbody computes the derivatives of
-/// x = [q; u] (set q and u, realize Acceleration, read qdot and udot); the
-/// framework's integrator advances them. Simbody's System and State are
-/// per-context scratch: every context of a diagram builds its own, since
-/// a Simbody System must not be shared between threads even with separate
-/// States (docs/simbody.md). Contexts of one
-/// diagram can therefore run in parallel threads.
 /// How the Simbody plant gets its accelerations from Simbody (the same
 /// dynamics; see SimbodyQuadrotorModel::DerivativePath).
 enum class SimbodyDerivatives {
@@ -162,6 +155,13 @@ enum class SimbodyDerivatives {
   kRealizeAcceleration,  ///< force elements, realize Stage::Acceleration
 };
 
+/// The Simbody multibody plant. Simbody computes the derivatives of
+/// x = [q; u] (set q and u, realize Acceleration, read qdot and udot); the
+/// framework's integrator advances them. Simbody's System and State are
+/// per-context scratch: every context of a diagram builds its own, since
+/// a Simbody System must not be shared between threads even with separate
+/// States (docs/simbody.md). Contexts of one diagram can therefore run in
+/// parallel threads.
 class SimbodyQuadrotorPlant final : public QuadrotorPlant {
  public:
   explicit SimbodyQuadrotorPlant(const QuadrotorParams& params = {},

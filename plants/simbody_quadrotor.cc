@@ -237,7 +237,7 @@ SimbodyQuadrotorModel::SimbodyQuadrotorModel(const QuadrotorParams& params,
     std::ostringstream out;
     out << "SimbodyQuadrotorModel: rotor_speed_tracking_rate_per_s ("
         << tracking_rate_per_s << ") must be finite and > 0";
-    throw InputError(out.str());
+    throw ParamError("rotor_speed_tracking_rate_per_s", out.str());
   }
   impl_ = std::make_unique<Impl>(params_, rotor_model, tracking_rate_per_s,
                                  path == DerivativePath::kRealizeAcceleration);

@@ -103,12 +103,17 @@ def main():
             for n, reps in pl.items() if "steps_per_s" in reps[0]}
     forces, raw, rigid = (mean["BM_SimbodyPlantForces"], mean["BM_RawSimbodyLoop"],
                           mean["BM_RigidBodyPlant"])
-    overhead = raw / forces - 1
     paths = pl["BM_SimbodyDerivativePaths"]
     speedups = [r["speedup"] for r in paths]
+    # Like for like: the plant in a diagram on the path that realizes
+    # Stage::Acceleration, as the raw loop does (the default operator path
+    # does less work, so against it the comparison could not fail).
+    realize = statistics.mean(r["realize_steps_per_s"] for r in paths)
+    overhead = raw / realize - 1
     goals = [
-        f"- Simbody plant in a diagram against the raw Simbody loop (which realizes "
-        f"Stage::Acceleration): {rate(forces)} vs {rate(raw)} steps/s, an overhead of "
+        f"- Simbody plant in a diagram, realizing Stage::Acceleration "
+        f"(`BM_SimbodyDerivativePaths`' reference path), against the raw Simbody loop, which "
+        f"does the same: {rate(realize)} vs {rate(raw)} steps/s, an overhead of "
         f"{100 * overhead:.0f} % (goal: at most 15 %): "
         f"**{'met' if overhead <= 0.15 else 'not met'}**.",
         f"- Rigid-body plant against the Simbody plant: {rigid / forces:.0f}x faster "

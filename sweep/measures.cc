@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "roterr/framework/parameters.h"
+
 namespace roterr {
 namespace {
 
@@ -19,7 +21,7 @@ double YawErrorDeg(double a, double b) {
   return std::abs(d) / kDeg;
 }
 
-std::string Cell(double v) { return std::isfinite(v) ? FormatDouble(v) : std::string(); }
+std::string Cell(double v) { return std::isfinite(v) ? FormatNumber(v) : std::string(); }
 
 }  // namespace
 
@@ -56,7 +58,7 @@ bool MeasureAccumulator::Add(const MeasureSample& s) {
   if (m_.diverged) return false;
   const bool finite = s.p_W.allFinite() && s.R_WB.allFinite() && s.R_WD.allFinite();
   if (!finite) {
-    Diverge("a sample at t = " + FormatDouble(s.t) + " s is not finite");
+    Diverge("a sample at t = " + FormatNumber(s.t) + " s is not finite");
     return false;
   }
   // cos of the attitude error angle: (tr(R_WD^T R_WB) - 1) / 2, and of the
@@ -64,7 +66,9 @@ bool MeasureAccumulator::Add(const MeasureSample& s) {
   const double cos_attitude = 0.5 * ((s.R_WD.array() * s.R_WB.array()).sum() - 1.0);
   const double cos_tilt = s.R_WD.col(2).dot(s.R_WB.col(2));
   const double e2 = (s.p_W - goal_W_).squaredNorm();
+  if (m_.samples > 0 && last_.saturated) saturated_s_ += s.t - last_.t;
   if (m_.samples == 0) {
+    first_t_ = s.t;
     start_W_ = s.p_W;
     const Eigen::Vector3d d = goal_W_ - start_W_;
     if (d.norm() > 1e-9) line_W_ = d.normalized();
@@ -89,13 +93,12 @@ bool MeasureAccumulator::Add(const MeasureSample& s) {
   const bool level = s.R_WB(2, 2) > cos_tilt_tolerance_;
   if (level && !level_) level_since_ = s.t;
   level_ = level;
-  saturated_ += s.saturated;
   const bool inside = e2 < position_tolerance2_ && cos_tilt > cos_tilt_tolerance_;
   if (inside && !inside_) inside_since_ = s.t;
   inside_ = inside;
   if (e2 > bound2_) {
-    Diverge("left the bound: " + FormatDouble(std::sqrt(e2)) + " m from the goal (bound_m " +
-            FormatDouble(settings_.bound_m) + ") at t = " + FormatDouble(s.t) + " s");
+    Diverge("left the bound: " + FormatNumber(std::sqrt(e2)) + " m from the goal (bound_m " +
+            FormatNumber(settings_.bound_m) + ") at t = " + FormatNumber(s.t) + " s");
     return false;
   }
   return true;
@@ -120,7 +123,11 @@ RunMeasures MeasureAccumulator::Finish() const {
   m.min_altitude_m = min_z_;
   m.final_position_error_m = (last_.p_W - goal_W_).norm();
   m.final_yaw_error_deg = YawErrorDeg(YawOf(last_.R_WB), goal_yaw_rad_);
-  m.saturated_fraction = static_cast<double>(saturated_) / static_cast<double>(m.samples);
+  // Weighted by time, not by sample count; one sample (or all at one
+  // time) has no duration and counts as its own flag.
+  const double duration_s = last_.t - first_t_;
+  m.saturated_fraction =
+      duration_s > 0 ? saturated_s_ / duration_s : (last_.saturated ? 1.0 : 0.0);
   m.converged = !m.diverged && inside_;
   m.settling_time_s = m.converged ? inside_since_ : NAN;
   return m;

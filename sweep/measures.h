@@ -1,8 +1,9 @@
 #pragma once
 
 // What a sweep keeps of a run instead of its trajectory: measures updated
-// from one sample per integration step (MeasureAccumulator), and the
-// simulator monitor that feeds it from a cascade diagram (RunMeasured).
+// from one sample per accepted integration step (MeasureAccumulator). The
+// sweep runner's simulator monitor feeds it from a cascade diagram
+// (sweep_runner.cc).
 
 #include <cmath>
 #include <cstdint>
@@ -44,9 +45,11 @@ struct RunMeasures {
   /// atan2(R_WB(1,0), R_WB(0,0)), the difference wrapped to [0, 180]).
   double final_position_error_m = NAN;
   double final_yaw_error_deg = NAN;
-  /// Share of the samples at which the thrust clamp, the torque limit or
-  /// a rotor limit was active (a rotor command at or beyond a limit, with
-  /// a saturating mixer or rotor-speed motors, which cut it there).
+  /// Share of the run's time during which the thrust clamp, the torque
+  /// limit or a rotor limit was active (a rotor command at or beyond a
+  /// limit, with a saturating mixer or rotor-speed motors, which cut it
+  /// there): each sample's state holds until the next sample, so the short
+  /// steps before events weigh by their length, not as whole steps.
   double saturated_fraction = 0;
   /// The run stopped: a value was no longer finite, or the vehicle left the
   /// bound. diverged_time_s is the time of the last good sample.
@@ -97,7 +100,9 @@ class MeasureAccumulator {
   bool tilt_inside_ = false, level_ = false;
   double tilt_inside_since_ = NAN, level_since_ = NAN;
   double min_z_ = INFINITY;
-  int64_t saturated_ = 0;
+  // Time with a saturated command: each sample's flag holds until the next
+  // sample (samples come at accepted steps, unevenly spaced near events).
+  double saturated_s_ = 0, first_t_ = 0;
   bool inside_ = false;
   double inside_since_ = NAN;
   MeasureSample last_;

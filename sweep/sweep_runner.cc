@@ -5,13 +5,13 @@
 #include <exception>
 #include <filesystem>
 #include <mutex>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 
 #include "roterr/diagrams/block_types.h"
 #include "roterr/diagrams/diagram_spec.h"
 #include "roterr/framework/csv_writer.h"
+#include "roterr/framework/parallel_for.h"
 #include "roterr/framework/simulator.h"
 
 namespace roterr {
@@ -170,8 +170,11 @@ RunMeasures SweepRunner::RunImpl(int64_t index, const std::string& log_dir) cons
     if (!acc.Add(s)) throw StopRun{};
   };
   try {
-    // The monitor runs before each step (after the events of its start
-    // time): samples at 0, h, ..., T - h; the one at T follows the run.
+    // The monitor runs once per accepted state, before the step from it
+    // (after the events at its time): samples at the start and at every
+    // accepted step's end but the last; the one at T follows the run.
+    // Steps shortened to land on events make the spacing uneven, so the
+    // time-weighted measures weigh by the time between samples.
     sim.set_monitor(sample, 1);
     sim.AdvanceTo(d.simulation.duration_s);
     sample(sim);
@@ -237,37 +240,15 @@ std::string SweepRunner::RowLine(int64_t index, const RunMeasures& m) const {
 void RunParallel(const SweepRunner& runner, const std::vector<int64_t>& indices, int jobs,
                  const std::atomic<bool>* stop,
                  const std::function<void(int64_t, const RunMeasures&)>& on_row) {
-  std::atomic<size_t> next{0};
-  std::atomic<bool> failed{false};
   std::mutex mutex;
-  std::exception_ptr error;
-  constexpr size_t kChunk = 4;
-  auto work = [&]() {
-    for (;;) {
-      const size_t begin = next.fetch_add(kChunk);
-      if (begin >= indices.size()) return;
-      const size_t end = std::min(indices.size(), begin + kChunk);
-      for (size_t i = begin; i < end; ++i) {
-        if (failed || (stop != nullptr && *stop)) return;
-        try {
-          const RunMeasures m = runner.Run(indices[i]);
-          std::lock_guard<std::mutex> lock(mutex);
-          on_row(indices[i], m);
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(mutex);
-          if (!error) error = std::current_exception();
-          failed = true;
-          return;
-        }
-      }
-    }
-  };
-  jobs = std::max(1, std::min<int>(jobs, static_cast<int>(indices.size())));
-  std::vector<std::thread> threads;
-  for (int j = 1; j < jobs; ++j) threads.emplace_back(work);
-  work();
-  for (std::thread& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
+  ParallelFor(
+      indices.size(), jobs,
+      [&](size_t i) {
+        const RunMeasures m = runner.Run(indices[i]);
+        std::lock_guard<std::mutex> lock(mutex);
+        on_row(indices[i], m);
+      },
+      stop, /*chunk=*/4);
 }
 
 std::vector<int64_t> ShardIndices(int64_t num_runs, int k, int n) {

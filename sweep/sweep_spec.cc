@@ -239,8 +239,8 @@ class SweepReader {
   }
 
   std::string Scaled(const ParamValue& v, double f, const std::string& where) const {
-    if (const double* d = std::get_if<double>(&v)) return FormatDouble(*d * f);
-    if (const int* i = std::get_if<int>(&v)) return FormatDouble(*i * f);
+    if (const double* d = std::get_if<double>(&v)) return FormatNumber(*d * f);
+    if (const int* i = std::get_if<int>(&v)) return FormatNumber(*i * f);
     if (const Eigen::VectorXd* x = std::get_if<Eigen::VectorXd>(&v))
       return ParamValueJson(Eigen::VectorXd(*x * f));
     if (const Eigen::MatrixXd* m = std::get_if<Eigen::MatrixXd>(&v))
@@ -327,8 +327,8 @@ class SweepReader {
     } else if (axis.kind == "linspace" || axis.kind == "uniform" || axis.kind == "normal") {
       const std::vector<double> v = Generated(axis.kind, body, body_where);
       axis.columns = {name};
-      for (double x : v) add(std::vector<std::string>(axis.paths.size(), FormatDouble(x)),
-                             {FormatDouble(x)});
+      for (double x : v) add(std::vector<std::string>(axis.paths.size(), FormatNumber(x)),
+                             {FormatNumber(x)});
       // Range checks are what fail: the smallest and the largest value.
       const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
       to_check = {static_cast<size_t>(lo - v.begin()), static_cast<size_t>(hi - v.begin())};
@@ -340,7 +340,7 @@ class SweepReader {
       for (double x : f) {
         std::vector<std::string> settings;
         for (const ParamValue& b : base) settings.push_back(Scaled(b, x, path_where));
-        add(settings, {FormatDouble(x)});
+        add(settings, {FormatNumber(x)});
       }
       const auto [lo, hi] = std::minmax_element(f.begin(), f.end());
       to_check = {static_cast<size_t>(lo - f.begin()), static_cast<size_t>(hi - f.begin())};
@@ -366,7 +366,7 @@ class SweepReader {
         for (double z : az)
           for (double y : yaw)
             AddQuaternion(axis, TiltYawQuaternion(t * kDeg, z * kDeg, y * kDeg),
-                          {FormatDouble(t), FormatDouble(z), FormatDouble(y)});
+                          {FormatNumber(t), FormatNumber(z), FormatNumber(y)});
       to_check = {0};
     }
     spec_.axes.push_back(axis);
@@ -388,11 +388,11 @@ class SweepReader {
 
   void AddQuaternion(SweepAxis& axis, const std::vector<double>& q,
                      std::vector<std::string> cells) {
-    const std::string text = "{\"quat_wxyz\": [" + FormatDouble(q[0]) + ", " +
-                             FormatDouble(q[1]) + ", " + FormatDouble(q[2]) + ", " +
-                             FormatDouble(q[3]) + "]}";
+    const std::string text = "{\"quat_wxyz\": [" + FormatNumber(q[0]) + ", " +
+                             FormatNumber(q[1]) + ", " + FormatNumber(q[2]) + ", " +
+                             FormatNumber(q[3]) + "]}";
     if (cells.empty())
-      for (double x : q) cells.push_back(FormatDouble(x));
+      for (double x : q) cells.push_back(FormatNumber(x));
     axis.settings.emplace_back(axis.paths.size(), text);
     axis.cells.push_back(std::move(cells));
   }
@@ -411,7 +411,7 @@ class SweepReader {
     double n = 1;
     for (const SweepAxis& a : spec_.axes) n *= static_cast<double>(a.size());
     if (n > static_cast<double>(kMaxSweepRuns))
-      Fail("/axes", "the product of the axes has " + FormatDouble(n) + " runs; at most " +
+      Fail("/axes", "the product of the axes has " + FormatNumber(n) + " runs; at most " +
                         std::to_string(kMaxSweepRuns));
     spec_.num_runs = static_cast<int64_t>(n);
   }
@@ -546,11 +546,5 @@ std::vector<double> TiltYawQuaternion(double tilt_rad, double azimuth_rad, doubl
   return q;
 }
 
-std::string FormatDouble(double v) {
-  if (v == 0) return "0";  // also -0.0: one text for zero
-  char buffer[64];
-  const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, r.ptr);
-}
 
 }  // namespace roterr

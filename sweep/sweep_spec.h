@@ -96,7 +96,5 @@ std::vector<double> NormalNumbers(int64_t count, double mean, double stddev, uin
 /// sin azimuth, 0): a tilt by `tilt` about a horizontal axis, then a yaw.
 std::vector<double> TiltYawQuaternion(double tilt_rad, double azimuth_rad, double yaw_rad);
 
-/// A double as the shortest text that reads back as the same double.
-std::string FormatDouble(double v);
 
 }  // namespace roterr

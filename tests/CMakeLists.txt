@@ -13,6 +13,7 @@ endfunction()
 
 roterr_add_test(framework_test
   framework/parameters_test.cc
+  framework/parallel_for_test.cc
   framework/diagram_builder_test.cc
   framework/simulator_test.cc
   framework/context_test.cc
@@ -55,7 +56,7 @@ target_sources(blocks_test PRIVATE blocks/quadrotor_params_schema_test.cc)
 roterr_add_test(diagram_files_test framework/block_registry_test.cc
   diagrams/block_types_test.cc diagrams/diagram_loader_test.cc
   diagrams/paper_diagrams_test.cc diagrams/custom_metric_test.cc
-  diagrams/vehicle_section_test.cc diagrams/caching_test.cc
+  diagrams/vehicle_section_test.cc diagrams/caching_test.cc diagrams/param_effect_test.cc
   LIBS roterr::diagrams)
 # custom_metric_test flies the docs' example metric (soft_yaw_metric.h).
 target_include_directories(diagram_files_test PRIVATE ${PROJECT_SOURCE_DIR}/docs/examples)
@@ -150,7 +151,9 @@ target_compile_definitions(sweep_test PRIVATE
   TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/sweep")
 
 # `roterr sweep` and `sweep merge`, run as programs.
-roterr_add_test(sweep_cli_test tools/cmd_sweep_test.cc)
+# The tool's CSV reader is compiled in, to test its cells directly.
+roterr_add_test(sweep_cli_test tools/cmd_sweep_test.cc ${PROJECT_SOURCE_DIR}/tools/csv_read.cc
+  LIBS roterr::framework)
 target_compile_definitions(sweep_cli_test PRIVATE
   ROTERR_EXE="$<TARGET_FILE:roterr>"
   ROTERR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

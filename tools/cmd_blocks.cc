@@ -1,5 +1,5 @@
-// `roterr blocks [TYPE] [--json]`: the registered block types, their ports
-// and parameters.
+// `roterr blocks [TYPE] [--json] [--schema]`: the registered block types,
+// their ports and parameters, and the JSON Schema of diagram files.
 
 #include <algorithm>
 #include <cstdio>
@@ -10,6 +10,7 @@
 
 #include "roterr/diagrams/block_types.h"
 #include "roterr/diagrams/diagram_loader.h"
+#include "roterr/diagrams/diagram_schema.h"
 #include "roterr/framework/block_registry.h"
 #include "roterr/tools/commands.h"
 
@@ -49,6 +50,13 @@ std::string Kind(const ParamField& f, const BlockType& t) {
   if (f.kind == ParamKind::kChoice) k += ": " + JoinNames(f.choices);
   if (t.IsRotationParam(f.name)) k += " or {rpy_deg|quat_wxyz}";
   return k;
+}
+
+// Whether the block's context parameter `name` is structural (a context
+// refuses to change it; only a new block can have another value).
+bool Structural(const LeafSystem& block, const std::string& name) {
+  const ParamSchema* s = block.param_schema();
+  return s != nullptr && s->has_field(name) && s->field(name).structural;
 }
 
 // Up to the first ". " that ends a sentence (not an ellipsis).
@@ -99,8 +107,12 @@ void PrintType(const BlockType& t) {
   std::printf("\nParameters (%s):\n", t.schema().struct_name().c_str());
   for (const ParamField& f : t.schema().fields()) {
     const std::string units = f.units.empty() || f.units == "-" ? "" : ", " + f.units;
-    std::printf("  %s (%s%s)  default %s\n      %s\n", f.name.c_str(), Kind(f, t).c_str(),
-                units.c_str(), FormatParamValue(f.default_value).c_str(), f.doc.c_str());
+    std::string marks;
+    if (f.from_vehicle) marks += ", from vehicle";
+    if (Structural(*block, f.name)) marks += ", structural: fixed when the block is built";
+    std::printf("  %s (%s%s)  default %s%s\n      %s\n", f.name.c_str(), Kind(f, t).c_str(),
+                units.c_str(), FormatParamValue(f.default_value).c_str(), marks.c_str(),
+                f.doc.c_str());
   }
 }
 
@@ -122,6 +134,8 @@ ordered_json TypeJson(const BlockType& t) {
     p["default"] = ValueJson(f.default_value);
     if (!f.choices.empty()) p["choices"] = f.choices;
     if (t.IsRotationParam(f.name)) p["rotation"] = true;
+    if (f.from_vehicle) p["from_vehicle"] = true;
+    if (Structural(*block, f.name)) p["structural"] = true;
     p["doc"] = f.doc;
     params.push_back(p);
   }
@@ -144,10 +158,18 @@ ordered_json TypeJson(const BlockType& t) {
 struct BlocksOptions {
   std::string type;
   bool json = false;
+  bool schema = false;
 };
 
 void Blocks(const BlocksOptions& o) {
   const BlockRegistry& r = ProjectBlocks();
+  if (o.schema) {
+    if (!o.type.empty() || o.json)
+      throw InputError("roterr blocks --schema prints the whole diagram-file schema: give it no "
+                       "TYPE and no --json");
+    std::fputs(DiagramJsonSchema(r).c_str(), stdout);
+    return;
+  }
   if (o.json) {
     ordered_json j = ordered_json::array();
     if (!o.type.empty()) {
@@ -173,6 +195,9 @@ void AddBlocksCommand(CLI::App& app) {
       "blocks", "List the block types a diagram file can use, or show one in detail");
   cmd->add_option("type", o.type, "a block type (or alias) to show in detail");
   cmd->add_flag("--json", o.json, "machine-readable: types, ports and parameters as JSON");
+  cmd->add_flag("--schema", o.schema,
+                "the JSON Schema of diagram files, generated from the registered types "
+                "(docs/diagram.schema.json is its output)");
   cmd->callback([]() { Blocks(o); });
 }
 

@@ -23,7 +23,9 @@
 #include <spdlog/spdlog.h>
 
 #include "roterr/framework/csv_writer.h"
+#include "roterr/framework/parameters.h"
 #include "roterr/sweep/sweep_runner.h"
+#include "roterr/tools/csv_read.h"
 #include "roterr/sweep/sweep_spec.h"
 #include "roterr/version.h"
 #include "roterr/tools/cli_common.h"
@@ -74,33 +76,9 @@ class InterruptScope {
 
 // ------------------------------------------------------------------ CSV
 
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> cells(1);
-  bool quoted = false;
-  for (size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        cells.back() += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        cells.back() += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      cells.emplace_back();
-    } else if (c != '\n' && c != '\r') {
-      cells.back() += c;
-    }
-  }
-  return cells;
-}
-
 // Rows by run index, each kept as its exact line.
 struct Table {
+  std::string path;
   std::string header;
   std::map<int64_t, std::string> lines;
 };
@@ -111,6 +89,7 @@ Table ReadTable(const std::string& path, bool partial) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot read");
   Table t;
+  t.path = path;
   std::string line;
   bool first = true;
   int64_t number = 0;
@@ -143,6 +122,7 @@ Table ReadTable(const std::string& path, bool partial) {
 // ------------------------------------------------------------------ summary
 
 struct Parsed {
+  std::string path;
   std::vector<std::string> columns;
   std::vector<std::vector<std::string>> rows;
   int Column(const std::string& name) const {
@@ -154,12 +134,17 @@ struct Parsed {
 
 Parsed Parse(const Table& t) {
   Parsed p;
-  p.columns = SplitCsv(t.header);
-  for (const auto& [i, line] : t.lines) p.rows.push_back(SplitCsv(line));
+  p.path = t.path;
+  p.columns = SplitCsvLine(t.header);
+  for (const auto& [i, line] : t.lines) {
+    p.rows.push_back(SplitCsvLine(line));
+    if (p.rows.back().size() != p.columns.size())
+      throw InputError(t.path + ": run " + std::to_string(i) + " has " +
+                       std::to_string(p.rows.back().size()) + " cells; the header has " +
+                       std::to_string(p.columns.size()));
+  }
   return p;
 }
-
-double Num(const std::string& s) { return s.empty() ? NAN : std::stod(s); }
 
 double Percentile(std::vector<double> v, double q) {
   if (v.empty()) return NAN;
@@ -168,7 +153,7 @@ double Percentile(std::vector<double> v, double q) {
   return v[std::clamp<size_t>(rank, 1, v.size()) - 1];
 }
 
-std::string Cell(double v) { return std::isfinite(v) ? FormatDouble(v) : std::string(); }
+std::string Cell(double v) { return std::isfinite(v) ? FormatNumber(v) : std::string(); }
 
 // Rounded for the Markdown table (the CSV keeps every digit).
 std::string Short(double v, int digits = 3) {
@@ -198,6 +183,9 @@ std::vector<GroupStats> Summarize(const Parsed& p, const std::vector<int>& group
   std::map<std::string, GroupStats> groups;
   std::vector<std::string> order;
   for (const auto& r : p.rows) {
+    auto Num = [&](int c) {
+      return CsvNumber(r[c], p.path + ": run " + r[0] + ", column " + p.columns[c]);
+    };
     std::string name;
     for (int c : group_columns) name += (name.empty() ? "" : " ") + r[c];
     if (group_columns.empty()) name = "all";
@@ -208,14 +196,14 @@ std::vector<GroupStats> Summarize(const Parsed& p, const std::vector<int>& group
     const bool converged = r[conv] == "1", diverged = r[div] == "1";
     g.converged += converged;
     g.diverged += diverged;
-    if (converged) g.settling.push_back(Num(r[settle]));
-    if (!r[path].empty()) g.worst_path_m = std::max(g.worst_path_m, Num(r[path]));
-    if (!r[att].empty()) g.worst_attitude_deg = std::max(g.worst_attitude_deg, Num(r[att]));
+    if (converged) g.settling.push_back(Num(settle));
+    if (!r[path].empty()) g.worst_path_m = std::max(g.worst_path_m, Num(path));
+    if (!r[att].empty()) g.worst_attitude_deg = std::max(g.worst_attitude_deg, Num(att));
     const int64_t index = std::stoll(r[0]);
     std::tuple<int, double> key =
-        diverged ? std::make_tuple(0, Num(r[dtime]))
-        : !converged ? std::make_tuple(1, -Num(r[fin]))
-                     : std::make_tuple(2, -Num(r[settle]));
+        diverged ? std::make_tuple(0, Num(dtime))
+        : !converged ? std::make_tuple(1, -Num(fin))
+                     : std::make_tuple(2, -Num(settle));
     g.ranking.push_back({key, index});
   }
   std::vector<GroupStats> out;
@@ -493,7 +481,7 @@ void Sweep(const SweepOptions& o) {
     const RunMeasures m = runner.RunLogged(o.only, dir);
     spdlog::info("run {}: {}; wrote log.csv and measures.json in {}", o.only,
                  m.diverged ? "diverged: " + m.diverged_reason
-                 : m.converged ? "converged at " + FormatDouble(m.settling_time_s) + " s"
+                 : m.converged ? "converged at " + FormatNumber(m.settling_time_s) + " s"
                                : std::string("did not converge"),
                  dir);
     return;
@@ -595,6 +583,7 @@ void Sweep(const SweepOptions& o) {
 
   // Complete: sweep.csv sorted by run index, then the rest, sweep.json last.
   Table table;
+  table.path = o.out + "/sweep.csv";
   table.header = header;
   table.lines = lines;
   std::string text = header;
@@ -649,6 +638,7 @@ void Sweep(const SweepOptions& o) {
 void Merge(const MergeOptions& o) {
   if (o.dirs.empty()) throw InputError("sweep merge: name the shard folders");
   Table all;
+  all.path = o.out + "/sweep.csv";
   ojson first;
   std::set<std::string> shards;
   for (const std::string& dir : o.dirs) {

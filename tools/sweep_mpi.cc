@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "roterr/tools/sweep_mpi.h"
+#include "roterr/framework/parallel_for.h"
 
 namespace roterr::cli {
 namespace {
@@ -103,10 +104,11 @@ void RunOverRanks(const SweepRunner& runner, const std::vector<int64_t>& indices
     }
   };
   // Rank 0 works too, on its own threads, while this thread serves.
+  // The project's pool (ParallelFor), one task per thread, each taking
+  // chunks from the counter the other ranks draw from too.
   const int local_jobs = std::max(1, jobs - 1);
-  std::vector<std::thread> local;
-  for (int j = 0; j < local_jobs; ++j)
-    local.emplace_back([&]() {
+  std::thread local([&]() {
+    ParallelFor(static_cast<size_t>(local_jobs), local_jobs, [&](size_t) {
       for (;;) {
         const int64_t c = next.fetch_add(1);
         if (c >= num_chunks) return;
@@ -119,6 +121,7 @@ void RunOverRanks(const SweepRunner& runner, const std::vector<int64_t>& indices
         }
       }
     });
+  });
   int active = size - 1;
   std::string buffer;
   while (active > 0) {
@@ -146,7 +149,7 @@ void RunOverRanks(const SweepRunner& runner, const std::vector<int64_t>& indices
     }
     MPI_Send(&c, 1, MPI_INT64_T, status.MPI_SOURCE, kTagChunk, MPI_COMM_WORLD);
   }
-  for (std::thread& t : local) t.join();
+  local.join();
 }
 
 }  // namespace roterr::cli

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "roterr/framework/csv_writer.h"
+#include "roterr/tools/csv_read.h"
 #include "roterr/framework/errors.h"
 #include "roterr/tools/plot_runner.h"
 
@@ -50,20 +51,19 @@ Table ReadCsv(const fs::path& p) {
   Table t;
   std::string line;
   if (!std::getline(in, line)) throw InputError(p.string() + ": empty");
-  std::stringstream h(line);
-  for (std::string c; std::getline(h, c, ',');) t.header.push_back(c);
-  while (std::getline(in, line)) {
-    std::vector<double> r;
-    r.reserve(t.header.size());
-    const char* s = line.c_str();
-    char* end = nullptr;
-    while (*s) {
-      r.push_back(std::strtod(s, &end));
-      s = end;
-      if (*s == ',') ++s;
-      else break;
-    }
-    if (r.size() == t.header.size()) t.rows.push_back(std::move(r));
+  t.header = SplitCsvLine(line);
+  for (int number = 2; std::getline(in, line); ++number) {
+    if (line.empty() || line == "\r") continue;
+    const std::vector<std::string> cells = SplitCsvLine(line);
+    const std::string where = p.string() + ":" + std::to_string(number);
+    if (cells.size() != t.header.size())
+      throw InputError(where + ": " + std::to_string(cells.size()) + " cells; the header has " +
+                       std::to_string(t.header.size()));
+    std::vector<double> r(cells.size());
+    // An empty cell is no value (NaN, drawn as a gap), never a zero.
+    for (size_t i = 0; i < cells.size(); ++i)
+      r[i] = CsvNumber(cells[i], where + ", column " + t.header[i]);
+    t.rows.push_back(std::move(r));
   }
   return t;
 }

@@ -15,7 +15,7 @@ Adder::Adder(const std::vector<double>& signs, int size) : signs_(signs) {
     throw InputError("Adder: needs at least one input");
   for (double s : signs)
     if (s != 1.0 && s != -1.0)
-      throw InputError("Adder: signs must be +1 or -1, got " +
+      throw ParamError("signs", "Adder: signs must be +1 or -1, got " +
                        FormatParamValue(s));
   for (size_t i = 0; i < signs.size(); ++i)
     DeclareVectorInputPort("u" + std::to_string(i), size);

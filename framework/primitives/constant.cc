@@ -9,9 +9,9 @@ const ParamSchema& ConstantParams::Schema() {
                   "the constant output (any size > 0)")
           .Rule([](const ConstantParams& p) {
             if (p.value.size() == 0)
-              throw InputError(ParamErrorMessage(
+              throw ParamErrorOf(
                   "ConstantParams", "value", Eigen::VectorXd(p.value),
-                  "must have at least one element"));
+                  "must have at least one element");
           })
           .Build();
   return schema;
@@ -22,7 +22,15 @@ Constant::Constant(const Eigen::VectorXd& value)
 
 Constant::Constant(const ConstantParams& params) {
   DeclareTimeIndependent();
-  DeclareParameters(params);
+  const Eigen::Index size = params.value.size();
+  DeclareParameters(params, std::function<void(const ConstantParams&)>(
+                                [size](const ConstantParams& p) {
+                                  if (p.value.size() != size)
+                                    throw ParamErrorOf(
+                                        "ConstantParams", "value", Eigen::VectorXd(p.value),
+                                        "must keep the size " + std::to_string(size) +
+                                            " of the output, fixed when the block is built");
+                                }));
   DeclareVectorOutputPort<&Constant::CalcY>(
       "y", static_cast<int>(params.value.size()), PortDeps::None());
 }

@@ -10,10 +10,10 @@ DiscreteDelay::DiscreteDelay(double period_s, int delay_steps,
   DeclareTimeIndependent();
   if (size_ < 1) throw InputError("DiscreteDelay: size must be at least 1");
   if (delay_steps < 0)
-    throw InputError("DiscreteDelay: delay_steps is " + std::to_string(delay_steps) +
+    throw ParamError("delay_steps", "DiscreteDelay: delay_steps is " + std::to_string(delay_steps) +
                      "; must be >= 0");
   if (static_cast<double>(delay_steps + 1) * size_ > 1e6)
-    throw InputError("DiscreteDelay: (delay_steps + 1) * size = " +
+    throw ParamError("delay_steps", "DiscreteDelay: (delay_steps + 1) * size = " +
                      std::to_string(static_cast<double>(delay_steps + 1) * size_) +
                      " numbers of state; at most 1e6");
   u_ = &DeclareVectorInputPort("u", size_);

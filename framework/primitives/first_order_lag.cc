@@ -6,7 +6,7 @@ namespace roterr {
 
 FirstOrderLag::FirstOrderLag(double time_constant_s, const Eigen::VectorXd& initial_value) {
   if (!(time_constant_s > 0) || !std::isfinite(time_constant_s))
-    throw InputError("FirstOrderLag: time_constant_s is " + std::to_string(time_constant_s) +
+    throw ParamError("time_constant_s", "FirstOrderLag: time_constant_s is " + std::to_string(time_constant_s) +
                      "; must be positive and finite");
   if (initial_value.size() < 1) throw InputError("FirstOrderLag: size must be at least 1");
   inv_tau_ = 1.0 / time_constant_s;

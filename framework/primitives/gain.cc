@@ -15,11 +15,14 @@ Gain::Gain(int size, double k) : Gain(size, GainParams{Eigen::VectorXd::Constant
 
 Gain::Gain(int size, const GainParams& params) {
   DeclareTimeIndependent();
-  if (params.k.size() != 1 && params.k.size() != size)
-    throw InputError(ParamErrorMessage("GainParams", "k", params.k,
-                                       "must have size 1 or " +
-                                           std::to_string(size)));
-  DeclareParameters(params);
+  // Checked when built and whenever a context is given a new k.
+  DeclareParameters(params, std::function<void(const GainParams&)>([size](const GainParams& p) {
+                      if (p.k.size() != 1 && p.k.size() != size)
+                        throw ParamErrorOf(
+                            "GainParams", "k", p.k,
+                            "must have size 1 or " + std::to_string(size) +
+                                " (the input's size, fixed when the block is built)");
+                    }));
   u_ = &DeclareVectorInputPort("u", size);
   DeclareVectorOutputPort<&Gain::CalcY>("y", size);
 }
@@ -36,10 +39,10 @@ void Gain::CalcY(const LeafContext& context, VectorOut y) const {
   } else if (k.size() == n) {
     for (Eigen::Index i = 0; i < n; ++i) y[i] = k[i] * u[i];
   } else {
-    throw InputError(ParamErrorMessage("block '" + PathName() + "': GainParams",
+    throw ParamErrorOf("block '" + PathName() + "': GainParams",
                                        "k", k,
                                        "must have size 1 or " +
-                                           std::to_string(y.size())));
+                                           std::to_string(y.size()));
   }
 }
 

@@ -1,6 +1,7 @@
 #include "roterr/framework/primitives/random_source.h"
 
 #include <cmath>
+#include <utility>
 
 namespace roterr {
 namespace {
@@ -29,16 +30,18 @@ double CounterGaussian(uint64_t seed, int64_t k, int i, int stream) {
 }
 
 RandomSource::RandomSource(const Options& o) : options_(o) {
-  auto fail = [](const std::string& what) { throw InputError("RandomSource: " + what); };
-  if (o.size < 1) fail("size is " + std::to_string(o.size) + "; must be at least 1");
-  if (!std::isfinite(o.mean) || !std::isfinite(o.stddev) || !std::isfinite(o.low) ||
-      !std::isfinite(o.high))
-    fail("mean, stddev, low and high must be finite");
+  auto fail = [](const char* field, const std::string& what) {
+    throw ParamError(field, "RandomSource: " + what);
+  };
+  if (o.size < 1) fail("size", "size is " + std::to_string(o.size) + "; must be at least 1");
+  for (const auto& [name, v] : {std::pair<const char*, double>{"mean", o.mean},
+                                {"stddev", o.stddev}, {"low", o.low}, {"high", o.high}})
+    if (!std::isfinite(v)) fail(name, "mean, stddev, low and high must be finite");
   if (o.distribution == RandomDistribution::kGaussian && o.stddev < 0)
-    fail("stddev is " + std::to_string(o.stddev) + "; must be >= 0");
+    fail("stddev", "stddev is " + std::to_string(o.stddev) + "; must be >= 0");
   if (o.distribution == RandomDistribution::kUniform && !(o.low < o.high))
-    fail("low (" + std::to_string(o.low) + ") must be below high (" + std::to_string(o.high) +
-         ")");
+    fail("low", "low (" + std::to_string(o.low) + ") must be below high (" +
+                    std::to_string(o.high) + ")");
   Eigen::VectorXd first(o.size);
   for (int i = 0; i < o.size; ++i) first[i] = Sample(0, i);
   DeclareDiscreteStateOutputPort("y", 0, o.size);

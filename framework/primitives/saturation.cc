@@ -9,12 +9,12 @@ Saturation::Saturation(const Eigen::VectorXd& lower, const Eigen::VectorXd& uppe
     : lower_(lower), upper_(upper) {
   DeclareTimeIndependent();
   if (lower.size() != upper.size() || lower.size() < 1)
-    throw InputError("Saturation: lower has size " + std::to_string(lower.size()) +
+    throw ParamError("lower", "Saturation: lower has size " + std::to_string(lower.size()) +
                      " and upper " + std::to_string(upper.size()) +
                      "; they need one size of at least 1");
   for (Eigen::Index i = 0; i < lower.size(); ++i)
     if (std::isnan(lower[i]) || std::isnan(upper[i]) || lower[i] > upper[i])
-      throw InputError("Saturation: component " + std::to_string(i) + " has lower " +
+      throw ParamError("lower", "Saturation: component " + std::to_string(i) + " has lower " +
                        std::to_string(lower[i]) + " and upper " + std::to_string(upper[i]) +
                        "; needs lower <= upper");
   u_ = &DeclareVectorInputPort("u", static_cast<int>(lower.size()));

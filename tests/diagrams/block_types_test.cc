@@ -3,6 +3,11 @@
 // parameters on.
 #include "roterr/diagrams/block_types.h"
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <regex>
 #include <set>
 
 #include <gmock/gmock.h>
@@ -11,6 +16,7 @@
 #include "roterr/blocks/metric_block.h"
 #include "roterr/blocks/mixer.h"
 #include "roterr/framework/context.h"
+#include "roterr/framework/type_name.h"
 #include "roterr/framework/primitives/gain.h"
 #include "roterr/framework/primitives/zero_order_hold.h"
 #include "roterr/plants/quadrotor_plant.h"
@@ -18,21 +24,52 @@
 namespace roterr {
 namespace {
 
+// The block classes are found in the headers, not listed by hand: every
+// class of framework/, blocks/ and plants/ that derives from LeafSystem
+// (directly or through an abstract base such as QuadrotorPlant) and is
+// final must be what some registered type makes, so a new block class
+// cannot be left out of the registry (and of diagram files) unnoticed.
+std::set<std::string> BlockClassesInTheSource() {
+  namespace fs = std::filesystem;
+  std::map<std::string, std::string> base_of;  // class -> its public base
+  std::set<std::string> final_classes;
+  const std::regex decl(R"(class\s+(\w+)\s+(final\s+)?:\s*public\s+(\w+))");
+  for (const char* dir : {"framework", "blocks", "plants"})
+    for (const auto& e :
+         fs::recursive_directory_iterator(std::string(ROTERR_SOURCE_DIR) + "/" + dir)) {
+      if (e.path().extension() != ".h") continue;
+      std::ifstream in(e.path());
+      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      for (std::sregex_iterator m(text.begin(), text.end(), decl), end; m != end; ++m) {
+        base_of[(*m)[1]] = (*m)[3];
+        if ((*m)[2].matched) final_classes.insert((*m)[1]);
+      }
+    }
+  std::set<std::string> blocks;
+  for (const std::string& c : final_classes) {
+    std::string b = c;
+    for (int depth = 0; depth < 8 && base_of.count(b) && b != "LeafSystem"; ++depth) b = base_of[b];
+    if (b == "LeafSystem") blocks.insert("roterr::" + c);
+  }
+  return blocks;
+}
+
 TEST(BlockTypesTest, EveryBlockClassIsRegistered) {
-  std::set<std::string> classes;
+  std::set<std::string> made;
   const BlockRegistry& r = ProjectBlocks();
-  for (int i = 0; i < r.size(); ++i) classes.insert(r.at(i).MakeDefault()->type_name());
-  const std::set<std::string> expected = {
-      "Adder", "Constant", "Gain", "Integrator", "Logger", "ZeroOrderHold",
-      "metric_so3_sin", "metric_quat_half_angle", "metric_rotation_vector",
-      "metric_tilt_prioritized_sin", "metric_decomposed_half_angle", "metric_mixed_angle",
-      "metric_decomposed_angle", "metric_euler_zyx", "PositionController", "AttitudeCommand",
-      "AttitudeController", "Mixer", "SetpointReference", "StepReference",
-      "MinimumJerkTrajectory", "RigidBodyQuadrotorPlant", "SimbodyQuadrotorPlant",
-      "Saturation", "FirstOrderLag", "DiscreteDelay", "Mux", "Demux", "RandomSource",
-      "RotorDrag", "Wind", "StateEstimate"};
-  EXPECT_EQ(classes, expected);
-  EXPECT_EQ(r.size(), 32);
+  for (int i = 0; i < r.size(); ++i) {
+    const std::unique_ptr<LeafSystem> block = r.at(i).MakeDefault();
+    made.insert(TypeName(typeid(*block)));
+  }
+  const std::set<std::string> in_source = BlockClassesInTheSource();
+  EXPECT_GE(in_source.size(), 25u) << "the header scan found too few block classes";
+  std::set<std::string> unregistered;
+  for (const std::string& c : in_source)
+    if (made.count(c) == 0) unregistered.insert(c);
+  EXPECT_TRUE(unregistered.empty()) << "block classes no registered type makes: "
+                                    << JoinNames(unregistered);
+  // And the registry makes nothing that is not a block class of the source.
+  for (const std::string& m : made) EXPECT_EQ(in_source.count(m), 1u) << m;
 }
 
 TEST(BlockTypesTest, EveryTypeIsDocumentedAndItsDefaultsValidate) {

@@ -14,6 +14,9 @@
 
 #include "roterr/diagrams/block_types.h"
 #include "roterr/diagrams/mass_spring_damper.h"
+#include "roterr/framework/diagram_builder.h"
+#include "roterr/framework/primitives/constant.h"
+#include "roterr/framework/primitives/gain.h"
 #include "roterr/plants/quadrotor_plant.h"
 
 namespace roterr {
@@ -231,6 +234,64 @@ TEST(DiagramLoaderTest, InputConnectedTwice) {
 TEST(DiagramLoaderTest, UnconnectedInput) {
   ExpectError(Edit(", [\"k.y\", \"x.u\"]", ""), "/blocks/2",
               {"input x.u (vector(1)) is not connected"});
+}
+
+// Errors point at a field by their type, not by the words of the message:
+// a block's factory that throws a ParamError about `beta` is located at
+// beta even when its message names alpha first, and an InputError that
+// is no ParamError is the block's, whatever fields its message names.
+// (Before ParamError, the loader searched the message for the first field
+// name and got both wrong.)
+struct PickyParams {
+  double alpha = 1, beta = 1;
+  static const ParamSchema& Schema() {
+    static const ParamSchema s = ParamSchemaBuilder<PickyParams>("PickyParams")
+                                     .Real("alpha", &PickyParams::alpha, "", "a number")
+                                     .Real("beta", &PickyParams::beta, "", "a number")
+                                     .Build();
+    return s;
+  }
+};
+
+TEST(DiagramLoaderTest, ErrorsAreLocatedByTheirTypeNotTheirWords) {
+  BlockRegistry registry;
+  registry.Add<PickyParams>("picky", "refuses alpha + beta > 3",
+                            [](const PickyParams& p) -> std::unique_ptr<LeafSystem> {
+                              if (p.alpha + p.beta > 3)
+                                throw ParamError("beta", "PickyParams: alpha + beta must be <= 3; "
+                                                         "lower beta (" +
+                                                             FormatParamValue(p.beta) + ")");
+                              if (p.alpha < 0)
+                                throw InputError("PickyParams: beta cannot make up for alpha");
+                              return std::make_unique<Constant>(Eigen::VectorXd::Ones(1));
+                            });
+  auto build = [&](const std::string& params) {
+    LoadOptions o;
+    o.registry = &registry;
+    const std::string text = R"({"format": "roterr-diagram", "version": 1,
+      "blocks": [{"name": "p", "type": "picky", "params": )" + params + R"(}],
+      "simulation": {"duration_s": 1}})";
+    try {
+      BuildDiagram(LoadDiagramString(text, "t.json", o));
+    } catch (const DiagramError& e) {
+      return std::string(e.where());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(build(R"({"alpha": 2, "beta": 2})"), "/blocks/0/params/beta");
+  EXPECT_EQ(build(R"({"alpha": -1})"), "/blocks/0");
+  EXPECT_EQ(build(R"({"alpha": 1})"), "no error");
+}
+
+// The loop is found by the error's type (AlgebraicLoopError), so it is
+// located at /connections whatever the message says.
+TEST(DiagramLoaderTest, AnAlgebraicLoopIsItsOwnErrorType) {
+  DiagramBuilder b;
+  b.AddSystem("a", std::make_unique<Gain>(1, 0.5));
+  b.AddSystem("b", std::make_unique<Gain>(1, 0.5));
+  b.Connect("a.y", "b.u");
+  b.Connect("b.y", "a.u");
+  EXPECT_THROW(b.Build(), AlgebraicLoopError);
 }
 
 TEST(DiagramLoaderTest, AlgebraicLoopPrintsTheCycle) {

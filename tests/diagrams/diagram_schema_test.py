@@ -25,7 +25,16 @@ except ImportError:
 
 source = pathlib.Path(sys.argv[1])
 roterr = sys.argv[2]
-schema = json.loads((source / "docs/diagram.schema.json").read_text())
+# The committed schema is the tool's output, byte for byte: the block
+# types' parameter schemas are its one source (regenerate with
+# `roterr blocks --schema > docs/diagram.schema.json`).
+committed = (source / "docs/diagram.schema.json").read_text()
+generated = subprocess.run([roterr, "blocks", "--schema"], check=True, capture_output=True,
+                           text=True).stdout
+check(committed == generated,
+      "docs/diagram.schema.json is `roterr blocks --schema`'s output; regenerate it with "
+      "build/release/tools/roterr blocks --schema > docs/diagram.schema.json")
+schema = json.loads(committed)
 jsonschema.Draft7Validator.check_schema(schema)
 validator = jsonschema.Draft7Validator(schema)
 
@@ -89,6 +98,13 @@ bad("unknown integrator", lambda d: d["simulation"].update(integrator="euler"))
 bad("null parameter", lambda d: d["blocks"][0]["params"].update(t_step_s=None))
 bad("rotation with two angles",
     lambda d: d["blocks"][8]["params"].update(initial_R_WB={"rpy_deg": [0, 0]}))
+# Each block type's params hold only its own fields, each of its kind.
+bad("a parameter its type does not have",
+    lambda d: d["blocks"][0]["params"].update(kp_per_s2=[1, 1, 1]))
+bad("a vector of the wrong size",
+    lambda d: d["blocks"][8]["params"].update(initial_p_W=[0, 0]))
+bad("a number for a choice",
+    lambda d: d["blocks"][8]["params"].update(rotor_model=1))
 bad("log signal with an unknown key",
     lambda d: d["log"]["signals"].append({"from": "plant.w_B", "unit": "rad/s"}))
 

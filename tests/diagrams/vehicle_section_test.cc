@@ -1,6 +1,6 @@
 // The "vehicle" section of diagram files: the one description of the
-// vehicle, which every block with a parameter of the same name follows
-// unless it gives that parameter itself. Before it, mass and inertia were
+// vehicle, which every block parameter declared to follow it (FromVehicle)
+// takes unless the block gives that parameter itself. Before it, mass and inertia were
 // typed in three blocks of each paper file and the mixer kept its own
 // geometry, so `--set plant.mass_kg=1.0` flew a 1 kg vehicle with a
 // 0.665 kg controller without a word.
@@ -9,8 +9,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "roterr/diagrams/block_types.h"
 #include "roterr/diagrams/diagram_loader.h"
 #include "roterr/diagrams/paper_diagrams.h"
+#include "roterr/framework/primitives/constant.h"
 
 namespace roterr {
 namespace {
@@ -51,6 +53,69 @@ TEST(VehicleSectionTest, ABlockThatGivesAFieldKeepsIt) {
   EXPECT_EQ(Param(spec, "attitude_command", "mass_kg"), 1.0);
   const auto& from = spec.GetBlock("plant").from_vehicle;
   EXPECT_EQ(std::find(from.begin(), from.end(), "mass_kg"), from.end());
+}
+
+// A user's block with a field that only shares the vehicle's name keeps
+// its own value: following the vehicle is declared per field. Before the
+// declaration, the loader matched names, and the payload below was
+// silently given the vehicle's mass.
+struct PayloadParams {
+  double mass_kg = 0.2;
+  static const ParamSchema& Schema() {
+    static const ParamSchema s = ParamSchemaBuilder<PayloadParams>("PayloadParams")
+                                     .Real("mass_kg", &PayloadParams::mass_kg, "kg", "payload mass")
+                                     .Build();
+    return s;
+  }
+};
+
+TEST(VehicleSectionTest, OnlyFieldsDeclaredToFollowTheVehicleDo) {
+  BlockRegistry registry;
+  AddProjectBlocks(&registry);
+  registry.Add<PayloadParams>("payload", "a payload's mass on a constant output",
+                              [](const PayloadParams& p) -> std::unique_ptr<LeafSystem> {
+                                return std::make_unique<Constant>(
+                                    Eigen::VectorXd::Constant(1, p.mass_kg));
+                              });
+  LoadOptions o;
+  o.registry = &registry;
+  o.overrides.push_back(DiagramOverride::Parse("vehicle.mass_kg=1.0"));
+  const std::string text = R"({"format": "roterr-diagram", "version": 1,
+    "vehicle": {"mass_kg": 0.8},
+    "blocks": [{"name": "payload", "type": "payload"},
+               {"name": "attitude_command", "type": "attitude_command"}],
+    "simulation": {"duration_s": 1}})";
+  const DiagramSpec spec = LoadDiagramString(text, "t.json", o);
+  EXPECT_EQ(Param(spec, "payload", "mass_kg"), 0.2);
+  EXPECT_TRUE(spec.GetBlock("payload").from_vehicle.empty());
+  EXPECT_EQ(Param(spec, "attitude_command", "mass_kg"), 1.0);
+}
+
+// Every field a shipped type declares to follow the vehicle is a vehicle
+// field of the same kind and size, and the plants and the mixer follow all
+// of them.
+TEST(VehicleSectionTest, DeclaredVehicleFieldsAreVehicleFields) {
+  const ParamSchema& vehicle = QuadrotorParams::Schema();
+  const BlockRegistry& r = ProjectBlocks();
+  int declared = 0;
+  for (int i = 0; i < r.size(); ++i) {
+    const ParamSchema& s = r.at(i).schema();
+    int followed = 0;
+    for (const ParamField& f : s.fields()) {
+      if (!f.from_vehicle) continue;
+      ++declared;
+      ++followed;
+      ASSERT_TRUE(vehicle.has_field(f.name)) << r.at(i).name << "." << f.name;
+      const ParamField& v = vehicle.field(f.name);
+      EXPECT_EQ(v.kind, f.kind) << f.name;
+      EXPECT_EQ(v.rows, f.rows) << f.name;
+      EXPECT_EQ(v.cols, f.cols) << f.name;
+    }
+    const std::string& name = r.at(i).name;
+    if (name == "mixer" || name.find("quadrotor_plant") != std::string::npos)
+      EXPECT_EQ(followed, static_cast<int>(vehicle.fields().size())) << name;
+  }
+  EXPECT_GE(declared, 3 * static_cast<int>(vehicle.fields().size()) + 3);
 }
 
 TEST(VehicleSectionTest, AHeavierVehicleStillConvergesWithinACentimetre) {

@@ -1,5 +1,7 @@
 #include "roterr/framework/parameters.h"
 
+#include <cmath>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -136,6 +138,32 @@ TEST(ParametersTest, SetConvertsAndChecks) {
   // Nothing was changed by the failed calls.
   EXPECT_EQ(p.mass_kg, 2.0);
   EXPECT_EQ(p.count, 4);
+}
+
+// Every error about one field is a ParamError that carries the field's
+// name, so a loader locates it without reading the message.
+TEST(ParametersTest, FieldErrorsCarryTheFieldByType) {
+  const ParamSchema& s = WidgetParams::Schema();
+  WidgetParams w;
+  auto field_of = [&](const std::string& name, const ParamValue& v) {
+    try {
+      s.Set(&w, name, v);
+    } catch (const ParamError& e) {
+      return e.field();
+    }
+    return std::string("no ParamError");
+  };
+  EXPECT_EQ(field_of("mass_kg", -1.0), "mass_kg");             // the field's check
+  EXPECT_EQ(field_of("count", 1.5), "count");                   // the kind
+  EXPECT_EQ(field_of("offset_m", Eigen::VectorXd(2)), "offset_m");  // the size
+  EXPECT_EQ(field_of("shape", std::string("oval")), "shape");   // the choices
+  w.mass_kg = std::nan("");
+  try {
+    s.Validate(&w);
+    ADD_FAILURE() << "no error";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.field(), "mass_kg");
+  }
 }
 
 TEST(ParametersTest, ContextParamsArePerContextAndValidated) {

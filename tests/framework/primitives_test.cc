@@ -46,7 +46,8 @@ TEST(PrimitivesTest, BadConstructionIsRejected) {
     Gain g(3, GainParams{Eigen::Vector2d(1, 2)});
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "GainParams: k ([1, 2]) must have size 1 or 3");
+    EXPECT_STREQ(e.what(), "GainParams: k ([1, 2]) must have size 1 or 3 (the input's size, "
+                           "fixed when the block is built)");
   }
   try {
     Adder a(std::vector<double>{1, 2}, 1);

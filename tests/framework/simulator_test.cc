@@ -1,5 +1,6 @@
 #include "roterr/framework/simulator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -512,6 +513,30 @@ TEST(SimulatorTest, DormandPrinceRetriesATrialStepThatLeavesTheDomain) {
   sim.AdvanceTo(0.1);
   EXPECT_NEAR(sim.context().continuous_state()[0], 0.0025, 1e-7);
   EXPECT_GE(sim.num_rejected_steps(), 1);
+}
+
+// The monitor sees each state a step starts from once: a rejected trial
+// leaves the context where it was, and before the fix the monitor saw that
+// state again for every retry (so per-sample measures counted it twice).
+TEST(SimulatorTest, MonitorSeesEachAcceptedStateOnceAlsoAfterRejectedTrials) {
+  test::SqrtDecay decay(0.01);
+  SimulatorOptions opt;
+  opt.integrator = IntegratorType::kDormandPrince;
+  opt.step_s = 1.0;
+  opt.initial_step_s = 0.5;
+  Simulator sim(decay, nullptr, opt);
+  std::vector<double> times;
+  sim.set_monitor([&](const Simulator& s) { times.push_back(s.context().time()); }, 1);
+  sim.AdvanceTo(0.1);
+  ASSERT_GE(sim.num_rejected_steps(), 1);
+  // One call before each accepted step: the start and every step's end but
+  // the last (AdvanceTo ends there).
+  EXPECT_EQ(static_cast<int64_t>(times.size()), sim.num_steps());
+  for (size_t i = 1; i < times.size(); ++i) EXPECT_LT(times[i - 1], times[i]) << i;
+  // The next AdvanceTo starts by showing where the last one ended.
+  sim.AdvanceTo(0.15);
+  EXPECT_EQ(static_cast<int64_t>(times.size()), sim.num_steps());
+  EXPECT_NE(std::find(times.begin(), times.end(), 0.1), times.end());
 }
 
 TEST(SimulatorTest, DormandPrinceReportsADomainItCannotStayIn) {

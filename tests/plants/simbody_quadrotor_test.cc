@@ -249,8 +249,10 @@ TEST(SimbodyQuadrotorPhysicsTest, TorqueFreeTumbleConservesEnergyAndMomentum) {
   const double h = 5e-4;
   double worst_E = 0.0;
   double worst_L = 0.0;
+  double worst_q = 0.0;  // | |q| - 1 | of the integrated quaternion, x[0..4)
   for (int k = 1; k <= 20000; ++k) {
     rk4.Step(f, (k - 1) * h, h, x.data());
+    worst_q = std::max(worst_q, std::abs(Eigen::Map<const Eigen::Vector4d>(x.data()).norm() - 1));
     if (k % 20 == 0) {
       double E;
       Eigen::Vector3d L;
@@ -261,6 +263,9 @@ TEST(SimbodyQuadrotorPhysicsTest, TorqueFreeTumbleConservesEnergyAndMomentum) {
   }
   EXPECT_LT(worst_E, 1e-8);
   EXPECT_LT(worst_L, 1e-8);
+  // 10 s of a 5 rad/s tumble without projecting the quaternion back onto
+  // |q| = 1 (docs/simbody.md states this bound).
+  EXPECT_LT(worst_q, 1e-9) << worst_q;
   EXPECT_LT(min_wz, -4.0) << "the spin about the intermediate axis should flip";
 }
 

@@ -144,12 +144,26 @@ TEST(MeasuresTest, FinalYawErrorWrapsAroundPi) {
   EXPECT_NEAR(acc.Finish().final_yaw_error_deg, 20, 1e-9);
 }
 
-TEST(MeasuresTest, SaturatedFractionCountsSamples) {
+// Samples come at accepted steps, unevenly spaced near events: each one's
+// flag holds until the next. Counting samples (before the fix) gave 2/5.
+TEST(MeasuresTest, SaturatedFractionIsWeightedByTime) {
   MeasureAccumulator acc({}, kGoal, 0);
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
-  acc.Add(At(0, kGoal, I, I, true));
-  for (int i = 1; i < 4; ++i) acc.Add(At(i, kGoal, I, I, false));
-  EXPECT_EQ(acc.Finish().saturated_fraction, 0.25);
+  acc.Add(At(0, kGoal, I, I, true));      // saturated on [0, 0.5)
+  acc.Add(At(0.5, kGoal, I, I, false));
+  acc.Add(At(0.6, kGoal, I, I, true));    // saturated on [0.6, 0.61)
+  acc.Add(At(0.61, kGoal, I, I, false));
+  acc.Add(At(2, kGoal, I, I, true));      // the last sample has no duration
+  EXPECT_NEAR(acc.Finish().saturated_fraction, 0.51 / 2, 1e-15);
+}
+
+TEST(MeasuresTest, SaturatedFractionOfOneSampleIsItsFlag) {
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  MeasureAccumulator saturated({}, kGoal, 0), free({}, kGoal, 0);
+  saturated.Add(At(0, kGoal, I, I, true));
+  free.Add(At(0, kGoal, I, I, false));
+  EXPECT_EQ(saturated.Finish().saturated_fraction, 1.0);
+  EXPECT_EQ(free.Finish().saturated_fraction, 0.0);
 }
 
 TEST(MeasuresTest, LeavingTheBoundDivergesAndStops) {

@@ -268,11 +268,11 @@ TEST(SweepSpecTest, BaseIsRelativeToTheSweepFile) {
 }
 
 TEST(FormatDoubleTest, ShortestTextThatReadsBack) {
-  EXPECT_EQ(FormatDouble(0.1), "0.1");
-  EXPECT_EQ(FormatDouble(-0.0), "0");
-  EXPECT_EQ(FormatDouble(1e-300), "1e-300");
+  EXPECT_EQ(FormatNumber(0.1), "0.1");
+  EXPECT_EQ(FormatNumber(-0.0), "0");
+  EXPECT_EQ(FormatNumber(1e-300), "1e-300");
   const double x = 0.1 + 0.2;
-  EXPECT_EQ(std::stod(FormatDouble(x)), x);
+  EXPECT_EQ(std::stod(FormatNumber(x)), x);
 }
 
 }  // namespace

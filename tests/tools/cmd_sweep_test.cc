@@ -2,12 +2,15 @@
 // any number of threads, shards merged, an interrupted sweep resumed, and
 // the errors of bad input.
 
+#include <cmath>
 #include <set>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "cli_test_support.h"
+#include "roterr/framework/errors.h"
+#include "roterr/tools/csv_read.h"
 
 namespace roterr::testing {
 namespace {
@@ -86,10 +89,17 @@ TEST(SweepCliTest, AnInterruptedSweepResumesWithoutRepeatingRows) {
   const std::string out = (dir / "r").string();
   const std::string cmd = "'" + std::string(ROTERR_EXE) + "' " + Quick(1500) +
                           " --jobs 1 --no-plot --worst 0 --out '" + out + "'";
-  // SIGTERM after half a second (a shell's background job ignores SIGINT).
-  const int status = std::system(("(" + cmd + " 2> '" + (dir / "err1.txt").string() +
-                                  "' & pid=$!; sleep 0.5; kill -TERM $pid; wait $pid)")
-                                     .c_str());
+  // SIGTERM (a shell's background job ignores SIGINT) once the first row
+  // is in the partial file, so the sweep is running with its handler in
+  // place however slowly the build starts (a fixed half second was too
+  // short under AddressSanitizer: the default action ended it, exit 143).
+  const std::string rows = "'" + out + "/sweep.partial.csv'";
+  const int status = std::system(
+      ("(" + cmd + " 2> '" + (dir / "err1.txt").string() +
+       "' & pid=$!; for i in $(seq 1200); do "
+       "[ \"$(wc -l < " + rows + " 2>/dev/null || echo 0)\" -ge 2 ] && break; sleep 0.05; done; "
+       "kill -TERM $pid; wait $pid)")
+          .c_str());
   ASSERT_EQ(WEXITSTATUS(status), 130) << ReadFile(dir / "err1.txt");
   EXPECT_TRUE(fs::exists(fs::path(out) / "INCOMPLETE"));
   EXPECT_FALSE(fs::exists(fs::path(out) / "sweep.json"));
@@ -163,6 +173,37 @@ TEST(ViewCliTest, AFolderWithoutRunsOrColumnsIsNamed) {
   r = RunRoterr(dir, "view '" + (dir / "run").string() + "'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("log.csv: needs the columns time, position"), std::string::npos) << r.err;
+}
+
+// The viewer and the sweep summary read CSV with one reader: an empty cell
+// is no value (the viewer draws a gap; before, it read as 0), text that is
+// not a number and a row of the wrong length are errors naming the file,
+// line and column.
+TEST(ViewCliTest, CsvCellsAreNumbersGapsOrErrors) {
+  const fs::path dir = WorkDir();
+  const std::string header =
+      "time,position_W.x,position_W.y,position_W.z,R_WB.R00,R_WB.R10,R_WB.R20,R_WB.R01,"
+      "R_WB.R11,R_WB.R21,R_WB.R02,R_WB.R12,R_WB.R22\n";
+  auto view = [&](const std::string& name, const std::string& rows) {
+    fs::create_directories(dir / name);
+    WriteFile(dir / name / "log.csv", header + rows);
+    return RunRoterr(dir, "view '" + (dir / name).string() + "'");
+  };
+  // The cells themselves: an empty one is NaN, a quoted one keeps its comma.
+  EXPECT_TRUE(std::isnan(cli::CsvNumber("", "f")));
+  EXPECT_EQ(cli::CsvNumber("-1.5e-3", "f"), -1.5e-3);
+  EXPECT_THROW(cli::CsvNumber("1.5x", "f"), InputError);
+  EXPECT_EQ(cli::SplitCsvLine("a,\"b,\"\"c\"\"\",,d\r\n"),
+            (std::vector<std::string>{"a", "b,\"c\"", "", "d"}));
+  Result r = view("gap", "0,1,2,3,1,0,0,0,1,0,0,0,1\n0.1,,2,3,1,0,0,0,1,0,0,0,1\n");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = view("text", "0,1,2,3,1,0,0,0,1,0,0,0,1\n0.1,one,2,3,1,0,0,0,1,0,0,0,1\n");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("log.csv:3, column position_W.x: 'one' is not a number"), std::string::npos)
+      << r.err;
+  r = view("short", "0,1,2,3,1,0,0,0,1,0,0,0,1\n0.1,1,2\n");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("log.csv:3: 3 cells; the header has 13"), std::string::npos) << r.err;
 }
 
 TEST(SweepCliTest, ShippedSweepsLoad) {
