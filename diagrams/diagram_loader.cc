@@ -17,6 +17,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <type_traits>
 
 #include <nlohmann/json.hpp>
@@ -58,6 +59,30 @@ class Loader {
       e.value = OverrideValue(o);
       overrides_[o.block].push_back(std::move(e));
       override_order_.push_back(o);
+    }
+  }
+
+  // Sets this loader's overrides of block `name` on `params`, as ReadBlock
+  // does for a file's block (without its file entries and the vehicle,
+  // which `params` holds already).
+  void ApplyToBlock(const std::string& name, const BlockType& type, BlockParams* params) {
+    auto o = overrides_.find(name);
+    if (o == overrides_.end()) return;
+    for (const Entry& e : o->second)
+      if (e.key == "type") Fail(e.where, "a block's type is not a parameter; it needs a new build");
+    std::vector<std::pair<std::string, std::string>> given;
+    ApplyEntries(o->second, params, &type, "block '" + name + "' (" + type.name + ")", &given);
+    std::vector<std::string> names;
+    for (const auto& g : given) names.push_back(g.first);
+    if (type.resolve) type.resolve(params, names);
+    try {
+      params->Validate();
+    } catch (const InputError& e) {
+      std::string where = given.front().second;
+      const std::string field = FieldOf(e, params->schema());
+      for (const auto& g : given)
+        if (g.first == field) where = g.second;
+      Fail(where, e.what());
     }
   }
 
@@ -593,6 +618,19 @@ DiagramSpec LoadDiagramString(const std::string& text, const std::string& file_n
   const json root = ParseStrict(text, file_name, "");
   Loader loader(file_name, options);
   return loader.Load(root);
+}
+
+void ApplyParamOverrides(const std::vector<DiagramOverride>& overrides,
+                         const std::string& block_name, const BlockType& type,
+                         BlockParams* params, const std::string& file_name) {
+  for (const DiagramOverride& o : overrides)
+    if (o.block != block_name)
+      throw std::logic_error("ApplyParamOverrides: an override of '" + o.block +
+                             "' given for block '" + block_name + "'");
+  LoadOptions options;
+  options.overrides = overrides;
+  Loader loader(file_name, options);
+  loader.ApplyToBlock(block_name, type, params);
 }
 
 DiagramSpec LoadDiagramFile(const std::string& path, const LoadOptions& options) {

@@ -62,6 +62,17 @@ DiagramSpec LoadDiagramFile(const std::string& path, const LoadOptions& options 
 DiagramSpec LoadDiagramString(const std::string& text, const std::string& file_name,
                               const LoadOptions& options = {});
 
+/// Sets `overrides` (each of block `block_name`, of type `type`) on
+/// `params` exactly as loading a file with them as --set would: the same
+/// reading of each value (JSON text, a bare word as a string, the rotation
+/// forms), the kind, size and field checks, the type's resolve step and the
+/// struct's rules. Throws DiagramError naming `file_name` and the override.
+/// For programs that vary a block's parameters without loading the file
+/// again (a sweep's runs); `params` holds the block's loaded parameters.
+void ApplyParamOverrides(const std::vector<DiagramOverride>& overrides,
+                         const std::string& block_name, const BlockType& type,
+                         BlockParams* params, const std::string& file_name);
+
 /// The "simulation" settings a program takes from its own options rather
 /// than a file: each override (block "simulation") is read and checked
 /// exactly as the same key of a file or a --set is, and errors name it by

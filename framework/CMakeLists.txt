@@ -1,7 +1,8 @@
 roterr_add_library(framework
   SOURCES
     context.cc csv_writer.cc diagram.cc diagram_builder.cc dot_export.cc
-    leaf_system.cc parallel_for.cc parameters.cc port.cc simulator.cc system.cc type_name.cc
+    leaf_system.cc parallel_for.cc parameters.cc port.cc simulator.cc simulator_errors.cc
+    system.cc type_name.cc
     primitives/adder.cc primitives/constant.cc primitives/gain.cc
     primitives/integrator.cc primitives/logger.cc
     primitives/zero_order_hold.cc primitives/saturation.cc primitives/first_order_lag.cc

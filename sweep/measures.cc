@@ -25,25 +25,54 @@ std::string Cell(double v) { return std::isfinite(v) ? FormatNumber(v) : std::st
 
 }  // namespace
 
+const std::vector<RunMeasures::Field>& RunMeasures::Fields() {
+  using M = RunMeasures;
+  auto flag = [](const char* n, bool M::*m) { return Field{n, m, nullptr, nullptr}; };
+  auto number = [](const char* n, double M::*m) { return Field{n, nullptr, m, nullptr}; };
+  static const std::vector<Field> f = {
+      flag("converged", &M::converged),
+      number("settling_time_s", &M::settling_time_s),
+      number("tilt_settling_time_s", &M::tilt_settling_time_s),
+      number("level_time_s", &M::level_time_s),
+      number("max_attitude_error_deg", &M::max_attitude_error_deg),
+      number("max_tilt_error_deg", &M::max_tilt_error_deg),
+      number("max_path_error_m", &M::max_path_error_m),
+      number("max_horizontal_path_error_m", &M::max_horizontal_path_error_m),
+      number("min_altitude_m", &M::min_altitude_m),
+      number("final_position_error_m", &M::final_position_error_m),
+      number("final_yaw_error_deg", &M::final_yaw_error_deg),
+      number("saturated_fraction", &M::saturated_fraction),
+      flag("diverged", &M::diverged),
+      number("diverged_time_s", &M::diverged_time_s),
+      Field{"diverged_reason", nullptr, nullptr, &M::diverged_reason},
+      number("initial_attitude_error_deg", &M::initial_attitude_error_deg),
+      number("initial_tilt_error_deg", &M::initial_tilt_error_deg),
+      number("initial_yaw_error_deg", &M::initial_yaw_error_deg)};
+  return f;
+}
+
 const std::vector<std::string>& RunMeasures::Columns() {
-  static const std::vector<std::string> c = {
-      "converged", "settling_time_s", "tilt_settling_time_s", "level_time_s",
-      "max_attitude_error_deg",
-      "max_tilt_error_deg", "max_path_error_m", "max_horizontal_path_error_m", "min_altitude_m", "final_position_error_m", "final_yaw_error_deg",
-      "saturated_fraction", "diverged", "diverged_time_s", "diverged_reason",
-      "initial_attitude_error_deg", "initial_tilt_error_deg", "initial_yaw_error_deg"};
+  static const std::vector<std::string> c = [] {
+    std::vector<std::string> names;
+    for (const Field& f : Fields()) names.push_back(f.name);
+    return names;
+  }();
   return c;
 }
 
 std::vector<std::string> RunMeasures::Cells() const {
-  return {converged ? "1" : "0", Cell(settling_time_s), Cell(tilt_settling_time_s),
-          Cell(level_time_s),
-          Cell(max_attitude_error_deg), Cell(max_tilt_error_deg), Cell(max_path_error_m),
-          Cell(max_horizontal_path_error_m), Cell(min_altitude_m),
-          Cell(final_position_error_m), Cell(final_yaw_error_deg), Cell(saturated_fraction),
-          diverged ? "1" : "0", Cell(diverged_time_s), diverged_reason,
-          Cell(initial_attitude_error_deg), Cell(initial_tilt_error_deg),
-          Cell(initial_yaw_error_deg)};
+  std::vector<std::string> cells;
+  cells.reserve(Fields().size());
+  for (const Field& f : Fields()) {
+    if (f.flag != nullptr) {
+      cells.push_back(this->*f.flag ? "1" : "0");
+    } else if (f.number != nullptr) {
+      cells.push_back(Cell(this->*f.number));
+    } else {
+      cells.push_back(this->*f.text);
+    }
+  }
+  return cells;
 }
 
 MeasureAccumulator::MeasureAccumulator(const MeasureSettings& settings,
@@ -56,17 +85,21 @@ MeasureAccumulator::MeasureAccumulator(const MeasureSettings& settings,
 
 bool MeasureAccumulator::Add(const MeasureSample& s) {
   if (m_.diverged) return false;
-  const bool finite = s.p_W.allFinite() && s.R_WB.allFinite() && s.R_WD.allFinite();
-  if (!finite) {
-    Diverge("a sample at t = " + FormatNumber(s.t) + " s is not finite");
-    return false;
-  }
   // cos of the attitude error angle: (tr(R_WD^T R_WB) - 1) / 2, and of the
   // tilt error: z_D . z_B.
   const double cos_attitude = 0.5 * ((s.R_WD.array() * s.R_WB.array()).sum() - 1.0);
   const double cos_tilt = s.R_WD.col(2).dot(s.R_WB.col(2));
   const double e2 = (s.p_W - goal_W_).squaredNorm();
-  if (m_.samples > 0 && last_.saturated) saturated_s_ += s.t - last_.t;
+  // Every entry of both rotations is in cos_attitude and every position
+  // component in e2, so a value that is not finite makes their sum not
+  // finite: one test per sample; the entries are looked at only then (huge
+  // but finite positions pass on to the bound).
+  if (!std::isfinite(cos_attitude + e2) &&
+      !(s.p_W.allFinite() && s.R_WB.allFinite() && s.R_WD.allFinite())) {
+    Diverge("a sample at t = " + FormatNumber(s.t) + " s is not finite");
+    return false;
+  }
+  if (m_.samples > 0 && last_saturated_) saturated_s_ += s.t - last_t_;
   if (m_.samples == 0) {
     first_t_ = s.t;
     start_W_ = s.p_W;
@@ -79,7 +112,10 @@ bool MeasureAccumulator::Add(const MeasureSample& s) {
     m_.initial_yaw_error_deg = YawErrorDeg(YawOf(s.R_WB), YawOf(s.R_WD));
   }
   ++m_.samples;
-  last_ = s;
+  last_t_ = s.t;
+  last_p_W_ = s.p_W;
+  last_yaw_ = {s.R_WB(0, 0), s.R_WB(1, 0)};
+  last_saturated_ = s.saturated;
   min_cos_attitude_ = std::min(min_cos_attitude_, cos_attitude);
   min_cos_tilt_ = std::min(min_cos_tilt_, cos_tilt);
   min_z_ = std::min(min_z_, s.p_W.z());
@@ -107,7 +143,7 @@ bool MeasureAccumulator::Add(const MeasureSample& s) {
 void MeasureAccumulator::Diverge(const std::string& reason) {
   if (m_.diverged) return;
   m_.diverged = true;
-  m_.diverged_time_s = m_.samples > 0 ? last_.t : 0.0;
+  m_.diverged_time_s = m_.samples > 0 ? last_t_ : 0.0;
   m_.diverged_reason = reason;
 }
 
@@ -121,13 +157,14 @@ RunMeasures MeasureAccumulator::Finish() const {
   m.tilt_settling_time_s = !m.diverged && tilt_inside_ ? tilt_inside_since_ : NAN;
   m.level_time_s = !m.diverged && level_ ? level_since_ : NAN;
   m.min_altitude_m = min_z_;
-  m.final_position_error_m = (last_.p_W - goal_W_).norm();
-  m.final_yaw_error_deg = YawErrorDeg(YawOf(last_.R_WB), goal_yaw_rad_);
+  m.final_position_error_m = (last_p_W_ - goal_W_).norm();
+  m.final_yaw_error_deg =
+      YawErrorDeg(std::atan2(last_yaw_[1], last_yaw_[0]), goal_yaw_rad_);  // YawOf(R_WB)
   // Weighted by time, not by sample count; one sample (or all at one
   // time) has no duration and counts as its own flag.
-  const double duration_s = last_.t - first_t_;
+  const double duration_s = last_t_ - first_t_;
   m.saturated_fraction =
-      duration_s > 0 ? saturated_s_ / duration_s : (last_.saturated ? 1.0 : 0.0);
+      duration_s > 0 ? saturated_s_ / duration_s : (last_saturated_ ? 1.0 : 0.0);
   m.converged = !m.diverged && inside_;
   m.settling_time_s = m.converged ? inside_since_ : NAN;
   return m;

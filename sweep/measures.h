@@ -5,6 +5,7 @@
 // sweep runner's simulator monitor feeds it from a cascade diagram
 // (sweep_runner.cc).
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -62,9 +63,22 @@ struct RunMeasures {
   double initial_yaw_error_deg = NAN;
   int64_t samples = 0;
 
-  /// The CSV columns of the measures, and this run's cells (NaN empty).
+  /// The CSV columns of the measures, and this run's cells (NaN empty):
+  /// both from Fields().
   static const std::vector<std::string>& Columns();
   std::vector<std::string> Cells() const;
+
+  /// One measure as sweep.csv and measures.json name it: a flag, a number
+  /// or a text member. The one list of the measures that files carry; a
+  /// new measure is a member above, its line in Fields() (measures.cc) and
+  /// its row in docs/sweeps.md's table.
+  struct Field {
+    const char* name;
+    bool RunMeasures::*flag = nullptr;
+    double RunMeasures::*number = nullptr;
+    std::string RunMeasures::*text = nullptr;
+  };
+  static const std::vector<Field>& Fields();
 };
 
 /// One sample of a run.
@@ -105,7 +119,12 @@ class MeasureAccumulator {
   double saturated_s_ = 0, first_t_ = 0;
   bool inside_ = false;
   double inside_since_ = NAN;
-  MeasureSample last_;
+  // Of the last sample, what Finish() and Diverge() read: its time,
+  // position, R_WB(0, 0) and R_WB(1, 0) (its yaw) and saturation.
+  double last_t_ = 0;
+  Eigen::Vector3d last_p_W_ = Eigen::Vector3d::Zero();
+  std::array<double, 2> last_yaw_ = {1, 0};
+  bool last_saturated_ = false;
   RunMeasures m_;
 };
 

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <map>
 #include <mutex>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -13,6 +15,7 @@
 #include "roterr/framework/csv_writer.h"
 #include "roterr/framework/parallel_for.h"
 #include "roterr/framework/simulator.h"
+#include "roterr/plants/quadrotor_plant.h"
 
 namespace roterr {
 namespace {
@@ -77,94 +80,254 @@ std::string CsvLine(const std::vector<std::string>& cells) {
   return line + '\n';
 }
 
-SweepRunner::SweepRunner(const SweepSpec& spec) : spec_(spec) {
-  const DiagramSpec d = LoadRun(spec, 0);
+// What the measures read in one built diagram: output indices, the goal
+// and the rotor limits (the mixer's and the plant's parameters are
+// structural, so they belong to the build).
+struct SweepRunner::Probe {
+  std::string plant, attitude_command, attitude_controller;
+  int p_i = -1, R_i = -1, Rd_i = -1, thrust_i = -1, torque_i = -1, rotors_i = -1;
+  bool speeds = false, mixer_saturates = false;
+  double rotor_min_N = 0, rotor_max_N = 0, rotor_k = 1;
+  Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();
+  double goal_yaw = 0;
+};
+
+// One build: the run's diagram spec (with the overrides that need a build),
+// the diagram, and a context whose clones start every run of it.
+struct SweepRunner::Prototype {
+  DiagramSpec spec;
+  BuiltDiagram built;
+  std::unique_ptr<Context> context;
+  Probe probe;
+};
+
+// One thread's builds, by the text of the overrides they were built with.
+struct SweepRunner::Workspace {
+  std::map<std::string, std::unique_ptr<Prototype>> builds;
+};
+
+namespace {
+
+// A plant's initial state: construction parameters of the plant block
+// that a context sets directly (QuadrotorPlant::SetInitialState).
+bool IsInitialStateField(const std::string& key) {
+  return key == "initial_p_W" || key == "initial_v_W" || key == "initial_R_WB" ||
+         key == "initial_w_B" || key == "initial_rotor_thrust_N";
+}
+
+// Builds kept per thread before they are dropped (an axis that rebuilds
+// every run would otherwise keep every build).
+constexpr size_t kMaxBuildsPerThread = 32;
+
+}  // namespace
+
+SweepRunner::Probe SweepRunner::MakeProbe(const DiagramSpec& d, const Diagram& diagram,
+                                          const Context& context) const {
+  Probe p;
   const BlockSpec& reference = BlockOfType(d, {"setpoint_reference"}, "set-point reference");
-  (void)reference;
-  plant_ = BlockOfType(d, {"rigid_body_quadrotor_plant", "simbody_quadrotor_plant"}, "plant").name;
-  const BlockSpec& command = BlockOfType(d, {"attitude_command"}, "attitude command");
-  attitude_command_ = command.name;
-  thrust_min_N_ = Real(command, "thrust_min_N");
-  thrust_max_N_ = Real(command, "thrust_max_N");
-  const BlockSpec& controller = BlockOfType(d, {"attitude_controller"}, "attitude controller");
-  attitude_controller_ = controller.name;
-  max_torque_Nm_ = Real(controller, "max_torque_norm_Nm");
+  p.goal_W = std::get<Eigen::VectorXd>(reference.params.Get("p_W"));
+  p.goal_yaw = Real(reference, "yaw_rad");
+  const BlockSpec& plant =
+      BlockOfType(d, {"rigid_body_quadrotor_plant", "simbody_quadrotor_plant"}, "plant");
+  p.plant = plant.name;
+  p.attitude_command = BlockOfType(d, {"attitude_command"}, "attitude command").name;
+  p.attitude_controller = BlockOfType(d, {"attitude_controller"}, "attitude controller").name;
   const BlockSpec& mixer = BlockOfType(d, {"mixer"}, "mixer");
-  mixer_ = mixer.name;
+  auto index_of = [&](const std::string& block, const char* port) {
+    return context.OutputIndex(diagram.GetSubsystem(block).GetOutputPort(port));
+  };
+  p.p_i = index_of(p.plant, "position_W");
+  p.R_i = index_of(p.plant, "R_WB");
+  p.Rd_i = index_of(p.attitude_command, "R_WD");
+  p.thrust_i = index_of(p.attitude_command, "thrust_N");
+  p.torque_i = index_of(p.attitude_controller, "torque_Nm_B");
+  // The mixer's rotor commands: thrusts, or speeds (rotor-speed motors).
+  const OutputPort& rotors = diagram.GetSubsystem(mixer.name).get_output_port(0);
+  p.rotors_i = context.OutputIndex(rotors);
+  p.speeds = rotors.name() == "rotor_speed_cmd_radps";
   const MixerBlockParams& mp = mixer.params.get<MixerBlockParams>();
   // Rotor commands beyond the rotors' limits are cut: by a saturating
   // mixer, or by rotor-speed motors, whose speeds stay within the limits.
-  const QuadrotorParams& plant_vehicle =
-      BlockOfType(d, {"rigid_body_quadrotor_plant", "simbody_quadrotor_plant"}, "plant")
-          .params.get<QuadrotorPlantBlockParams>()
-          .vehicle;
-  mixer_saturates_ = mp.mode == MixerParams::Mode::kSaturated ||
-                     (plant_vehicle.motor_model == MotorModel::kRotorSpeed &&
-                      plant_vehicle.motor_time_constant_s > 0);
-  rotor_min_N_ = std::max(mp.vehicle.rotor_thrust_min_N,
-                          mp.mode == MixerParams::Mode::kSaturated ? -INFINITY : 0.0);
-  rotor_max_N_ = mp.vehicle.RotorThrustMaxN();
-  rotor_k_ = mp.vehicle.rotor_thrust_coefficient;
-  steps_per_run_ = std::llround(d.simulation.duration_s / d.simulation.step_s);
+  const QuadrotorParams& plant_vehicle = plant.params.get<QuadrotorPlantBlockParams>().vehicle;
+  p.mixer_saturates = mp.mode == MixerParams::Mode::kSaturated ||
+                      (plant_vehicle.motor_model == MotorModel::kRotorSpeed &&
+                       plant_vehicle.motor_time_constant_s > 0);
+  p.rotor_min_N = std::max(mp.vehicle.rotor_thrust_min_N,
+                           mp.mode == MixerParams::Mode::kSaturated ? -INFINITY : 0.0);
+  p.rotor_max_N = mp.vehicle.RotorThrustMaxN();
+  p.rotor_k = mp.vehicle.rotor_thrust_coefficient;
+  return p;
 }
 
-RunMeasures SweepRunner::Run(int64_t index) const { return RunImpl(index, ""); }
-
-RunMeasures SweepRunner::RunLogged(int64_t index, const std::string& dir) const {
-  std::filesystem::create_directories(dir);
-  return RunImpl(index, dir);
-}
-
-RunMeasures SweepRunner::RunImpl(int64_t index, const std::string& log_dir) const {
-  DiagramSpec d = LoadRun(spec_, index);
-  const bool logged = !log_dir.empty();
-  if (!logged) d.log_signals.clear();
+SweepRunner::SweepRunner(const SweepSpec& spec, bool fresh_builds)
+    : spec_(spec), fresh_builds_(fresh_builds) {
+  DiagramSpec d = LoadRun(spec, 0);
+  d.log_signals.clear();
   BuiltDiagram built;
   try {
     built = BuildDiagram(d);
   } catch (const DiagramError& e) {
-    throw InputError(spec_.file + ": run " + std::to_string(index) + ": " + e.what());
+    throw InputError(spec.file + ": run 0: " + e.what());
   }
-  const Diagram& diagram = *built.diagram;
-  // The goal from the set-point reference's parameters (as the reference
-  // outputs them).
-  const BlockSpec& reference = BlockOfType(d, {"setpoint_reference"}, "set-point reference");
-  const ParamValue p = reference.params.Get("p_W");
-  const Eigen::Vector3d goal_W = std::get<Eigen::VectorXd>(p);
-  const double goal_yaw = Real(reference, "yaw_rad");
+  const auto context = built.diagram->CreateDefaultContext();
+  (void)MakeProbe(d, *built.diagram, *context);  // the blocks the measures read are there
+  steps_per_run_ = std::llround(d.simulation.duration_s / d.simulation.step_s);
 
-  Simulator sim(diagram, nullptr, d.simulation.options());
+  // Which axis paths a clone of one build's context can take: a tunable
+  // parameter (one the block reads from its context), or a plant's initial
+  // state. The rest (a block's type, a structural parameter, any parameter
+  // of a block whose type varies, the vehicle, simulation and log
+  // settings) need a build of their own.
+  std::set<std::string> typed;
+  for (const SweepAxis& a : spec.axes)
+    for (const std::string& path : a.paths)
+      if (path.size() > 5 && path.compare(path.size() - 5, 5, ".type") == 0)
+        typed.insert(path.substr(0, path.size() - 5));
+  for (const SweepAxis& a : spec.axes)
+    for (const std::string& path : a.paths) {
+      const size_t dot = path.find('.');
+      const std::string block = path.substr(0, dot), key = path.substr(dot + 1);
+      bool on_context = false;
+      const bool in_diagram = std::any_of(d.blocks.begin(), d.blocks.end(),
+                                          [&](const BlockSpec& b) { return b.name == block; });
+      if (key != "type" && typed.count(block) == 0 && in_diagram) {
+        const auto* leaf = dynamic_cast<const LeafSystem*>(&built.diagram->GetSubsystem(block));
+        const ParamSchema* schema = leaf != nullptr ? leaf->param_schema() : nullptr;
+        const ParamSchema& given = d.GetBlock(block).params.schema();
+        if (IsInitialStateField(key)) {
+          on_context = dynamic_cast<const QuadrotorPlant*>(leaf) != nullptr;
+        } else if (schema != nullptr && schema->has_field(key) && given.has_field(key)) {
+          const ParamField& f = schema->field(key);
+          on_context = !f.structural && f.kind == given.field(key).kind;
+        }
+      }
+      on_context_.push_back(on_context);
+      if (!on_context) rebuild_paths_.push_back(path);
+    }
+}
+
+SweepRunner::~SweepRunner() = default;
+
+RunMeasures SweepRunner::Run(int64_t index) const {
+  if (fresh_builds_) return RunFresh(index, "");
+  std::unique_ptr<Workspace> ws;
+  {
+    std::lock_guard<std::mutex> lock(pool_mutex_);
+    if (!pool_.empty()) {
+      ws = std::move(pool_.back());
+      pool_.pop_back();
+    }
+  }
+  if (!ws) ws = std::make_unique<Workspace>();
+  struct GiveBack {
+    const SweepRunner* runner;
+    std::unique_ptr<Workspace>* ws;
+    ~GiveBack() {
+      std::lock_guard<std::mutex> lock(runner->pool_mutex_);
+      runner->pool_.push_back(std::move(*ws));
+    }
+  } give_back{this, &ws};
+  return RunOnClone(*ws, index);
+}
+
+RunMeasures SweepRunner::RunOnClone(Workspace& ws, int64_t index) const {
+  const std::vector<DiagramOverride> all = spec_.Overrides(index);
+  const size_t fixed = spec_.fixed.size();
+  std::vector<DiagramOverride> rebuild(all.begin(), all.begin() + static_cast<long>(fixed));
+  std::map<std::string, std::vector<DiagramOverride>> on_context;  // by block
+  for (size_t i = fixed; i < all.size(); ++i) {
+    if (on_context_[i - fixed]) {
+      on_context[all[i].block].push_back(all[i]);
+    } else {
+      rebuild.push_back(all[i]);
+    }
+  }
+  std::string key;
+  for (const DiagramOverride& o : rebuild) key += o.block + "." + o.key + "=" + o.value + "\n";
+  auto found = ws.builds.find(key);
+  if (found == ws.builds.end()) {
+    if (ws.builds.size() >= kMaxBuildsPerThread) ws.builds.clear();
+    auto proto = std::make_unique<Prototype>();
+    LoadOptions options;
+    options.overrides = rebuild;
+    try {
+      proto->spec = LoadDiagramString(spec_.base_text, spec_.base_file, options);
+      proto->spec.log_signals.clear();
+      proto->built = BuildDiagram(proto->spec);
+    } catch (const DiagramError& e) {
+      throw InputError(spec_.file + ": run " + std::to_string(index) + ": " + e.what());
+    }
+    proto->context = proto->built.diagram->CreateDefaultContext();
+    proto->probe = MakeProbe(proto->spec, *proto->built.diagram, *proto->context);
+    found = ws.builds.emplace(key, std::move(proto)).first;
+  }
+  const Prototype& proto = *found->second;
+  const Diagram& diagram = *proto.built.diagram;
+  std::unique_ptr<Context> context = proto.context->Clone();
+  for (const auto& [block, overrides] : on_context) {
+    const BlockSpec& b = proto.spec.GetBlock(block);
+    BlockParams params = b.params;
+    try {
+      ApplyParamOverrides(overrides, block, *b.type, &params, spec_.base_file);
+    } catch (const DiagramError& e) {
+      throw InputError(spec_.file + ": run " + std::to_string(index) + ": " + e.what());
+    }
+    const System& system = diagram.GetSubsystem(block);
+    LeafContext& leaf = context->leaf(system);
+    bool initial = false;
+    for (const DiagramOverride& o : overrides) {
+      if (IsInitialStateField(o.key)) {
+        initial = true;
+      } else {
+        try {
+          leaf.SetParam(o.key, params.Get(o.key));
+        } catch (const InputError& e) {
+          throw InputError(spec_.file + ": run " + std::to_string(index) + ": " + o.origin() +
+                           ": " + e.what());
+        }
+      }
+    }
+    if (initial)
+      static_cast<const QuadrotorPlant&>(system).SetInitialState(
+          leaf, params.get<QuadrotorPlantBlockParams>().initial);
+  }
+  Simulator sim(diagram, std::move(context), proto.spec.simulation.options());
+  return Measure(&sim, proto.probe, proto.spec.simulation.duration_s);
+}
+
+RunMeasures SweepRunner::Measure(Simulator* simulator, const Probe& probe,
+                                 double duration_s) const {
+  Simulator& sim = *simulator;
+  // The limits the measures call saturated, as this run's context holds
+  // them (tunable: a sweep may vary them).
   const Context& context = sim.context();
-  auto index_of = [&](const std::string& block, const char* port) {
-    return context.OutputIndex(diagram.GetSubsystem(block).GetOutputPort(port));
+  const Diagram& diagram = static_cast<const Diagram&>(context.system());
+  auto param = [&](const std::string& block, const char* name) {
+    const ParamValue v = context.leaf(diagram.GetSubsystem(block)).GetParam(name);
+    if (const double* d = std::get_if<double>(&v)) return *d;
+    return static_cast<double>(std::get<int>(v));
   };
-  const int p_i = index_of(plant_, "position_W"), R_i = index_of(plant_, "R_WB");
-  const int Rd_i = index_of(attitude_command_, "R_WD");
-  const int thrust_i = index_of(attitude_command_, "thrust_N");
-  const int torque_i = index_of(attitude_controller_, "torque_Nm_B");
-  // The mixer's rotor commands: thrusts, or speeds (rotor-speed motors).
-  const int rotors_i =
-      context.OutputIndex(diagram.GetSubsystem(mixer_).get_output_port(0));
-  const bool speeds = diagram.GetSubsystem(mixer_).get_output_port(0).name() ==
-                      "rotor_speed_cmd_radps";
-
-  MeasureAccumulator acc(spec_.measures, goal_W, goal_yaw);
+  const double thrust_min_N = param(probe.attitude_command, "thrust_min_N");
+  const double thrust_max_N = param(probe.attitude_command, "thrust_max_N");
+  const double max_torque_Nm = param(probe.attitude_controller, "max_torque_norm_Nm");
+  MeasureAccumulator acc(spec_.measures, probe.goal_W, probe.goal_yaw);
   MeasureSample s;
   auto sample = [&](const Simulator& sm) {
     const Context& c = sm.context();
     s.t = c.time();
-    s.p_W = Eigen::Map<const Eigen::Vector3d>(c.EvalGlobalOutput(p_i));
-    s.R_WB = Eigen::Map<const Eigen::Matrix3d>(c.EvalGlobalOutput(R_i));
-    s.R_WD = Eigen::Map<const Eigen::Matrix3d>(c.EvalGlobalOutput(Rd_i));
-    const double thrust = *c.EvalGlobalOutput(thrust_i);
-    const double torque = Eigen::Map<const Eigen::Vector3d>(c.EvalGlobalOutput(torque_i)).norm();
-    bool saturated = thrust <= thrust_min_N_ || thrust >= thrust_max_N_ ||
-                     torque >= max_torque_Nm_ * (1 - 1e-12);
-    if (mixer_saturates_) {
-      Eigen::Vector4d r = Eigen::Map<const Eigen::Vector4d>(c.EvalGlobalOutput(rotors_i));
-      if (speeds) r = rotor_k_ * r.cwiseProduct(r);
-      saturated = saturated || r.minCoeff() <= rotor_min_N_ + 1e-9 ||
-                  r.maxCoeff() >= rotor_max_N_ * (1 - 1e-12) - 1e-9;
+    s.p_W = Eigen::Map<const Eigen::Vector3d>(c.EvalGlobalOutput(probe.p_i));
+    s.R_WB = Eigen::Map<const Eigen::Matrix3d>(c.EvalGlobalOutput(probe.R_i));
+    s.R_WD = Eigen::Map<const Eigen::Matrix3d>(c.EvalGlobalOutput(probe.Rd_i));
+    const double thrust = *c.EvalGlobalOutput(probe.thrust_i);
+    const double torque =
+        Eigen::Map<const Eigen::Vector3d>(c.EvalGlobalOutput(probe.torque_i)).norm();
+    bool saturated = thrust <= thrust_min_N || thrust >= thrust_max_N ||
+                     torque >= max_torque_Nm * (1 - 1e-12);
+    if (probe.mixer_saturates) {
+      Eigen::Vector4d r = Eigen::Map<const Eigen::Vector4d>(c.EvalGlobalOutput(probe.rotors_i));
+      if (probe.speeds) r = probe.rotor_k * r.cwiseProduct(r);
+      saturated = saturated || r.minCoeff() <= probe.rotor_min_N + 1e-9 ||
+                  r.maxCoeff() >= probe.rotor_max_N * (1 - 1e-12) - 1e-9;
     }
     s.saturated = saturated;
     if (!acc.Add(s)) throw StopRun{};
@@ -176,7 +339,7 @@ RunMeasures SweepRunner::RunImpl(int64_t index, const std::string& log_dir) cons
     // Steps shortened to land on events make the spacing uneven, so the
     // time-weighted measures weigh by the time between samples.
     sim.set_monitor(sample, 1);
-    sim.AdvanceTo(d.simulation.duration_s);
+    sim.AdvanceTo(duration_s);
     sample(sim);
   } catch (const StopRun&) {
   } catch (const InputError&) {
@@ -186,40 +349,53 @@ RunMeasures SweepRunner::RunImpl(int64_t index, const std::string& log_dir) cons
     // result, not the end of the sweep.
     acc.Diverge(FirstLine(e.what()));
   }
-  const RunMeasures m = acc.Finish();
-  if (logged) {
-    if (built.log != nullptr)
-      WriteLogCsv(log_dir + "/log.csv", *built.log, built.log->log(sim.context()));
-    nlohmann::ordered_json j;
-    j["run"] = index;
-    const std::vector<std::string> axes = spec_.AxisColumns(), cells = spec_.AxisCells(index);
-    for (size_t i = 0; i < axes.size(); ++i) j["axes"][axes[i]] = cells[i];
-    auto number = [](double v) {
-      return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
-    };
-    j["measures"] = {{"converged", m.converged},
-                     {"settling_time_s", number(m.settling_time_s)},
-                     {"tilt_settling_time_s", number(m.tilt_settling_time_s)},
-                     {"level_time_s", number(m.level_time_s)},
-                     {"max_attitude_error_deg", number(m.max_attitude_error_deg)},
-                     {"max_tilt_error_deg", number(m.max_tilt_error_deg)},
-                     {"max_path_error_m", number(m.max_path_error_m)},
-                     {"max_horizontal_path_error_m", number(m.max_horizontal_path_error_m)},
-                     {"min_altitude_m", number(m.min_altitude_m)},
-                     {"final_position_error_m", number(m.final_position_error_m)},
-                     {"final_yaw_error_deg", number(m.final_yaw_error_deg)},
-                     {"saturated_fraction", number(m.saturated_fraction)},
-                     {"diverged", m.diverged},
-                     {"diverged_time_s", number(m.diverged_time_s)},
-                     {"diverged_reason", m.diverged_reason},
-                     {"initial_attitude_error_deg", number(m.initial_attitude_error_deg)},
-                     {"initial_tilt_error_deg", number(m.initial_tilt_error_deg)},
-                     {"initial_yaw_error_deg", number(m.initial_yaw_error_deg)}};
-    j["overrides"] = nlohmann::json::array();
-    for (const DiagramOverride& o : spec_.Overrides(index))
-      j["overrides"].push_back(o.block + "." + o.key + "=" + o.value);
-    WriteFileAtomically(log_dir + "/measures.json", j.dump(2) + "\n");
+  return acc.Finish();
+}
+
+RunMeasures SweepRunner::RunLogged(int64_t index, const std::string& dir) const {
+  std::filesystem::create_directories(dir);
+  return RunFresh(index, dir);
+}
+
+RunMeasures SweepRunner::RunFresh(int64_t index, const std::string& dir) const {
+  // Loaded and built afresh with every override, the way `roterr run` would
+  // run it, with the base diagram's log when there is a folder for it.
+  DiagramSpec d = LoadRun(spec_, index);
+  const bool logged = !dir.empty();
+  if (!logged) d.log_signals.clear();
+  BuiltDiagram built;
+  try {
+    built = BuildDiagram(d);
+  } catch (const DiagramError& e) {
+    throw InputError(spec_.file + ": run " + std::to_string(index) + ": " + e.what());
   }
+  auto context = built.diagram->CreateDefaultContext();
+  const Probe probe = MakeProbe(d, *built.diagram, *context);
+  Simulator sim(*built.diagram, std::move(context), d.simulation.options());
+  const RunMeasures m = Measure(&sim, probe, d.simulation.duration_s);
+  if (!logged) return m;
+  if (built.log != nullptr)
+    WriteLogCsv(dir + "/log.csv", *built.log, built.log->log(sim.context()));
+  nlohmann::ordered_json j;
+  j["run"] = index;
+  const std::vector<std::string> axes = spec_.AxisColumns(), cells = spec_.AxisCells(index);
+  for (size_t i = 0; i < axes.size(); ++i) j["axes"][axes[i]] = cells[i];
+  auto number = [](double v) {
+    return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+  };
+  for (const RunMeasures::Field& f : RunMeasures::Fields()) {
+    if (f.flag != nullptr) {
+      j["measures"][f.name] = m.*f.flag;
+    } else if (f.number != nullptr) {
+      j["measures"][f.name] = number(m.*f.number);
+    } else {
+      j["measures"][f.name] = m.*f.text;
+    }
+  }
+  j["overrides"] = nlohmann::json::array();
+  for (const DiagramOverride& o : spec_.Overrides(index))
+    j["overrides"].push_back(o.block + "." + o.key + "=" + o.value);
+  WriteFileAtomically(dir + "/measures.json", j.dump(2) + "\n");
   return m;
 }
 

@@ -145,7 +145,7 @@ add_test(NAME docs_example_own_metric
 # Sweeps: sweep files, the measures, the runner.
 roterr_add_test(sweep_test sweep/sweep_spec_test.cc sweep/measures_test.cc
   sweep/sweep_runner_test.cc
-  LIBS roterr::sweep)
+  LIBS roterr::sweep nlohmann_json::nlohmann_json)
 target_compile_definitions(sweep_test PRIVATE
   ROTERR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/sweep")

@@ -25,13 +25,14 @@
 #include "roterr/framework/csv_writer.h"
 #include "roterr/framework/parameters.h"
 #include "roterr/sweep/sweep_runner.h"
-#include "roterr/tools/csv_read.h"
 #include "roterr/sweep/sweep_spec.h"
 #include "roterr/version.h"
 #include "roterr/tools/cli_common.h"
 #include "roterr/tools/commands.h"
 #include "roterr/tools/plot_runner.h"
 #include "roterr/tools/sweep_mpi.h"
+#include "roterr/tools/sweep_progress.h"
+#include "roterr/tools/sweep_results.h"
 
 namespace roterr::cli {
 namespace {
@@ -74,186 +75,6 @@ class InterruptScope {
   struct sigaction old_[2] = {};
 };
 
-// ------------------------------------------------------------------ CSV
-
-// Rows by run index, each kept as its exact line.
-struct Table {
-  std::string path;
-  std::string header;
-  std::map<int64_t, std::string> lines;
-};
-
-// Reads a sweep CSV (sweep.csv or the partial file). A last line without
-// its newline (the run was killed while writing it) is dropped.
-Table ReadTable(const std::string& path, bool partial) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot read");
-  Table t;
-  t.path = path;
-  std::string line;
-  bool first = true;
-  int64_t number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    const bool complete = !in.eof();
-    if (!complete && partial) break;
-    line += '\n';
-    if (first) {
-      t.header = line;
-      first = false;
-      continue;
-    }
-    const size_t comma = line.find(',');
-    int64_t index = -1;
-    try {
-      index = std::stoll(line.substr(0, comma));
-    } catch (const std::exception&) {
-    }
-    if (index < 0) throw InputError(path + ":" + std::to_string(number) + ": not a sweep row");
-    if (t.lines.count(index))
-      throw InputError(path + ":" + std::to_string(number) + ": run " + std::to_string(index) +
-                       " appears twice");
-    t.lines[index] = line;
-  }
-  if (first) throw InputError(path + ": empty (no header line)");
-  return t;
-}
-
-// ------------------------------------------------------------------ summary
-
-struct Parsed {
-  std::string path;
-  std::vector<std::string> columns;
-  std::vector<std::vector<std::string>> rows;
-  int Column(const std::string& name) const {
-    for (size_t i = 0; i < columns.size(); ++i)
-      if (columns[i] == name) return static_cast<int>(i);
-    return -1;
-  }
-};
-
-Parsed Parse(const Table& t) {
-  Parsed p;
-  p.path = t.path;
-  p.columns = SplitCsvLine(t.header);
-  for (const auto& [i, line] : t.lines) {
-    p.rows.push_back(SplitCsvLine(line));
-    if (p.rows.back().size() != p.columns.size())
-      throw InputError(t.path + ": run " + std::to_string(i) + " has " +
-                       std::to_string(p.rows.back().size()) + " cells; the header has " +
-                       std::to_string(p.columns.size()));
-  }
-  return p;
-}
-
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t rank = static_cast<size_t>(std::ceil(q * static_cast<double>(v.size())));
-  return v[std::clamp<size_t>(rank, 1, v.size()) - 1];
-}
-
-std::string Cell(double v) { return std::isfinite(v) ? FormatNumber(v) : std::string(); }
-
-// Rounded for the Markdown table (the CSV keeps every digit).
-std::string Short(double v, int digits = 3) {
-  if (!std::isfinite(v)) return "-";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.*g", digits, v);
-  return b;
-}
-
-struct GroupStats {
-  std::string name;
-  int64_t runs = 0, converged = 0, diverged = 0;
-  std::vector<double> settling;
-  double worst_path_m = 0, worst_attitude_deg = 0;
-  // Worst first: diverged, then not converged (largest final error), then
-  // the slowest to settle.
-  std::vector<std::pair<std::tuple<int, double>, int64_t>> ranking;
-};
-
-std::vector<GroupStats> Summarize(const Parsed& p, const std::vector<int>& group_columns) {
-  const int conv = p.Column("converged"), settle = p.Column("settling_time_s"),
-            path = p.Column("max_path_error_m"), div = p.Column("diverged"),
-            fin = p.Column("final_position_error_m"), att = p.Column("max_attitude_error_deg"),
-            dtime = p.Column("diverged_time_s");
-  if (conv < 0 || settle < 0 || path < 0 || div < 0 || fin < 0 || att < 0 || dtime < 0)
-    throw InputError("the sweep CSV lacks the measure columns");
-  std::map<std::string, GroupStats> groups;
-  std::vector<std::string> order;
-  for (const auto& r : p.rows) {
-    auto Num = [&](int c) {
-      return CsvNumber(r[c], p.path + ": run " + r[0] + ", column " + p.columns[c]);
-    };
-    std::string name;
-    for (int c : group_columns) name += (name.empty() ? "" : " ") + r[c];
-    if (group_columns.empty()) name = "all";
-    if (!groups.count(name)) order.push_back(name);
-    GroupStats& g = groups[name];
-    g.name = name;
-    ++g.runs;
-    const bool converged = r[conv] == "1", diverged = r[div] == "1";
-    g.converged += converged;
-    g.diverged += diverged;
-    if (converged) g.settling.push_back(Num(settle));
-    if (!r[path].empty()) g.worst_path_m = std::max(g.worst_path_m, Num(path));
-    if (!r[att].empty()) g.worst_attitude_deg = std::max(g.worst_attitude_deg, Num(att));
-    const int64_t index = std::stoll(r[0]);
-    std::tuple<int, double> key =
-        diverged ? std::make_tuple(0, Num(dtime))
-        : !converged ? std::make_tuple(1, -Num(fin))
-                     : std::make_tuple(2, -Num(settle));
-    g.ranking.push_back({key, index});
-  }
-  std::vector<GroupStats> out;
-  for (const std::string& n : order) {
-    GroupStats g = groups[n];
-    std::sort(g.ranking.begin(), g.ranking.end());
-    out.push_back(std::move(g));
-  }
-  return out;
-}
-
-void WriteSummary(const std::string& dir, const std::string& group_label,
-                  const std::vector<GroupStats>& groups, const std::string& sweep_file,
-                  int64_t num_runs) {
-  std::string csv = CsvLine({group_label, "runs", "converged", "failure_rate", "diverged",
-                             "settling_median_s", "settling_p90_s", "settling_worst_s",
-                             "worst_path_error_m", "worst_attitude_error_deg"});
-  std::string md = "# Sweep summary\n\n`" + sweep_file + "`: " + std::to_string(num_runs) +
-                   " runs; roterr " + ROTERR_VERSION + " (" + ROTERR_GIT_REVISION + ") on " +
-                   CpuModelName() +
-                   ".\n\nFailure: not converged by the end (diverged runs included). Settling "
-                   "times over the converged runs.\n\n| " + group_label +
-                   " | runs | failure rate | diverged | settling median [s] | settling p90 [s] "
-                   "| settling worst [s] | worst path error [m] |\n|---|---:|---:|---:|---:|---:"
-                   "|---:|---:|\n";
-  for (const GroupStats& g : groups) {
-    const double failure = 1.0 - static_cast<double>(g.converged) / static_cast<double>(g.runs);
-    const double med = Percentile(g.settling, 0.5), p90 = Percentile(g.settling, 0.9),
-                 worst = g.settling.empty() ? NAN
-                                            : *std::max_element(g.settling.begin(),
-                                                                g.settling.end());
-    csv += CsvLine({g.name, std::to_string(g.runs), std::to_string(g.converged), Cell(failure),
-                    std::to_string(g.diverged), Cell(med), Cell(p90), Cell(worst),
-                    Cell(g.worst_path_m), Cell(g.worst_attitude_deg)});
-    char rate[32];
-    std::snprintf(rate, sizeof rate, "%.2f %%", 100 * failure);
-    md += "| " + g.name + " | " + std::to_string(g.runs) + " | " + rate + " | " +
-          std::to_string(g.diverged) + " | " + Short(med) + " | " + Short(p90) + " | " +
-          Short(worst) + " | " + Short(g.worst_path_m) + " |\n";
-  }
-  WriteFileAtomically(dir + "/summary.csv", csv);
-  WriteFileAtomically(dir + "/summary.md", md);
-}
-
-std::string SafeName(const std::string& s) {
-  std::string out;
-  for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) || c == '-' ? c : '_';
-  return out.empty() ? "all" : out;
-}
-
 // ------------------------------------------------------------------ options
 
 struct SweepOptions {
@@ -267,6 +88,7 @@ struct SweepOptions {
   int64_t limit = 0;
   int worst = 5;
   bool no_plot = false;
+  bool fresh_builds = false;
   std::string progress = "auto";
 };
 
@@ -303,33 +125,6 @@ std::pair<int, int> ParseShard(const std::string& s) {
   return {k, n};
 }
 
-// The columns a summary groups by: the named axis's, or metric.type's when
-// swept, or none.
-std::vector<int> GroupColumns(const Parsed& p, const std::string& group_by,
-                              std::string* label) {
-  std::vector<int> cols;
-  auto add_prefix = [&](const std::string& name) {
-    for (size_t i = 0; i < p.columns.size(); ++i)
-      if (p.columns[i] == name || p.columns[i].rfind(name + ".", 0) == 0)
-        cols.push_back(static_cast<int>(i));
-  };
-  if (!group_by.empty()) {
-    add_prefix(group_by);
-    if (cols.empty()) {
-      std::vector<std::string> axes;
-      const int first_measure = p.Column("converged");
-      for (int i = 1; i < first_measure; ++i) axes.push_back(p.columns[i]);
-      throw InputError("--group-by " + group_by + ": no such axis; the axes' columns are: " +
-                       JoinNames(axes));
-    }
-    *label = group_by;
-    return cols;
-  }
-  add_prefix("metric.type");
-  *label = cols.empty() ? "group" : "metric.type";
-  return cols;
-}
-
 uint64_t Fnv1a(const std::string& s, uint64_t h = 1469598103934665603ull) {
   for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
   return h;
@@ -363,97 +158,6 @@ ojson ResolvedAxes(const SweepSpec& spec) {
   return axes;
 }
 
-// The progress of a sweep: a bar on a terminal, else a line every 10 s.
-class Progress {
- public:
-  Progress(int64_t total, int64_t already, const std::string& mode)
-      : total_(total), done_(already), start_done_(already), start_(Clock::now()) {
-    bar_ = mode == "always" || (mode == "auto" && isatty(STDERR_FILENO) &&
-                                spdlog::get_level() <= spdlog::level::info);
-    quiet_ = mode == "never" || spdlog::get_level() > spdlog::level::info;
-    last_ = start_;
-  }
-  void Add() {
-    ++done_;
-    const auto now = Clock::now();
-    if (bar_) {
-      if (now - last_ < std::chrono::milliseconds(100) && done_ < total_) return;
-      Draw(now);
-    } else if (!quiet_ && now - last_ >= std::chrono::seconds(10)) {
-      spdlog::info("{} of {} runs ({})", done_, total_, Rate(now));
-      last_ = now;
-    }
-  }
-  void Finish() {
-    if (bar_ && drawn_) std::fputc('\n', stderr);
-  }
-
- private:
-  std::string Rate(Clock::time_point now) const {
-    const double s = std::chrono::duration<double>(now - start_).count();
-    const double rate = s > 0 ? static_cast<double>(done_ - start_done_) / s : 0;
-    const double eta = rate > 0 ? static_cast<double>(total_ - done_) / rate : NAN;
-    char b[96];
-    std::snprintf(b, sizeof b, "%.0f runs/s, ETA %s", rate,
-                  std::isfinite(eta) ? (eta < 120 ? (std::to_string(static_cast<int>(eta)) + " s")
-                                                  : (std::to_string(static_cast<int>(eta / 60)) +
-                                                     " min"))
-                                           .c_str()
-                                     : "-");
-    return b;
-  }
-  void Draw(Clock::time_point now) {
-    constexpr int kWidth = 30;
-    const double f = total_ > 0 ? static_cast<double>(done_) / static_cast<double>(total_) : 1;
-    const int full = static_cast<int>(f * kWidth);
-    std::string bar(full, '=');
-    if (full < kWidth) bar += '>' + std::string(kWidth - full - 1, ' ');
-    std::fprintf(stderr, "\r[%s] %lld/%lld runs  %s   ", bar.c_str(),
-                 static_cast<long long>(done_), static_cast<long long>(total_),
-                 Rate(now).c_str());
-    std::fflush(stderr);
-    drawn_ = true;
-    last_ = now;
-  }
-  int64_t total_, done_, start_done_;
-  Clock::time_point start_, last_;
-  bool bar_ = false, quiet_ = false, drawn_ = false;
-};
-
-// Writes the folder's summary, the worst runs' logs and the figures, from
-// its sweep.csv. `runner` is null when the sweep cannot be re-run (merge
-// without the sweep file): then no worst runs.
-void Finalize(const std::string& dir, const Table& table, const SweepRunner* runner,
-              const std::string& group_by, int worst, bool plot, const std::string& sweep_file,
-              int64_t num_runs, std::vector<std::string>* written) {
-  const Parsed p = Parse(table);
-  std::string label;
-  const std::vector<int> cols = GroupColumns(p, group_by, &label);
-  const std::vector<GroupStats> groups = Summarize(p, cols);
-  WriteSummary(dir, label, groups, sweep_file, num_runs);
-  written->push_back("summary.csv");
-  written->push_back("summary.md");
-  if (runner != nullptr && worst > 0) {
-    std::error_code ec;
-    fs::remove_all(dir + "/runs", ec);
-    int64_t n = 0;
-    for (const GroupStats& g : groups)
-      for (size_t k = 0; k < g.ranking.size() && k < static_cast<size_t>(worst); ++k) {
-        const int64_t index = g.ranking[k].second;
-        runner->RunLogged(index, dir + "/runs/" + SafeName(g.name) + "-worst" +
-                                     std::to_string(k + 1) + "-run" + std::to_string(index));
-        ++n;
-      }
-    written->push_back("runs/ (" + std::to_string(n) + " worst runs with full logs)");
-  }
-  if (plot) {
-    RunPlotScript("plot_sweep.py",
-                  {dir + "/sweep.csv", "--out", dir, "--group", label},
-                  JoinNames(*written) + " in " + dir);
-    written->push_back("figures (PNG + SVG)");
-  }
-}
-
 void WriteResultJson(const std::string& dir, ojson j) {
   WriteFileAtomically(dir + "/sweep.json", j.dump(2) + "\n");
 }
@@ -468,7 +172,7 @@ void Sweep(const SweepOptions& o) {
     throw InputError("--shard, --resume and --only are for runs without mpirun");
 
   const SweepSpec spec = LoadSweepFile(o.file, ParseSets(o.sets));
-  const SweepRunner runner(spec);
+  const SweepRunner runner(spec, o.fresh_builds);
   const int jobs = o.jobs > 0 ? o.jobs : CoreCount();
   if (o.jobs < 0) throw InputError("--jobs: must be at least 1, got " + std::to_string(o.jobs));
 
@@ -521,7 +225,7 @@ void Sweep(const SweepOptions& o) {
     if (old_id != id + " " + std::to_string(num_runs) + " " + o.shard)
       throw InputError("--resume: " + o.out + " holds another sweep (a different sweep file, "
                        "base, --set, --limit or --shard); start it in a new folder");
-    Table t = ReadTable(partial, true);
+    SweepTable t = ReadSweepTable(partial, true);
     if (t.header != header)
       throw InputError("--resume: " + partial + " has other columns than this sweep");
     lines = std::move(t.lines);
@@ -550,7 +254,7 @@ void Sweep(const SweepOptions& o) {
 
   std::FILE* out = std::fopen(partial.c_str(), "ab");
   if (out == nullptr) throw std::runtime_error("cannot append to " + partial);
-  Progress progress(static_cast<int64_t>(indices.size()),
+  SweepProgress progress(static_cast<int64_t>(indices.size()),
                     static_cast<int64_t>(indices.size() - todo.size()), o.progress);
   auto on_line = [&](int64_t i, const std::string& line) {
     if (std::fputs(line.c_str(), out) < 0 || std::fflush(out) != 0)
@@ -582,7 +286,7 @@ void Sweep(const SweepOptions& o) {
   }
 
   // Complete: sweep.csv sorted by run index, then the rest, sweep.json last.
-  Table table;
+  SweepTable table;
   table.path = o.out + "/sweep.csv";
   table.header = header;
   table.lines = lines;
@@ -593,7 +297,7 @@ void Sweep(const SweepOptions& o) {
   std::vector<std::string> written = {"sweep.csv (" + std::to_string(lines.size()) + " runs)"};
   const bool shard = !o.shard.empty();
   if (!shard)
-    Finalize(o.out, table, &runner, o.group_by, o.worst, !o.no_plot, o.file, num_runs,
+    FinalizeSweepFolder(o.out, table, &runner, o.group_by, o.worst, !o.no_plot, o.file, num_runs,
              &written);
 
   const double steps = static_cast<double>(ran) * static_cast<double>(runner.steps_per_run());
@@ -624,6 +328,10 @@ void Sweep(const SweepOptions& o) {
   j["steps_per_s"] = wall > 0 ? steps / wall : 0.0;
   j["steps_per_s_per_core"] = wall > 0 ? steps / wall / cores_used : 0.0;
   j["axes"] = ResolvedAxes(spec);
+  // The axes whose values each need a diagram build of their own (per
+  // thread); every other value is set on a clone of a build's context.
+  j["axes_that_rebuild"] = runner.rebuild_paths();
+  j["fresh_builds"] = o.fresh_builds;
   WriteResultJson(o.out, j);
   fs::remove(o.out + "/sweep.id", ec);
   folder.MarkComplete();
@@ -637,7 +345,7 @@ void Sweep(const SweepOptions& o) {
 
 void Merge(const MergeOptions& o) {
   if (o.dirs.empty()) throw InputError("sweep merge: name the shard folders");
-  Table all;
+  SweepTable all;
   all.path = o.out + "/sweep.csv";
   ojson first;
   std::set<std::string> shards;
@@ -663,7 +371,7 @@ void Merge(const MergeOptions& o) {
     const std::string shard = j.value("shard", "");
     if (!shard.empty() && !shards.insert(shard).second)
       throw InputError(dir + ": shard " + shard + " given twice");
-    Table t = ReadTable(dir + "/sweep.csv", false);
+    SweepTable t = ReadSweepTable(dir + "/sweep.csv", false);
     if (all.header.empty()) all.header = t.header;
     if (t.header != all.header) throw InputError(dir + "/sweep.csv: other columns than the rest");
     for (auto& [i, l] : t.lines)
@@ -706,7 +414,8 @@ void Merge(const MergeOptions& o) {
   }
   const std::string group_by =
       o.group_by.empty() ? first.value("group_by", std::string()) : o.group_by;
-  Finalize(o.out, all, runner.get(), group_by, o.worst, !o.no_plot, file, num_runs, &written);
+  FinalizeSweepFolder(o.out, all, runner.get(), group_by, o.worst, !o.no_plot, file, num_runs,
+                      &written);
   ojson j = first;
   j["shard"] = "";
   j["merged_from"] = o.dirs;
@@ -751,6 +460,9 @@ void AddSweepCommand(CLI::App& app) {
   cmd->add_option("--worst", s.worst, "re-run this many worst runs per group with full logs")
       ->capture_default_str();
   cmd->add_flag("--no-plot", s.no_plot, "skip the figures");
+  cmd->add_flag("--fresh-builds", s.fresh_builds,
+                "load and build every run's diagram afresh instead of starting it from a clone "
+                "of a build (slower; the same rows, as a check)");
   cmd->add_option("--progress", s.progress, "auto (a bar on a terminal), always, never")
       ->capture_default_str();
   auto* merge = cmd->add_subcommand(

@@ -166,6 +166,31 @@ TEST(MeasuresTest, SaturatedFractionOfOneSampleIsItsFlag) {
   EXPECT_EQ(free.Finish().saturated_fraction, 0.0);
 }
 
+// A value that is not finite in any entry of the position or either
+// rotation ends the run as not finite (the accumulator tests one sum per
+// sample and looks at the entries only when it is not finite); a huge but
+// finite position leaves the bound instead.
+TEST(MeasuresTest, EveryEntryThatIsNotFiniteIsCaught) {
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  for (double bad : {std::nan(""), double(INFINITY), -double(INFINITY)})
+    for (int k = 0; k < 21; ++k) {
+      MeasureAccumulator acc({}, kGoal, 0);
+      acc.Add(At(0, kGoal));
+      MeasureSample s = At(0.1, kGoal, I, I);
+      if (k < 3) s.p_W[k] = bad;
+      else if (k < 12) s.R_WB.data()[k - 3] = bad;
+      else s.R_WD.data()[k - 12] = bad;
+      EXPECT_FALSE(acc.Add(s)) << "entry " << k << " = " << bad;
+      const RunMeasures m = acc.Finish();
+      EXPECT_TRUE(m.diverged);
+      EXPECT_NE(m.diverged_reason.find("not finite"), std::string::npos) << m.diverged_reason;
+    }
+  MeasureAccumulator acc({}, kGoal, 0);
+  acc.Add(At(0, kGoal));
+  EXPECT_FALSE(acc.Add(At(0.1, Eigen::Vector3d(1e200, 0, 0))));
+  EXPECT_NE(acc.Finish().diverged_reason.find("left the bound"), std::string::npos);
+}
+
 TEST(MeasuresTest, LeavingTheBoundDivergesAndStops) {
   MeasureSettings s;
   s.bound_m = 10;

@@ -7,8 +7,10 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "roterr/sweep/sweep_runner.h"
 
@@ -66,8 +68,27 @@ TEST(SweepRunnerTest, MeasuresMatchTheRunsOwnLog) {
   const double final_error = std::hypot(v[x] - 3, v[x + 1] - 3, v[x + 2]);
   EXPECT_NEAR(m.final_position_error_m, final_error, 1e-12);
   EXPECT_NEAR(m.min_altitude_m, min_z, 1e-12);
+  // measures.json holds every measure of sweep.csv's row, by the same
+  // names, from the one list (RunMeasures::Fields).
   std::ifstream measures(dir + "/measures.json");
-  EXPECT_TRUE(measures.good());
+  ASSERT_TRUE(measures.good());
+  const nlohmann::json j = nlohmann::json::parse(measures);
+  const std::vector<std::string>& columns = RunMeasures::Columns();
+  ASSERT_EQ(j["measures"].size(), columns.size());
+  const std::vector<std::string> cells = m.Cells();
+  for (size_t i = 0; i < columns.size(); ++i) {
+    SCOPED_TRACE(columns[i]);
+    const nlohmann::json& v = j["measures"][columns[i]];
+    if (v.is_boolean()) {
+      EXPECT_EQ(cells[i], v.get<bool>() ? "1" : "0");
+    } else if (v.is_number()) {
+      EXPECT_EQ(std::stod(cells[i]), v.get<double>());
+    } else if (v.is_null()) {
+      EXPECT_EQ(cells[i], "");
+    } else {
+      EXPECT_EQ(cells[i], v.get<std::string>());
+    }
+  }
 }
 
 TEST(SweepRunnerTest, ADivergingRunIsARowNotTheEnd) {
@@ -117,6 +138,35 @@ TEST(SweepRunnerTest, StopEndsTheRunsEarly) {
   int n = 0;
   RunParallel(runner, {0, 1, 2, 3}, 1, &stop, [&](int64_t, const RunMeasures&) { ++n; });
   EXPECT_EQ(n, 0);
+}
+
+// Runs that differ only in values a context takes (a plant's initial
+// attitude, tunable gains and limits) start from clones of one build; each
+// equals, bit for bit, the run of a fresh build with all its values
+// (RunLogged loads and builds every run afresh). The metric's type needs a
+// build of its own.
+TEST(SweepRunnerTest, RunsFromClonesOfOneBuildAreFreshRuns) {
+  const SweepSpec spec = Load(R"([
+      {"path": "plant.initial_R_WB", "so3_uniform": {"count": 3, "seed": 7}},
+      {"path": "position_controller.kp_per_s2", "values": [[4, 4, 4], [9, 9, 9]]},
+      {"path": "attitude_command.thrust_max_N", "values": [6, 12]},
+      {"path": "metric.type", "values": ["E", "A"]}])");
+  const SweepRunner runner(spec);
+  EXPECT_EQ(runner.rebuild_paths(), std::vector<std::string>{"metric.type"});
+  ASSERT_EQ(spec.num_runs, 24);
+  std::set<std::string> distinct;
+  for (int64_t i = 0; i < spec.num_runs; ++i) {
+    const std::vector<std::string> cloned = runner.Run(i).Cells();
+    const std::string dir = std::string(TEST_WORK_DIR) + "/fresh/" + std::to_string(i);
+    EXPECT_EQ(cloned, runner.RunLogged(i, dir).Cells()) << "run " << i;
+    std::string row;
+    for (const std::string& c : cloned) row += c + ",";
+    distinct.insert(row);
+  }
+  // Every value took effect: no two runs gave the same measures.
+  EXPECT_EQ(distinct.size(), 24u);
+  // Running again (from the kept builds) gives the same rows.
+  EXPECT_EQ(runner.Run(5).Cells(), runner.Run(5).Cells());
 }
 
 TEST(SweepRunnerTest, AnInputErrorOfARunNamesIt) {

@@ -78,6 +78,12 @@ TEST(SweepCliTest, ShardsMergeIntoTheSingleProcessFile) {
   ASSERT_EQ(m.exit_code, 0) << m.err;
   EXPECT_EQ(ReadFile(dir / "m" / "sweep.csv"), ReadFile(dir / "all" / "sweep.csv"));
   EXPECT_EQ(ReadFile(dir / "m" / "summary.csv"), ReadFile(dir / "all" / "summary.csv"));
+  // Every run built afresh gives the same rows as runs from clones.
+  ASSERT_EQ(RunRoterr(dir, Quick(200) + " --fresh-builds --no-plot --worst 0 --out '" +
+                               (dir / "fresh").string() + "'")
+                .exit_code,
+            0);
+  EXPECT_EQ(ReadFile(dir / "fresh" / "sweep.csv"), ReadFile(dir / "all" / "sweep.csv"));
   // The same shard twice is refused.
   m = RunRoterr(dir, "sweep merge" + dirs + " '" + (dir / "shard1").string() +
                          "' --no-plot --out '" + (dir / "m2").string() + "'");
