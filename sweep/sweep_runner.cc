@@ -127,9 +127,22 @@ SweepRunner::Probe SweepRunner::MakeProbe(const DiagramSpec& d, const Diagram& d
   const BlockSpec& reference = BlockOfType(d, {"setpoint_reference"}, "set-point reference");
   p.goal_W = std::get<Eigen::VectorXd>(reference.params.Get("p_W"));
   p.goal_yaw = Real(reference, "yaw_rad");
-  const BlockSpec& plant =
-      BlockOfType(d, {"rigid_body_quadrotor_plant", "simbody_quadrotor_plant"}, "plant");
-  p.plant = plant.name;
+  // The plant by what it is (a QuadrotorPlant), not by its type's name,
+  // so a plant of one's own registry is measured as the shipped ones are.
+  const QuadrotorPlant* plant = nullptr;
+  for (const BlockSpec& b : d.blocks) {
+    const auto* q = dynamic_cast<const QuadrotorPlant*>(&diagram.GetSubsystem(b.name));
+    if (q == nullptr) continue;
+    if (plant != nullptr)
+      throw InputError(d.file + ": the sweep measures read one plant, but blocks '" + p.plant +
+                       "' and '" + b.name + "' are both quadrotor plants");
+    plant = q;
+    p.plant = b.name;
+  }
+  if (plant == nullptr)
+    throw InputError(d.file + ": the sweep measures need a quadrotor plant (a block such as "
+                              "rigid_body_quadrotor_plant or simbody_quadrotor_plant); the "
+                              "diagram has none");
   p.attitude_command = BlockOfType(d, {"attitude_command"}, "attitude command").name;
   p.attitude_controller = BlockOfType(d, {"attitude_controller"}, "attitude controller").name;
   const BlockSpec& mixer = BlockOfType(d, {"mixer"}, "mixer");
@@ -148,7 +161,7 @@ SweepRunner::Probe SweepRunner::MakeProbe(const DiagramSpec& d, const Diagram& d
   const MixerBlockParams& mp = mixer.params.get<MixerBlockParams>();
   // Rotor commands beyond the rotors' limits are cut: by a saturating
   // mixer, or by rotor-speed motors, whose speeds stay within the limits.
-  const QuadrotorParams& plant_vehicle = plant.params.get<QuadrotorPlantBlockParams>().vehicle;
+  const QuadrotorParams& plant_vehicle = plant->params();
   p.mixer_saturates = mp.mode == MixerParams::Mode::kSaturated ||
                       (plant_vehicle.motor_model == MotorModel::kRotorSpeed &&
                        plant_vehicle.motor_time_constant_s > 0);
@@ -195,7 +208,10 @@ SweepRunner::SweepRunner(const SweepSpec& spec, bool fresh_builds)
         const ParamSchema* schema = leaf != nullptr ? leaf->param_schema() : nullptr;
         const ParamSchema& given = d.GetBlock(block).params.schema();
         if (IsInitialStateField(key)) {
-          on_context = dynamic_cast<const QuadrotorPlant*>(leaf) != nullptr;
+          // A shipped plant's block: its initial state is the block's
+          // PlantInitialState (QuadrotorPlantBlockParams::initial).
+          on_context = dynamic_cast<const QuadrotorPlant*>(leaf) != nullptr &&
+                       d.GetBlock(block).params.type() == typeid(QuadrotorPlantBlockParams);
         } else if (schema != nullptr && schema->has_field(key) && given.has_field(key)) {
           const ParamField& f = schema->field(key);
           on_context = !f.structural && f.kind == given.field(key).kind;
