@@ -544,14 +544,15 @@ void AddControllers(BlockRegistry& r) {
   r.Add<AttitudeCommandParams>(
       "attitude_command",
       "Thrust vector f = a_des + g e3 to thrust, desired attitude R_WD (from z_D = "
-      "f/|f| and the desired yaw), desired body rate and acceleration. Set mass_kg "
-      "and gravity_mps2 to the vehicle's.",
+      "f/|f| and the desired yaw), desired body rate and acceleration. In a diagram "
+      "file mass_kg and gravity_mps2 follow the vehicle section.",
       [](const AttitudeCommandParams& p) { return std::make_unique<AttitudeCommand>(p); });
   r.AddAlias("attitude_command", "AttitudeCommand");
   r.Add<AttitudeControllerParams>(
       "attitude_controller",
       "alpha = -K_R e_R - K_w (w - w_des) + alpha_des, tau = J alpha + w x J w, with "
-      "e_R from the metric block wired in front. Set inertia_kgm2 to the vehicle's.",
+      "e_R from the metric block wired in front. In a diagram file inertia_kgm2 follows "
+      "the vehicle section.",
       [](const AttitudeControllerParams& p) {
         return std::make_unique<AttitudeController>(p);
       });
