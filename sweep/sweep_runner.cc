@@ -108,12 +108,10 @@ struct SweepRunner::Workspace {
 
 namespace {
 
-// A plant's initial state: construction parameters of the plant block
-// that a context sets directly (QuadrotorPlant::SetInitialState).
-bool IsInitialStateField(const std::string& key) {
-  return key == "initial_p_W" || key == "initial_v_W" || key == "initial_R_WB" ||
-         key == "initial_w_B" || key == "initial_rotor_thrust_N";
-}
+// A plant's initial state: the "initial_*" fields of a plant block's
+// QuadrotorPlantBlockParams (its PlantInitialState), which a context sets
+// directly (QuadrotorPlant::SetInitialState).
+bool IsInitialStateField(const std::string& key) { return key.rfind("initial_", 0) == 0; }
 
 // Builds kept per thread before they are dropped (an axis that rebuilds
 // every run would otherwise keep every build).
@@ -290,9 +288,13 @@ RunMeasures SweepRunner::RunOnClone(Workspace& ws, int64_t index) const {
     }
     const System& system = diagram.GetSubsystem(block);
     LeafContext& leaf = context->leaf(system);
+    // The constructor let initial_* fields here only for a plant whose
+    // block holds QuadrotorPlantBlockParams; any other block's are tunable.
+    const auto* plant = dynamic_cast<const QuadrotorPlant*>(&system);
+    const bool plant_block = plant != nullptr && params.type() == typeid(QuadrotorPlantBlockParams);
     bool initial = false;
     for (const DiagramOverride& o : overrides) {
-      if (IsInitialStateField(o.key)) {
+      if (plant_block && IsInitialStateField(o.key)) {
         initial = true;
       } else {
         try {
@@ -303,9 +305,7 @@ RunMeasures SweepRunner::RunOnClone(Workspace& ws, int64_t index) const {
         }
       }
     }
-    if (initial)
-      static_cast<const QuadrotorPlant&>(system).SetInitialState(
-          leaf, params.get<QuadrotorPlantBlockParams>().initial);
+    if (initial) plant->SetInitialState(leaf, params.get<QuadrotorPlantBlockParams>().initial);
   }
   Simulator sim(diagram, std::move(context), proto.spec.simulation.options());
   return Measure(&sim, proto.probe, proto.spec.simulation.duration_s);

@@ -193,6 +193,26 @@ TEST(CmdRunTest, BlocksListsTypesPortsAndParameters) {
   const auto plant = nlohmann::json::parse(Roterr(dir, "blocks --json simbody_quadrotor_plant").out);
   EXPECT_EQ(plant[0]["params"][0]["name"], "mass_kg");
   EXPECT_EQ(plant[0]["inputs"][1]["optional"], true);
+  EXPECT_EQ(plant[0]["params"][0]["from_vehicle"], true);
+  // What a context may not change is marked, in the listing and the JSON.
+  r = Roterr(dir, "blocks wind");
+  EXPECT_THAT(r.out, HasSubstr("period_s (real, s)  default 0.001, structural: fixed when the "
+                               "block is built"));
+  const auto wind = nlohmann::json::parse(Roterr(dir, "blocks --json wind").out);
+  EXPECT_EQ(wind[0]["params"][4]["name"], "period_s");
+  EXPECT_EQ(wind[0]["params"][4]["structural"], true);
+  // The schema is the whole file's: with a type or --json it is refused.
+  r = Roterr(dir, "blocks --schema");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["title"], "roterr diagram file, format version 1");
+  for (const char* bad : {"blocks --schema wind", "blocks --schema --json"}) {
+    r = Roterr(dir, bad);
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_THAT(r.err, HasSubstr("roterr blocks --schema prints the whole diagram-file schema: "
+                                 "give it no TYPE and no --json"))
+        << bad;
+    EXPECT_TRUE(r.out.empty()) << bad;
+  }
 }
 
 // Every number is checked the same way whatever its source: a file, a
