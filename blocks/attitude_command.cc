@@ -77,6 +77,11 @@ void AttitudeCommand::CalcCommand(const LeafContext& c, VectorOut command) const
   const DesiredRates r =
       DesiredRatesFromFlatOutputs(a_ref_->EvalFixed<3>(c) + g_W, j_->EvalFixed<3>(c),
                                   s_->EvalFixed<3>(c), yaw[0], yaw[1], yaw[2]);
+  if (r.w_D.isZero(0) && r.alpha_D.isZero(0)) {
+    // A set point: the rates are exactly zero in any frame.
+    Eigen::Map<Eigen::Matrix<double, 6, 1>>(command.data() + 9).setZero();
+    return;
+  }
   const Eigen::Matrix3d R_BD = R_WB.transpose() * R_WD;
   Eigen::Map<Eigen::Vector3d>(command.data() + 9) = R_BD * r.w_D;
   Eigen::Map<Eigen::Vector3d>(command.data() + 12) = R_BD * r.alpha_D;

@@ -28,13 +28,6 @@ Eigen::Matrix3d DesiredAttitudeFromThrustAndYaw(const Eigen::Vector3d& z_D_W,
   return R_WD;
 }
 
-Eigen::Vector3d ThrustDirection(const Eigen::Vector3d& f_W,
-                                const Eigen::Vector3d& z_B_W, double min_norm) {
-  const double n = f_W.norm();
-  if (!(n > min_norm)) return z_B_W;
-  return f_W / n;
-}
-
 DesiredRates DesiredRatesFromFlatOutputs(const Eigen::Vector3d& f_W,
                                          const Eigen::Vector3d& j_W,
                                          const Eigen::Vector3d& s_W,

@@ -18,10 +18,14 @@ Eigen::Matrix3d DesiredAttitudeFromThrustAndYaw(const Eigen::Vector3d& z_D_W,
 /// The thrust direction of a (mass-normalized) thrust vector f = a + g e3.
 /// When |f| is below `min_norm` the direction is undefined; the current
 /// body z axis `z_B_W` is returned, so a vanishing thrust command asks for no
-/// tilt change.
-Eigen::Vector3d ThrustDirection(const Eigen::Vector3d& f_W,
-                                const Eigen::Vector3d& z_B_W,
-                                double min_norm = 1e-9);
+/// tilt change. Inline: the attitude command calls it every control step.
+inline Eigen::Vector3d ThrustDirection(const Eigen::Vector3d& f_W,
+                                       const Eigen::Vector3d& z_B_W,
+                                       double min_norm = 1e-9) {
+  const double n = f_W.norm();
+  if (!(n > min_norm)) return z_B_W;
+  return f_W / n;
+}
 
 /// Desired body rate and angular acceleration (in the desired frame D) of
 /// R_WD(t) defined by the flat outputs: mass-normalized thrust vector

@@ -155,7 +155,9 @@ Eigen::Vector3d LogSO3(const Eigen::Matrix3d& R) {
 
 double WrapToPi(double angle_rad) {
   // std::remainder is exact and lands in [-pi, pi]; -pi is moved to pi so the
-  // range is the half-open (-pi, pi].
+  // range is the half-open (-pi, pi]. An angle already in that range is
+  // its own remainder (the quotient rounds to 0), returned without the call.
+  if (angle_rad > -kPi && angle_rad <= kPi) return angle_rad;
   double wrapped = std::remainder(angle_rad, 2.0 * kPi);
   if (wrapped <= -kPi) wrapped += 2.0 * kPi;
   return wrapped;

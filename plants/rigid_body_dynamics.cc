@@ -77,13 +77,6 @@ Eigen::Matrix3d RigidBodyRotationWB(const double* x) {
   return R;
 }
 
-Eigen::Vector3d RigidBodyZAxisW(const double* x) {
-  const double* q = x + RigidBodyState::kQuaternionWB;
-  const double w = q[0], a = q[1], b = q[2], c = q[3];
-  const double s = 2.0 / (w * w + a * a + b * b + c * c);
-  return Eigen::Vector3d(s * (a * c + w * b), s * (b * c - w * a), 1 - s * (a * a + b * b));
-}
-
 void CheckRotationMatrix(const char* who, const Eigen::Matrix3d& R) {
   const std::string problem = RotationProblem(R);
   if (problem.empty()) return;

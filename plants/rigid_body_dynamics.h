@@ -65,8 +65,14 @@ Eigen::Quaterniond RigidBodyQuaternionWB(const double* x);
 Eigen::Matrix3d RigidBodyRotationWB(const double* x);
 
 /// The body z axis in W, R_WB e3, from the quaternion in x (normalised):
-/// the only column of R_WB the thrust needs.
-Eigen::Vector3d RigidBodyZAxisW(const double* x);
+/// the only column of R_WB the thrust needs. Inline: the derivatives call
+/// it at every stage.
+inline Eigen::Vector3d RigidBodyZAxisW(const double* x) {
+  const double* q = x + RigidBodyState::kQuaternionWB;
+  const double w = q[0], a = q[1], b = q[2], c = q[3];
+  const double s = 2.0 / (w * w + a * a + b * b + c * c);
+  return Eigen::Vector3d(s * (a * c + w * b), s * (b * c - w * a), 1 - s * (a * a + b * b));
+}
 
 /// Writes a rigid-body state. R_WB must be a rotation matrix (orthonormal
 /// to 1e-6, det +1); throws InputError otherwise. The stored

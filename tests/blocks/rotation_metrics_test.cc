@@ -1,6 +1,7 @@
 #include "roterr/blocks/rotation_metrics.h"
 
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <iomanip>
 #include <limits>
@@ -200,6 +201,26 @@ TEST(WrapToPiTest, RangeIsHalfOpen) {
   EXPECT_NEAR(WrapToPi(-1.5 * kPi), 0.5 * kPi, 1e-15);
   EXPECT_NEAR(WrapToPi(2 * kPi + 0.1), 0.1, 1e-15);
   EXPECT_NEAR(WrapToPi(-2 * kPi - 0.1), -0.1, 1e-15);
+}
+
+TEST(WrapToPiTest, IsTheExactRemainderEverywhere) {
+  // The in-range shortcut must give the remainder's bits: angles on both
+  // sides of +-pi (one ulp apart), in range and far out, and non-finite ones.
+  auto reference = [](double a) {
+    double w = std::remainder(a, 2.0 * kPi);
+    if (w <= -kPi) w += 2.0 * kPi;
+    return w;
+  };
+  std::vector<double> angles = {kPi, -kPi, std::nextafter(kPi, 0.0), std::nextafter(kPi, 4.0),
+                                std::nextafter(-kPi, 0.0), std::nextafter(-kPi, -4.0), 0.0, -0.0,
+                                1e-300, -1e-300, 2 * kPi, -2 * kPi, 3 * kPi, 1e9};
+  for (int i = -4000; i <= 4000; ++i) angles.push_back(i * 1e-3 * kPi);
+  for (double a : angles) {
+    const double got = WrapToPi(a), want = reference(a);
+    EXPECT_EQ(std::memcmp(&got, &want, sizeof got), 0) << "angle " << a;
+  }
+  EXPECT_TRUE(std::isnan(WrapToPi(std::nan(""))));
+  EXPECT_TRUE(std::isnan(WrapToPi(std::numeric_limits<double>::infinity())));
 }
 
 TEST(EulerZYXTest, MatchesEq21AndRoundTrips) {
