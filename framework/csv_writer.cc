@@ -1,5 +1,6 @@
 #include "roterr/framework/csv_writer.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -110,7 +111,32 @@ void RemoveTemporaryFiles() noexcept {
     if (s.ready.load()) ::unlink(s.path);
 }
 
+namespace {
+// Writes `content` to an existing file that is not a regular one (a
+// terminal, a pipe, /dev/null) in place: renaming over it would replace the
+// device node with a regular file.
+void WriteInPlace(const std::string& path, const std::string& content) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) throw InputError("cannot write '" + path + "': " + std::strerror(errno));
+  errno = 0;
+  const bool wrote = std::fwrite(content.data(), 1, content.size(), f) == content.size() &&
+                     std::fflush(f) == 0;
+  const int write_errno = errno;
+  const bool closed = std::fclose(f) == 0;
+  if (!wrote || !closed)
+    throw InputError("cannot write '" + path + "': " +
+                     std::strerror(!wrote && write_errno ? write_errno : errno ? errno : EIO));
+}
+}  // namespace
+
 void WriteFileAtomically(const std::string& path, const std::string& content) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    if (S_ISDIR(st.st_mode))
+      throw InputError("cannot write '" + path + "': it is a folder; give a file name");
+    WriteInPlace(path, content);
+    return;
+  }
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   const WriteInFlight in_flight(tmp);
   {
@@ -119,8 +145,9 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
       throw InputError("cannot write '" + path + "': " + std::strerror(errno));
     out << content;
     out.flush();
+    if (out) out.close();  // a close can fail too (a full disk on NFS)
     if (!out) {
-      const std::string why = std::strerror(errno);
+      const std::string why = std::strerror(errno ? errno : EIO);
       std::remove(tmp.c_str());
       throw InputError("cannot write '" + path + "': " + why);
     }

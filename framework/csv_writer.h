@@ -8,8 +8,11 @@
 namespace roterr {
 
 /// Writes `content` to `path` through a temporary file in the same folder
-/// and a rename, so a reader never sees half a file. Throws InputError
-/// naming the path and the system's reason when it cannot.
+/// and a rename, so a reader never sees half a file. An existing path that
+/// is not a regular file (a device such as /dev/null or /dev/stdout, a
+/// pipe) is written in place instead, never replaced; a folder is refused.
+/// Every write and the close are checked: throws InputError naming the path
+/// and the system's reason when one fails.
 void WriteFileAtomically(const std::string& path, const std::string& content);
 
 /// For a program's SIGINT/SIGTERM handler, so that an interrupted run

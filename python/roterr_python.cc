@@ -121,10 +121,13 @@ py::array_t<double> MetricError(const std::string& name, const Array& R_WB, cons
   if (B.size() != D.size() && B.size() != 1 && D.size() != 1)
     throw InputError("R_WB holds " + std::to_string(B.size()) + " rotations and R_WD " +
                      std::to_string(D.size()) + "; give the same number, or one of either");
-  const size_t n = std::max(B.size(), D.size());
+  // One rotation on a side pairs with each of the other's, an empty batch
+  // included (NumPy's broadcasting): the result has the other's count.
+  const size_t n = B.size() == 1 ? D.size() : B.size();
   const bool single = B.single() && D.single();
   py::array_t<double> out(single ? std::vector<py::ssize_t>{3}
                                  : std::vector<py::ssize_t>{static_cast<py::ssize_t>(n), 3});
+  if (n == 0) return out;  // nothing to read: an empty batch has no element 0
   double* o = out.mutable_data();
   {
     py::gil_scoped_release release;

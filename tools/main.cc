@@ -4,7 +4,10 @@
 #include <signal.h>
 
 #include <csignal>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <iostream>
 #include <exception>
 #include <string>
 
@@ -79,6 +82,13 @@ int main(int argc, char** argv) {
     return e.code;
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
+    // --help and --version print to standard output: a failed write is an
+    // error there too.
+    std::cout.flush();
+    if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+      spdlog::error("cannot write standard output: {}", std::strerror(errno ? errno : EIO));
+      return 1;
+    }
     return code == 0 ? 0 : 2;
   } catch (const roterr::InputError& e) {
     spdlog::error("{}", e.what());

@@ -15,10 +15,19 @@ NumPy arrays. docs/python.md has the guide.
 import csv as _csv
 import io as _io
 import json as _json
+import math as _math
 import os as _os
 import tempfile as _tempfile
 
-from . import _core
+try:
+    from . import _core
+except ImportError as _e:  # the compiled part is missing: say how to build it
+    raise ImportError(
+        "roterr's compiled core (roterr/_core*.so) is not next to this __init__.py "
+        f"({_os.path.dirname(__file__)}): import the built package, not the source folder. "
+        "Build it with `cmake --preset release && cmake --build --preset release --target "
+        "roterr_python` (scripts/test.sh builds it too), then "
+        "PYTHONPATH=build/release/python /usr/bin/python3 (docs/python.md)") from _e
 from . import metrics
 from ._core import Diagram, InputError, SimulationError
 
@@ -27,6 +36,56 @@ git_revision = _core.git_revision
 
 __all__ = ["Diagram", "DiagramBuilder", "InputError", "SimulationError", "load_diagram",
            "load_diagram_string", "metrics", "reproduce", "simulate", "sweep", "__version__"]
+
+
+def _input_error(message, where=None):
+    e = InputError(message)
+    e.file, e.where, e.detail = None, where, message
+    return e
+
+
+def _non_finite_path(value, path):
+    """The JSON path of the first NaN or infinity in `value`, or None."""
+    if isinstance(value, float) and not _math.isfinite(value):
+        return path or "/"
+    if isinstance(value, dict):
+        for k, v in value.items():
+            found = _non_finite_path(v, f"{path}/{k}")
+            if found:
+                return found
+    if isinstance(value, (list, tuple)):
+        for i, v in enumerate(value):
+            found = _non_finite_path(v, f"{path}/{i}")
+            if found:
+                return found
+    return None
+
+
+def _json_text(value, what):
+    """`value` as JSON text; what JSON cannot hold (NaN, infinity, objects
+    that are not numbers, strings, lists or dicts) is an InputError naming
+    `what` and the value's JSON path."""
+    try:
+        return _json.dumps(value, allow_nan=False)
+    except ValueError:
+        where = _non_finite_path(value, "")
+        raise _input_error(f"{what}: {where} is not finite; JSON (and so a diagram) has no "
+                           "NaN or infinity", what) from None
+    except TypeError as e:
+        raise _input_error(f"{what}: {e}; give numbers, strings, lists or dicts", what) from None
+
+
+def _number(name, value, integer=False, allow_none=False):
+    """A numeric argument as float (or int), or a TypeError naming it."""
+    if value is None and allow_none:
+        return None
+    import numbers as _numbers
+
+    wanted = _numbers.Integral if integer else _numbers.Real
+    if isinstance(value, bool) or not isinstance(value, wanted):
+        kind = "an integer" if integer else "a number"
+        raise TypeError(f"{name}: expected {kind}, got {type(value).__name__} {value!r}")
+    return int(value) if integer else float(value)
 
 
 def _sets(set):
@@ -39,7 +98,7 @@ def _sets(set):
     for key, value in set.items():
         if not isinstance(key, str):
             raise TypeError(f"set: keys are 'block.key' strings, got {key!r}")
-        out.append(f"{key}={_json.dumps(value)}")
+        out.append(f"{key}={_json_text(value, 'set ' + key)}")
     return out
 
 
@@ -66,7 +125,7 @@ def load_diagram(path, set=None, metric=None, metric_block="metric"):
 def load_diagram_string(text, name="<string>", set=None):
     """load_diagram for diagram JSON in a string; `name` appears in errors."""
     if isinstance(text, dict):
-        text = _json.dumps(text)
+        text = _json_text(text, name)
     return _core.load_diagram_string(text, name, _sets(set))
 
 
@@ -80,7 +139,7 @@ def simulate(diagram, t_end=None):
     at once. Raises roterr.InputError for an input the run refuses and
     roterr.SimulationError when a value stops being finite.
     """
-    return _core.simulate(diagram, t_end)
+    return _core.simulate(diagram, _number("t_end", t_end, allow_none=True))
 
 
 def _table(text):
@@ -115,9 +174,12 @@ def sweep(sweep, jobs=0, set=None, limit=0):
         with _tempfile.TemporaryDirectory() as tmp:
             path = _os.path.join(tmp, "sweep.json")
             with open(path, "w") as f:
-                _json.dump(doc, f)
-            return _table(_core.sweep_csv(path, _sets(set), int(jobs), int(limit)))
-    return _table(_core.sweep_csv(_os.fspath(sweep), _sets(set), int(jobs), int(limit)))
+                f.write(_json_text(doc, "sweep"))
+            return _table(_core.sweep_csv(path, _sets(set), _number("jobs", jobs, integer=True),
+                                          _number("limit", limit, integer=True)))
+    return _table(_core.sweep_csv(_os.fspath(sweep), _sets(set),
+                                  _number("jobs", jobs, integer=True),
+                                  _number("limit", limit, integer=True)))
 
 
 def reproduce(out=None, plant="rigid_body", jobs=0):
@@ -125,7 +187,7 @@ def reproduce(out=None, plant="rigid_body", jobs=0):
     summary rows (the numbers of `roterr reproduce`'s summary.csv) as a list
     of dicts. plant: "rigid_body" (fast) or "simbody". out: a folder to
     also write the rows to, as summary.csv."""
-    rows = _core.reproduce(plant, int(jobs))
+    rows = _core.reproduce(plant, _number("jobs", jobs, integer=True))
     if out is not None:
         _os.makedirs(out, exist_ok=True)
         with open(_os.path.join(out, "summary.csv"), "w", newline="") as f:
@@ -175,7 +237,7 @@ class DiagramBuilder:
         return self
 
     def to_dict(self):
-        return _json.loads(_json.dumps(self._doc))
+        return _json.loads(_json_text(self._doc, "DiagramBuilder"))
 
     def build(self, name="<DiagramBuilder>", **simulation):
         """The Diagram; simulation settings (duration_s, step_s, integrator,
@@ -183,4 +245,4 @@ class DiagramBuilder:
         doc = self.to_dict()
         if simulation:
             doc["simulation"] = simulation
-        return load_diagram_string(_json.dumps(doc), name)
+        return load_diagram_string(_json_text(doc, name), name)

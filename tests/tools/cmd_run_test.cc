@@ -287,8 +287,9 @@ TEST(CmdRunTest, NumbersFromOptionsAreCheckedLikeNumbersFromFiles) {
 // died of SIGPIPE (exit 141).
 TEST(CmdRunTest, LostOutputIsAnErrorAndAClosedPipeIsNot) {
   const fs::path dir = WorkDir();
-  for (const std::string& cmd :
-       std::vector<std::string>{"blocks", "blocks mixer", "graph '" + kHover + "'"}) {
+  for (const std::string& cmd : std::vector<std::string>{
+           "blocks", "blocks mixer", "graph '" + kHover + "'", "--help", "sweep --help",
+           "--version"}) {
     const int status = std::system(("cd '" + dir.string() + "' && '" + std::string(ROTERR_EXE) +
                                     "' " + cmd + " > /dev/full 2> err.txt")
                                        .c_str());
@@ -305,6 +306,37 @@ TEST(CmdRunTest, LostOutputIsAnErrorAndAClosedPipeIsNot) {
   const int status = std::system(("cd '" + dir.string() + "' && bash -c \"" + pipeline + "\"").c_str());
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
   EXPECT_THAT(ReadFile(dir / "head.txt"), StartsWith("A_x,A_y,A_z,"));
+}
+
+// An output path that is not a regular file is written in place: a device
+// node stays a device node (renaming over it would replace it with a file),
+// a full device is an error, a folder is refused.
+TEST(CmdRunTest, OutputsToDevicesAndPipesAreWrittenInPlace) {
+  const fs::path dir = WorkDir();
+  Result r = Roterr(dir, "graph '" + kHover + "' --out /dev/full");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("cannot write '/dev/full': No space left on device"));
+  r = Roterr(dir, "graph '" + kHover + "' --out '" + dir.string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("it is a folder"));
+  // A pipe with a reader: the text arrives through it and it stays a pipe.
+  ASSERT_EQ(std::system(("mkfifo '" + (dir / "fifo").string() + "'").c_str()), 0);
+  const std::string reader =
+      "cat '" + (dir / "fifo").string() + "' > '" + (dir / "from_fifo.txt").string() + "' &";
+  r = roterr::testing::RunRoterr(dir, "graph '" + kHover + "' --out '" + (dir / "fifo").string() + "'", "",
+                reader);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(fs::status(dir / "fifo").type(), fs::file_type::fifo);
+  for (int i = 0; i < 100 && ReadFile(dir / "from_fifo.txt").find("}") == std::string::npos; ++i)
+    std::system("sleep 0.05");
+  EXPECT_THAT(ReadFile(dir / "from_fifo.txt"), StartsWith("digraph"));
+  // A copy of /dev/null (a character device; creating one needs root).
+  if (std::system(("cp -a /dev/null '" + (dir / "null").string() + "' 2>/dev/null").c_str()) ==
+      0) {
+    r = Roterr(dir, "graph '" + kHover + "' --out null");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(fs::status(dir / "null").type(), fs::file_type::character);
+  }
 }
 
 // Diagram files from pipes and standard input, like files.
