@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <exception>
 #include <mutex>
+#include <stdexcept>
+#include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -36,7 +39,18 @@ void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& task,
   };
   const size_t wanted = std::min<size_t>(static_cast<size_t>(std::max(1, jobs)), n);
   std::vector<std::thread> threads;
-  for (size_t t = 1; t < wanted; ++t) threads.emplace_back(worker);
+  threads.reserve(wanted);
+  try {
+    for (size_t t = 1; t < wanted; ++t) threads.emplace_back(worker);
+  } catch (const std::system_error& e) {
+    // Out of threads (a limit of the system or the user's): stop handing
+    // out tasks and end the ones started before saying so.
+    failed = true;
+    for (std::thread& t : threads) t.join();
+    throw std::runtime_error("cannot start thread " + std::to_string(threads.size() + 1) +
+                             " of the " + std::to_string(wanted) + " asked for (" + e.what() +
+                             "); ask for fewer with --jobs");
+  }
   worker();  // this thread works too
   for (std::thread& t : threads) t.join();
   if (error) std::rethrow_exception(error);

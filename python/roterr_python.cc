@@ -144,6 +144,13 @@ py::array_t<double> MetricError(const std::string& name, const Array& R_WB, cons
   return out;
 }
 
+// KeyboardInterrupt inside Python code the simulator called: a
+// SimulationError so that the simulator passes it on untouched, turned back
+// into KeyboardInterrupt at the module's edge.
+struct PythonKeyboardInterrupt : SimulationError {
+  PythonKeyboardInterrupt() : SimulationError("KeyboardInterrupt") {}
+};
+
 // A metric written in Python: e_R_B = f(R_WB, R_WD), 3x3 NumPy arrays in,
 // three numbers out. Each evaluation takes the GIL, so it is slow (docs/
 // python.md measures it); for prototyping a metric before writing it in C++.
@@ -175,6 +182,9 @@ class PythonMetric final : public LeafSystem {
     try {
       out = f_(to_numpy(B), to_numpy(D));
     } catch (py::error_already_set& err) {
+      // Ctrl-C stays Ctrl-C: raised again as KeyboardInterrupt, not a
+      // failed run.
+      if (err.matches(PyExc_KeyboardInterrupt)) throw PythonKeyboardInterrupt();
       throw SimulationError("block '" + PathName() + "': the Python metric raised " +
                             std::string(err.what()));
     }
@@ -253,9 +263,19 @@ py::dict Simulate(const PyDiagram& d, py::object t_end) {
   return out;
 }
 
+// jobs: 0 (every core) to kMaxJobs, as the CLI's --jobs.
+void CheckJobs(int jobs) {
+  if (jobs < 0 || jobs > kMaxJobs)
+    throw InputError("jobs: must be from 0 (every core) to " + std::to_string(kMaxJobs) +
+                     ", got " + std::to_string(jobs));
+}
+
 // The sweep's rows as CSV text (the bytes `roterr sweep` writes).
 std::string SweepCsv(const std::string& path, const std::vector<std::string>& sets, int jobs,
                      int64_t limit) {
+  CheckJobs(jobs);
+  if (limit < 0) throw InputError("limit: must be 0 (every run) or more, got " +
+                                  std::to_string(limit));
   const SweepSpec spec = LoadSweepFile(path, Overrides(sets));
   const SweepRunner runner(spec);
   const int64_t n = limit > 0 ? std::min(limit, spec.num_runs) : spec.num_runs;
@@ -274,6 +294,7 @@ std::string SweepCsv(const std::string& path, const std::vector<std::string>& se
 }
 
 py::list Reproduce(const std::string& plant_name, int jobs) {
+  CheckJobs(jobs);
   PlantType plant;
   if (plant_name == "rigid_body") {
     plant = PlantType::kRigidBody;
@@ -328,6 +349,8 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
+    } catch (const PythonKeyboardInterrupt&) {
+      PyErr_SetNone(PyExc_KeyboardInterrupt);
     } catch (const DiagramError& e) {
       py::object exc = py::handle(input_error.ptr())(e.what());
       exc.attr("file") = e.file();

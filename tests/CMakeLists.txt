@@ -160,6 +160,14 @@ target_compile_definitions(sweep_cli_test PRIVATE
   TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/sweep_cli")
 add_dependencies(sweep_cli_test roterr)
 
+# `roterr sweep` against hostile input, one test per class.
+roterr_add_test(sweep_input_cli_test tools/cmd_sweep_input_test.cc)
+target_compile_definitions(sweep_input_cli_test PRIVATE
+  ROTERR_EXE="$<TARGET_FILE:roterr>"
+  ROTERR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/sweep_input")
+add_dependencies(sweep_input_cli_test roterr)
+
 # The same sweep under mpirun on 2 ranks gives the threaded run's bytes.
 if(ROTERR_HAVE_MPI)
   add_test(NAME sweep_mpi

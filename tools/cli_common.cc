@@ -1,5 +1,8 @@
 #include "roterr/tools/cli_common.h"
 
+#include <charconv>
+#include <CLI/CLI.hpp>
+
 #include <signal.h>
 #include <unistd.h>
 
@@ -24,6 +27,56 @@ void EnsureDirectory(const std::string& dir) {
   if (ec || !std::filesystem::is_directory(dir))
     throw InputError("cannot create output folder '" + dir + "': " +
                      (ec ? ec.message() : "a file of that name exists"));
+}
+
+int64_t ParseWholeNumber(const std::string& text, const std::string& option, int64_t min,
+                         int64_t max) {
+  const std::string range =
+      max == std::numeric_limits<int64_t>::max()
+          ? "a whole number >= " + std::to_string(min)
+          : "a whole number from " + std::to_string(min) + " to " + std::to_string(max);
+  int64_t v = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (text.empty() || ptr != end || ec == std::errc::invalid_argument)
+    throw InputError(option + ": '" + text + "' is not " + range);
+  if (ec == std::errc::result_out_of_range || v < min || v > max)
+    throw InputError(option + ": " + text + " is out of range; give " + range);
+  return v;
+}
+
+CLI::Option* AddWholeNumberOption(CLI::App* cmd, const std::string& name, int64_t* value,
+                                  const std::string& description, int64_t min, int64_t max,
+                                  bool* given) {
+  const std::string option = name.substr(name.rfind(',') == std::string::npos
+                                             ? 0
+                                             : name.rfind(',') + 1);
+  return cmd
+      ->add_option_function<std::string>(
+          name,
+          [=](const std::string& text) {
+            *value = ParseWholeNumber(text, option, min, max);
+            if (given != nullptr) *given = true;
+          },
+          description)
+      ->type_name("N");
+}
+
+CLI::Option* AddWholeNumberOption(CLI::App* cmd, const std::string& name, int* value,
+                                  const std::string& description, int64_t min, int64_t max,
+                                  bool* given) {
+  const std::string option = name.substr(name.rfind(',') == std::string::npos
+                                             ? 0
+                                             : name.rfind(',') + 1);
+  return cmd
+      ->add_option_function<std::string>(
+          name,
+          [=](const std::string& text) {
+            *value = static_cast<int>(ParseWholeNumber(text, option, min, max));
+            if (given != nullptr) *given = true;
+          },
+          description)
+      ->type_name("N");
 }
 
 int CoreCount() {

@@ -1,8 +1,33 @@
 #pragma once
 
+#include <cstdint>
+#include <limits>
 #include <string>
 
+namespace CLI {
+class App;
+class Option;
+}  // namespace CLI
+
 namespace roterr::cli {
+
+/// A whole number given to `option`: an optional '-' and digits, nothing
+/// else (no sign '+', no spaces, no fraction, no exponent), from `min` to
+/// `max`. Throws InputError naming the option, the text and the range: a
+/// count that would silently mean something else (a saturated 20-digit
+/// index, a negative count) never reaches the command.
+int64_t ParseWholeNumber(const std::string& text, const std::string& option, int64_t min,
+                         int64_t max = std::numeric_limits<int64_t>::max());
+
+/// Adds an integer option read with ParseWholeNumber into *value; *given
+/// (when not null) says whether it was on the command line.
+CLI::Option* AddWholeNumberOption(CLI::App* cmd, const std::string& name, int64_t* value,
+                                  const std::string& description, int64_t min,
+                                  int64_t max = std::numeric_limits<int64_t>::max(),
+                                  bool* given = nullptr);
+CLI::Option* AddWholeNumberOption(CLI::App* cmd, const std::string& name, int* value,
+                                  const std::string& description, int64_t min, int64_t max,
+                                  bool* given = nullptr);
 
 /// Creates `dir` (and parents); throws InputError naming it if it cannot.
 void EnsureDirectory(const std::string& dir);

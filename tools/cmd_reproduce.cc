@@ -17,6 +17,7 @@
 #include "roterr/diagrams/paper_diagrams.h"
 #include "roterr/diagrams/paper_experiments.h"
 #include "roterr/framework/csv_writer.h"
+#include "roterr/framework/parallel_for.h"
 #include "roterr/version.h"
 #include "roterr/tools/cli_common.h"
 #include "roterr/tools/commands.h"
@@ -392,10 +393,9 @@ void AddReproduceCommand(CLI::App& app) {
   cmd->add_option("--diagrams", o.diagrams,
                   "folder of the experiment files (default: the installed "
                   "share/roterr/paper, else diagrams/paper of the source tree)");
-  cmd->add_option("--jobs", o.jobs,
-                  "parallel runs (0: one per core; never more than the runs)")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 1024));
+  AddWholeNumberOption(cmd, "--jobs", &o.jobs,
+                       "parallel runs (default, or 0: one per core; never more than the runs)",
+                       0, kMaxJobs);
   cmd->add_flag("!--no-plot", o.plot, "skip the figures");
   cmd->add_flag("--view", o.view, "also write the browser replay, OUT/view/index.html");
   cmd->add_option("--report", o.report,

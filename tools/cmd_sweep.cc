@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -23,6 +24,7 @@
 #include <spdlog/spdlog.h>
 
 #include "roterr/framework/csv_writer.h"
+#include "roterr/framework/parallel_for.h"
 #include "roterr/framework/parameters.h"
 #include "roterr/sweep/sweep_runner.h"
 #include "roterr/sweep/sweep_spec.h"
@@ -84,8 +86,9 @@ struct SweepOptions {
   std::string group_by;
   bool resume = false;
   std::string shard;
-  int64_t only = -1;
-  int64_t limit = 0;
+  int64_t only = 0;
+  bool only_given = false;
+  int64_t limit = 0;  // 0: every run (--limit itself is at least 1)
   int worst = 5;
   bool no_plot = false;
   bool fresh_builds = false;
@@ -109,20 +112,12 @@ std::vector<DiagramOverride> ParseSets(const std::vector<std::string>& sets) {
 // "K/N" with 1 <= K <= N.
 std::pair<int, int> ParseShard(const std::string& s) {
   const size_t slash = s.find('/');
-  int k = 0, n = 0;
-  try {
-    if (slash == std::string::npos) throw std::invalid_argument("");
-    size_t used = 0;
-    k = std::stoi(s.substr(0, slash), &used);
-    if (used != slash) throw std::invalid_argument("");
-    n = std::stoi(s.substr(slash + 1), &used);
-    if (used != s.size() - slash - 1) throw std::invalid_argument("");
-  } catch (const std::exception&) {
+  if (slash == std::string::npos)
     throw InputError("--shard: '" + s + "' is not K/N (for example 1/4)");
-  }
-  if (n < 1 || k < 1 || k > n)
-    throw InputError("--shard " + s + ": needs 1 <= K <= N");
-  return {k, n};
+  const int64_t k = ParseWholeNumber(s.substr(0, slash), "--shard " + s + ": K", 1, 1 << 20);
+  const int64_t n = ParseWholeNumber(s.substr(slash + 1), "--shard " + s + ": N", 1, 1 << 20);
+  if (k > n) throw InputError("--shard " + s + ": needs 1 <= K <= N");
+  return {static_cast<int>(k), static_cast<int>(n)};
 }
 
 uint64_t Fnv1a(const std::string& s, uint64_t h = 1469598103934665603ull) {
@@ -168,15 +163,14 @@ void Sweep(const SweepOptions& o) {
   struct MpiGuard {
     ~MpiGuard() { MpiStop(); }
   } mpi_guard;
-  if (ranks > 1 && (!o.shard.empty() || o.resume || o.only >= 0))
+  if (ranks > 1 && (!o.shard.empty() || o.resume || o.only_given))
     throw InputError("--shard, --resume and --only are for runs without mpirun");
 
   const SweepSpec spec = LoadSweepFile(o.file, ParseSets(o.sets));
   const SweepRunner runner(spec, o.fresh_builds);
   const int jobs = o.jobs > 0 ? o.jobs : CoreCount();
-  if (o.jobs < 0) throw InputError("--jobs: must be at least 1, got " + std::to_string(o.jobs));
 
-  if (o.only >= 0) {
+  if (o.only_given) {
     if (o.only >= spec.num_runs)
       throw InputError("--only " + std::to_string(o.only) + ": the sweep has runs 0 to " +
                        std::to_string(spec.num_runs - 1));
@@ -199,7 +193,6 @@ void Sweep(const SweepOptions& o) {
   }
   int64_t num_runs = spec.num_runs;
   if (o.limit > 0) num_runs = std::min(num_runs, o.limit);
-  if (o.limit < 0) throw InputError("--limit: must be positive");
   std::vector<int64_t> indices = ShardIndices(num_runs, shard_k, shard_n);
   const std::string id = SweepId(spec, o.sets);
   const std::string header = runner.HeaderLine();
@@ -251,6 +244,9 @@ void Sweep(const SweepOptions& o) {
   if (o.resume)
     spdlog::info("resuming: {} of {} runs done, {} to go", indices.size() - todo.size(),
                  indices.size(), todo.size());
+  // Never more threads than runs: what sweep.json records is what ran.
+  const int threads = static_cast<int>(
+      std::min<int64_t>(jobs, std::max<int64_t>(1, static_cast<int64_t>(todo.size()))));
 
   std::FILE* out = std::fopen(partial.c_str(), "ab");
   if (out == nullptr) throw std::runtime_error("cannot append to " + partial);
@@ -267,9 +263,9 @@ void Sweep(const SweepOptions& o) {
   {
     InterruptScope interrupts;
     if (ranks > 1) {
-      RunOverRanks(runner, todo, jobs, on_line);
+      RunOverRanks(runner, todo, threads, on_line);
     } else {
-      RunParallel(runner, todo, jobs, &g_stop,
+      RunParallel(runner, todo, threads, &g_stop,
                   [&](int64_t i, const RunMeasures& m) { on_line(i, runner.RowLine(i, m)); });
     }
   }
@@ -301,7 +297,7 @@ void Sweep(const SweepOptions& o) {
              &written);
 
   const double steps = static_cast<double>(ran) * static_cast<double>(runner.steps_per_run());
-  const int cores_used = std::min(jobs, CoreCount()) * ranks;
+  const int cores_used = std::min(threads, CoreCount()) * ranks;
   ojson j;
   j["format"] = kResultFormat;
   j["roterr_version"] = ROTERR_VERSION;
@@ -321,7 +317,7 @@ void Sweep(const SweepOptions& o) {
   j["runs_in_file"] = lines.size();
   j["shard"] = shard ? o.shard : "";
   j["processes"] = ranks;
-  j["threads_per_process"] = jobs;
+  j["threads_per_process"] = threads;
   j["runs_this_time"] = ran;
   j["wall_time_s"] = wall;
   j["runs_per_s"] = wall > 0 ? ran / wall : 0.0;
@@ -338,7 +334,7 @@ void Sweep(const SweepOptions& o) {
   written.push_back("sweep.json");
   spdlog::info("{} runs in {:.1f} s on {} process(es) x {} thread(s): {:.0f} runs/s, {:.3g} "
                "steps/s ({:.3g} per core)",
-               ran, wall, ranks, jobs, ran / std::max(wall, 1e-9), steps / std::max(wall, 1e-9),
+               ran, wall, ranks, threads, ran / std::max(wall, 1e-9), steps / std::max(wall, 1e-9),
                steps / std::max(wall, 1e-9) / cores_used);
   spdlog::info("wrote {} in {}", JoinNames(written), o.out);
 }
@@ -442,7 +438,9 @@ void AddSweepCommand(CLI::App& app) {
                   "override on the base diagram, after the file's \"set\": block.param=value; "
                   "repeatable")
       ->type_name("BLOCK.PARAM=VALUE");
-  cmd->add_option("-j,--jobs", s.jobs, "threads (default: every core)");
+  AddWholeNumberOption(cmd, "-j,--jobs", &s.jobs,
+                       "threads (default, or 0: every core; never more than the runs)", 0,
+                       kMaxJobs);
   cmd->add_option("--group-by", s.group_by,
                   "axis the summary groups by (default: metric.type when it is swept)");
   cmd->add_flag("--resume", s.resume,
@@ -451,14 +449,15 @@ void AddSweepCommand(CLI::App& app) {
                   "run only shard K of N (every N-th chunk of 64 runs from the K-th, 1 <= K <= "
                   "N); join the folders with `roterr sweep merge`")
       ->type_name("K/N");
-  cmd->add_option("--only", s.only,
-                  "run only this run index, with the base diagram's full log, into "
-                  "--out/run<index>/")
+  AddWholeNumberOption(cmd, "--only", &s.only,
+                       "run only this run index, with the base diagram's full log, into "
+                       "--out/run<index>/",
+                       0, std::numeric_limits<int64_t>::max(), &s.only_given)
       ->type_name("INDEX");
-  cmd->add_option("--limit", s.limit, "run only the first N runs (a quick look)")
-      ->type_name("N");
-  cmd->add_option("--worst", s.worst, "re-run this many worst runs per group with full logs")
-      ->capture_default_str();
+  AddWholeNumberOption(cmd, "--limit", &s.limit, "run only the first N runs (a quick look)", 1);
+  AddWholeNumberOption(cmd, "--worst", &s.worst,
+                       "re-run this many worst runs per group with full logs (default 5)", 0,
+                       1000);
   cmd->add_flag("--no-plot", s.no_plot, "skip the figures");
   cmd->add_flag("--fresh-builds", s.fresh_builds,
                 "load and build every run's diagram afresh instead of starting it from a clone "
@@ -470,8 +469,8 @@ void AddSweepCommand(CLI::App& app) {
   merge->add_option("dirs", m.dirs, "the shard folders")->required();
   merge->add_option("--out", m.out, "output folder")->required();
   merge->add_option("--group-by", m.group_by, "axis the summary groups by");
-  merge->add_option("--worst", m.worst, "re-run this many worst runs per group")
-      ->capture_default_str();
+  AddWholeNumberOption(merge, "--worst", &m.worst,
+                       "re-run this many worst runs per group (default 5)", 0, 1000);
   merge->add_flag("--no-plot", m.no_plot, "skip the figures");
   merge->callback([]() { Merge(m); });
   cmd->callback([cmd, merge]() {

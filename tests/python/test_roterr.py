@@ -9,6 +9,7 @@ import os
 import pathlib
 import resource
 import subprocess
+import sys
 import threading
 
 import numpy as np
@@ -222,3 +223,60 @@ def test_a_python_metric_that_fails_is_named():
         roterr.simulate(d, t_end=0.1)
     with pytest.raises(roterr.InputError, match="callable"):
         roterr.load_diagram(EXP2, set=RIGID, metric=3)
+
+
+def test_empty_batches_give_empty_results():
+    # Before: element 0 of the empty array was read (valgrind: invalid read).
+    for R_WB, R_WD in [(np.zeros((0, 4)), np.zeros((0, 4))),
+                       (np.zeros((0, 3, 3)), np.zeros((0, 3, 3))),
+                       (np.eye(3), np.zeros((0, 3, 3))),
+                       (np.zeros((0, 4)), [1.0, 0, 0, 0])]:
+        e = roterr.metrics.error("G", R_WB, R_WD)
+        assert e.shape == (0, 3)
+    with pytest.raises(roterr.InputError, match="R_WB holds 0 rotations and R_WD 2"):
+        roterr.metrics.error("G", np.zeros((0, 4)), np.tile([1.0, 0, 0, 0], (2, 1)))
+
+
+def test_values_json_cannot_hold_are_named():
+    with pytest.raises(roterr.InputError, match=r"set metric.kp: / is not finite"):
+        roterr.load_diagram(EXP2, set={"metric.kp": float("nan")})
+    doc = json.loads(EXP2.read_text())
+    doc["blocks"][0]["params"]["yaw_rad"] = float("inf")
+    with pytest.raises(roterr.InputError, match=r"/blocks/0/params/yaw_rad is not finite"):
+        roterr.load_diagram_string(doc, "mine.json")
+    with pytest.raises(TypeError, match=r"t_end: expected a number, got str '5'"):
+        roterr.simulate(roterr.load_diagram(EXP2, set=RIGID), t_end="5")
+    with pytest.raises(TypeError, match="jobs: expected an integer, got float"):
+        roterr.sweep(SOURCE / "diagrams/sweeps/gains.json", jobs=1.5, limit=1)
+
+
+def test_thread_counts_are_checked():
+    with pytest.raises(roterr.InputError, match="jobs: must be from 0 .* to 1024, got 100000"):
+        roterr.sweep(SOURCE / "diagrams/sweeps/gains.json", jobs=100000, limit=1)
+    with pytest.raises(roterr.InputError, match="jobs: must be from 0"):
+        roterr.reproduce(jobs=-1)
+    with pytest.raises(roterr.InputError, match="limit: must be 0"):
+        roterr.sweep(SOURCE / "diagrams/sweeps/gains.json", limit=-5)
+
+
+def test_ctrl_c_in_a_python_metric_stays_keyboard_interrupt():
+    def interrupted(R_WB, R_WD):
+        raise KeyboardInterrupt
+
+    d = roterr.load_diagram(EXP2, set=RIGID, metric=interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        roterr.simulate(d, t_end=0.1)
+
+
+def test_a_missing_compiled_core_says_how_to_build_it(tmp_path):
+    # The package's Python files without _core*.so, as from the source folder.
+    pkg = tmp_path / "roterr"
+    pkg.mkdir()
+    here = pathlib.Path(roterr.__file__).parent
+    for f in ("__init__.py", "metrics.py"):
+        (pkg / f).write_text((here / f).read_text())
+    r = subprocess.run([sys.executable, "-c", "import roterr"], cwd=tmp_path,
+                       capture_output=True, text=True)
+    assert r.returncode != 0
+    assert "compiled core" in r.stderr and "--target roterr_python" in r.stderr
+    assert "circular import" not in r.stderr.splitlines()[-1]
