@@ -636,28 +636,15 @@ void ApplyParamOverrides(const std::vector<DiagramOverride>& overrides,
 DiagramSpec LoadDiagramFile(const std::string& path, const LoadOptions& options) {
   // "-" is standard input; pipes and /dev/stdin are read as streams (no
   // size known up front), so the size limit is checked while reading.
-  const bool stdin_input = path == "-";
-  const std::string name = stdin_input ? "<stdin>" : path;
-  std::error_code ec;
-  if (!stdin_input && std::filesystem::is_directory(path, ec))
-    throw DiagramError(name, "", "is a folder, not a diagram file");
-  std::ifstream file;
-  if (!stdin_input) {
-    file.open(path, std::ios::binary);
-    if (!file) throw DiagramError(name, "", std::string("cannot open: ") + std::strerror(errno));
-  }
-  std::istream& in = stdin_input ? std::cin : file;
+  const std::string name = path == "-" ? "<stdin>" : path;
   std::string text;
-  char buffer[65536];
-  while (in.read(buffer, sizeof(buffer)) || in.gcount() > 0) {
-    text.append(buffer, static_cast<size_t>(in.gcount()));
-    if (text.size() > kMaxDiagramFileBytes)
-      throw DiagramError(name, "",
-                         "the file has more than " + std::to_string(kMaxDiagramFileBytes) +
-                             " bytes; a diagram file may have at most that");
+  if (std::string problem = ReadFileBounded(path, kMaxDiagramFileBytes, &text);
+      !problem.empty()) {
+    if (problem == "is a folder") problem = "is a folder, not a diagram file";
+    throw DiagramError(name, "", problem + (problem.rfind("has more", 0) == 0
+                                                ? "; a diagram file may have at most that"
+                                                : ""));
   }
-  if (in.bad())
-    throw DiagramError(name, "", std::string("cannot read the file: ") + std::strerror(errno));
   return LoadDiagramString(text, name, options);
 }
 

@@ -10,7 +10,9 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <string>
 
 #include "roterr/framework/errors.h"
@@ -128,6 +130,30 @@ void WriteInPlace(const std::string& path, const std::string& content) {
                      std::strerror(!wrote && write_errno ? write_errno : errno ? errno : EIO));
 }
 }  // namespace
+
+std::string ReadFileBounded(const std::string& path, size_t max_bytes, std::string* text) {
+  text->clear();
+  const bool stdin_input = path == "-";
+  std::error_code ec;
+  if (!stdin_input && std::filesystem::is_directory(path, ec)) return "is a folder";
+  std::ifstream file;
+  if (!stdin_input) {
+    file.open(path, std::ios::binary);
+    if (!file) return std::string("cannot open: ") + std::strerror(errno);
+  }
+  std::istream& in = stdin_input ? std::cin : file;
+  char buffer[65536];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    text->append(buffer, static_cast<size_t>(in.gcount()));
+    if (text->size() > max_bytes) {
+      text->clear();
+      return "has more than " + std::to_string(max_bytes) + " bytes (" +
+             std::to_string(max_bytes >> 20) + " MiB)";
+    }
+  }
+  if (in.bad()) return std::string("cannot read: ") + std::strerror(errno);
+  return "";
+}
 
 void WriteFileAtomically(const std::string& path, const std::string& content) {
   struct stat st;

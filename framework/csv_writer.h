@@ -15,6 +15,13 @@ namespace roterr {
 /// and the system's reason when one fails.
 void WriteFileAtomically(const std::string& path, const std::string& content);
 
+/// Reads all of `path` ("-": standard input) into *text if it has at most
+/// `max_bytes`, reading no further than that, so an endless stream in a
+/// file's place (a pipe, /dev/zero) is stopped. Returns "" on success, else
+/// why not, for the caller's message: "is a folder", "cannot open: <the
+/// system's reason>", "has more than <max_bytes> bytes", "cannot read: ...".
+std::string ReadFileBounded(const std::string& path, size_t max_bytes, std::string* text);
+
 /// For a program's SIGINT/SIGTERM handler, so that an interrupted run
 /// leaves no half-written `*.tmp.<pid>` file behind: from now on no
 /// WriteFileAtomically creates a file (a call that starts waits to be

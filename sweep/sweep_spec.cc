@@ -1,5 +1,7 @@
 #include "roterr/sweep/sweep_spec.h"
 
+#include "roterr/framework/csv_writer.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -38,6 +40,7 @@ class SweepReader {
       : file_(std::move(file)), extra_(extra) {}
 
   SweepSpec Read(const std::string& text) {
+    spec_.text = text;
     const json root = internal::ParseStrict(text, file_, "");
     if (!root.is_object()) Fail("", "a sweep file is a JSON object, got " + JsonKind(root));
     Keys(root, "", {"$schema", "format", "version", "description", "base", "set", "axes",
@@ -66,6 +69,16 @@ class SweepReader {
     const json& axes = Required(root, "axes", "", "the list of axes");
     if (!axes.is_array() || axes.empty())
       Fail("/axes", "must be a non-empty list of axes, got " + Show(axes));
+    // The run count from the axes' sizes as written, before any is
+    // expanded: a product of huge axes is refused at once, not after
+    // gigabytes of values.
+    if (spec_.combine == "product") {
+      double n = 1;
+      for (const json& a : axes) n *= WrittenSize(a);
+      if (n > static_cast<double>(kMaxSweepRuns))
+        Fail("/axes", "the product of the axes has " + FormatNumber(n) + " runs; at most " +
+                          std::to_string(kMaxSweepRuns));
+    }
     for (size_t i = 0; i < axes.size(); ++i) ReadAxis(axes[i], Join("/axes", i));
     CountRuns();
     return std::move(spec_);
@@ -122,13 +135,10 @@ class SweepReader {
     fs::path p(base);
     if (p.is_relative()) p = fs::path(file_).parent_path() / p;
     spec_.base_file = p.lexically_normal().string();
-    std::ifstream in(spec_.base_file, std::ios::binary);
-    if (!in) Fail("/base", "cannot read the base diagram '" + spec_.base_file + "'");
-    std::ostringstream s;
-    s << in.rdbuf();
-    spec_.base_text = s.str();
-    if (spec_.base_text.size() > kMaxDiagramFileBytes)
-      Fail("/base", "the base diagram '" + spec_.base_file + "' is larger than 16 MiB");
+    if (const std::string problem =
+            ReadFileBounded(spec_.base_file, kMaxDiagramFileBytes, &spec_.base_text);
+        !problem.empty())
+      Fail("/base", "cannot read the base diagram '" + spec_.base_file + "': " + problem);
   }
 
   // "block.key" -> (block, key).
@@ -271,6 +281,30 @@ class SweepReader {
                         " would not change it; remove it there so that it takes the "
                         "vehicle's");
     }
+  }
+
+  // How many values an axis (or a list of numbers) has as written: a list's
+  // length, a generator's "count", a tilt grid's product; 1 when unknown
+  // (ReadAxis then says what is wrong).
+  static double WrittenSize(const json& a) {
+    auto numbers = [](const json& j) -> double {
+      if (j.is_array()) return static_cast<double>(j.size());
+      if (j.is_object() && j.contains("count") && j["count"].is_number())
+        return std::max(1.0, j["count"].get<double>());
+      return 1.0;
+    };
+    if (!a.is_object()) return 1.0;
+    for (const char* k : {"values", "scale"})
+      if (a.contains(k)) return numbers(a[k]);
+    for (const char* k : {"linspace", "uniform", "normal", "so3_uniform"})
+      if (a.contains(k)) return numbers(a[k]);
+    if (a.contains("tilt_grid") && a["tilt_grid"].is_object()) {
+      double n = 1;
+      for (const char* k : {"tilt_deg", "azimuth_deg", "yaw_deg"})
+        if (a["tilt_grid"].contains(k)) n *= numbers(a["tilt_grid"][k]);
+      return n;
+    }
+    return 1.0;
   }
 
   void ReadAxis(const json& a, const std::string& where) {
@@ -480,17 +514,10 @@ SweepSpec LoadSweepString(const std::string& text, const std::string& file,
 }
 
 SweepSpec LoadSweepFile(const std::string& path, const std::vector<DiagramOverride>& extra) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw DiagramError(path, "", "is a folder, not a sweep file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw DiagramError(path, "", "cannot read the sweep file");
   std::string text;
-  char buffer[65536];
-  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
-    text.append(buffer, static_cast<size_t>(in.gcount()));
-    if (text.size() > kMaxSweepFileBytes)
-      throw DiagramError(path, "", "is larger than 16 MiB");
+  if (std::string problem = ReadFileBounded(path, kMaxSweepFileBytes, &text); !problem.empty()) {
+    if (problem == "is a folder") problem = "is a folder, not a sweep file";
+    throw DiagramError(path, "", problem);
   }
   return LoadSweepString(text, path, extra);
 }

@@ -52,6 +52,7 @@ struct SweepAxis {
 /// A sweep file, resolved: every axis expanded.
 struct SweepSpec {
   std::string file;       ///< the sweep file, as given
+  std::string text;       ///< the sweep file's text, read once
   std::string base_file;  ///< the base diagram's path (relative to the cwd)
   std::string base_text;  ///< its text, read once
   std::string description;

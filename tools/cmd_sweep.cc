@@ -14,6 +14,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <string>
@@ -128,10 +129,7 @@ uint64_t Fnv1a(const std::string& s, uint64_t h = 1469598103934665603ull) {
 // Identifies a sweep: its file, its base and the --sets (not the folder).
 std::string SweepId(const SweepSpec& spec, const std::vector<std::string>& sets) {
   uint64_t h = Fnv1a(spec.base_text);
-  std::ifstream in(spec.file, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  h = Fnv1a(s.str(), h);
+  h = Fnv1a(spec.text, h);
   for (const std::string& x : sets) h = Fnv1a(x + "\n", h);
   char b[24];
   std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
@@ -218,7 +216,8 @@ void Sweep(const SweepOptions& o) {
     if (old_id != id + " " + std::to_string(num_runs) + " " + o.shard)
       throw InputError("--resume: " + o.out + " holds another sweep (a different sweep file, "
                        "base, --set, --limit or --shard); start it in a new folder");
-    SweepTable t = ReadSweepTable(partial, true);
+    const SweepRowCheck check{&spec, num_runs};
+    SweepTable t = ReadSweepTable(partial, true, &check);
     if (t.header != header)
       throw InputError("--resume: " + partial + " has other columns than this sweep");
     lines = std::move(t.lines);
@@ -345,6 +344,9 @@ void Merge(const MergeOptions& o) {
   all.path = o.out + "/sweep.csv";
   ojson first;
   std::set<std::string> shards;
+  std::unique_ptr<SweepSpec> spec;
+  std::unique_ptr<SweepRunner> runner;
+  SweepRowCheck check;
   for (const std::string& dir : o.dirs) {
     const std::string jpath = dir + "/sweep.json";
     std::ifstream in(jpath);
@@ -364,10 +366,37 @@ void Merge(const MergeOptions& o) {
       throw InputError(dir + ": another sweep than " + o.dirs[0] +
                        " (a different sweep file, base, --set or --limit)");
     }
-    const std::string shard = j.value("shard", "");
+    for (const char* key : {"sweep_id", "sweep_file", "sets", "shard"})
+      if (!j.contains(key))
+        throw InputError(jpath + ": no \"" + std::string(key) +
+                         "\" (not written by roterr sweep, or edited)");
+    if (!j["shard"].is_string() || !j["num_runs"].is_number_integer() ||
+        j["num_runs"].get<int64_t>() < 1)
+      throw InputError(jpath + ": \"shard\" must be a string and \"num_runs\" a count");
+    const std::string shard = j["shard"].get<std::string>();
     if (!shard.empty() && !shards.insert(shard).second)
       throw InputError(dir + ": shard " + shard + " given twice");
-    SweepTable t = ReadSweepTable(dir + "/sweep.csv", false);
+    if (check.num_runs == 0) {
+      // The rows are checked against the sweep file where the shards found
+      // it: each row's axis values must be the ones it gives that run.
+      check.num_runs = j["num_runs"].get<int64_t>();
+      const std::string file = j["sweep_file"].get<std::string>();
+      try {
+        const auto sets = j["sets"].get<std::vector<std::string>>();
+        spec = std::make_unique<SweepSpec>(LoadSweepFile(file, ParseSets(sets)));
+        if (SweepId(*spec, sets) != j["sweep_id"])
+          throw InputError("it changed since the shards ran");
+        runner = std::make_unique<SweepRunner>(*spec);
+        check.spec = spec.get();
+      } catch (const std::exception& e) {
+        spdlog::warn("the sweep file {}: {}; the rows' axis values are not checked and the "
+                     "worst runs not re-run",
+                     file, e.what());
+        spec.reset();
+        runner.reset();
+      }
+    }
+    SweepTable t = ReadSweepTable(dir + "/sweep.csv", false, &check);
     if (all.header.empty()) all.header = t.header;
     if (t.header != all.header) throw InputError(dir + "/sweep.csv: other columns than the rest");
     for (auto& [i, l] : t.lines)
@@ -394,20 +423,8 @@ void Merge(const MergeOptions& o) {
   for (const auto& [i, l] : all.lines) text += l;
   WriteFileAtomically(o.out + "/sweep.csv", text);
   std::vector<std::string> written = {"sweep.csv (" + std::to_string(num_runs) + " runs)"};
-  // The worst runs need the sweep file, where the shards found it.
-  std::unique_ptr<SweepSpec> spec;
-  std::unique_ptr<SweepRunner> runner;
+  // The worst runs need the sweep file (loaded above where it could be).
   const std::string file = first["sweep_file"].get<std::string>();
-  try {
-    spec = std::make_unique<SweepSpec>(
-        LoadSweepFile(file, ParseSets(first["sets"].get<std::vector<std::string>>())));
-    if (SweepId(*spec, first["sets"].get<std::vector<std::string>>()) != first["sweep_id"])
-      throw InputError("it changed since the shards ran");
-    runner = std::make_unique<SweepRunner>(*spec);
-  } catch (const std::exception& e) {
-    spdlog::warn("not re-running the worst runs: the sweep file {}: {}", file, e.what());
-    runner.reset();
-  }
   const std::string group_by =
       o.group_by.empty() ? first.value("group_by", std::string()) : o.group_by;
   FinalizeSweepFolder(o.out, all, runner.get(), group_by, o.worst, !o.no_plot, file, num_runs,

@@ -4,6 +4,9 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <tuple>
@@ -20,36 +23,105 @@ namespace roterr::cli {
 
 namespace fs = std::filesystem;
 
-SweepTable ReadSweepTable(const std::string& path, bool partial) {
+std::string SweepRowProblem(const SweepSpec& spec, int64_t num_runs, int64_t index,
+                            const std::string& line) {
+  if (index >= num_runs)
+    return "run " + std::to_string(index) + " is beyond the sweep (runs 0 to " +
+           std::to_string(num_runs - 1) + ")";
+  const std::vector<std::string> cells = SplitCsvLine(line);
+  const std::vector<std::string> axes = spec.AxisColumns(), want = spec.AxisCells(index);
+  const std::vector<RunMeasures::Field>& fields = RunMeasures::Fields();
+  if (cells.size() != 1 + axes.size() + fields.size())
+    return "run " + std::to_string(index) + " has " + std::to_string(cells.size()) +
+           " cells; the sweep's rows have " + std::to_string(1 + axes.size() + fields.size());
+  for (size_t a = 0; a < axes.size(); ++a)
+    if (cells[1 + a] != want[a])
+      return "run " + std::to_string(index) + ": " + axes[a] + " is '" + cells[1 + a] +
+             "', but the sweep file gives run " + std::to_string(index) + " '" + want[a] + "'";
+  for (size_t f = 0; f < fields.size(); ++f) {
+    const std::string& c = cells[1 + axes.size() + f];
+    const std::string name = fields[f].name;
+    if (fields[f].flag != nullptr && c != "0" && c != "1")
+      return "run " + std::to_string(index) + ": " + name + " is '" + c + "', not 0 or 1";
+    if (fields[f].number != nullptr && !c.empty()) {
+      // The sweep writes a measure without a value as an empty cell, never
+      // as nan or inf.
+      char* end = nullptr;
+      const double v = std::strtod(c.c_str(), &end);
+      if (end != c.c_str() + c.size() || !std::isfinite(v))
+        return "run " + std::to_string(index) + ": " + name + " is '" + c +
+               "', not a finite number (a measure without a value is an empty cell)";
+    }
+  }
+  return "";
+}
+
+SweepTable ReadSweepTable(const std::string& path, bool partial, const SweepRowCheck* check) {
+  // Lines of at most 1 MiB and (with `check`) no more rows than the sweep
+  // has runs: an endless stream in the file's place (a pipe, /dev/zero) is
+  // refused as soon as it passes either.
+  constexpr size_t kMaxLineBytes = 1u << 20;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot read");
+  if (!in) throw InputError(path + ": cannot read: " + std::strerror(errno));
   SweepTable t;
   t.path = path;
-  std::string line;
   bool first = true;
   int64_t number = 0;
-  while (std::getline(in, line)) {
+  std::string line;
+  auto take = [&](bool complete) {
     ++number;
-    const bool complete = !in.eof();
-    if (!complete && partial) break;
+    if (!complete && partial) return;
     line += '\n';
     if (first) {
       t.header = line;
       first = false;
-      continue;
+      return;
     }
     const size_t comma = line.find(',');
     int64_t index = -1;
-    try {
-      index = std::stoll(line.substr(0, comma));
-    } catch (const std::exception&) {
-    }
-    if (index < 0) throw InputError(path + ":" + std::to_string(number) + ": not a sweep row");
+    const std::string cell = line.substr(0, comma);
+    const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), index);
+    if (cell.empty() || ptr != cell.data() + cell.size() || ec != std::errc() || index < 0)
+      throw InputError(path + ":" + std::to_string(number) + ": not a sweep row (its first cell '" +
+                       cell.substr(0, 40) + "' is not a run index)");
     if (t.lines.count(index))
       throw InputError(path + ":" + std::to_string(number) + ": run " + std::to_string(index) +
                        " appears twice");
-    t.lines[index] = line;
+    if (check != nullptr) {
+      // Indices below num_runs, each once: never more rows than runs.
+      std::string problem;
+      if (check->spec != nullptr) {
+        problem = SweepRowProblem(*check->spec, check->num_runs, index, line);
+      } else if (index >= check->num_runs) {
+        problem = "run " + std::to_string(index) + " is beyond the sweep (runs 0 to " +
+                  std::to_string(check->num_runs - 1) + ")";
+      }
+      if (!problem.empty())
+        throw InputError(path + ":" + std::to_string(number) + ": " + problem +
+                         "; the file was changed or is another sweep's");
+    }
+    t.lines[index] = std::move(line);
+  };
+  char buffer[1 << 16];
+  line.clear();
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    const char* p = buffer;
+    const char* end = buffer + in.gcount();
+    while (p < end) {
+      const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
+      const char* stop = nl != nullptr ? nl : end;
+      line.append(p, stop);
+      if (line.size() > kMaxLineBytes)
+        throw InputError(path + ":" + std::to_string(number + 1) +
+                         ": a line longer than 1 MiB; not a sweep table");
+      if (nl == nullptr) break;
+      take(true);
+      line.clear();
+      p = nl + 1;
+    }
   }
+  if (in.bad()) throw InputError(path + ": cannot read: " + std::strerror(errno));
+  if (!line.empty()) take(false);
   if (first) throw InputError(path + ": empty (no header line)");
   return t;
 }

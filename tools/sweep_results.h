@@ -21,11 +21,29 @@ struct SweepTable {
   std::map<int64_t, std::string> lines;
 };
 
+/// What a row of a sweep's table must be: its index below `num_runs`, its
+/// axis cells those `spec` gives that index, its measures as the sweep
+/// writes them (flags 0 or 1, numbers finite or empty), as many cells as
+/// the header. Without `spec` (a merge whose sweep file is gone) only the
+/// indices are checked.
+struct SweepRowCheck {
+  const SweepSpec* spec = nullptr;
+  int64_t num_runs = 0;
+};
+
+/// Why the row `line` (run `index`) is not one the sweep `spec` could have
+/// written, or "" when it is.
+std::string SweepRowProblem(const SweepSpec& spec, int64_t num_runs, int64_t index,
+                            const std::string& line);
+
 /// Reads sweep.csv or the partial file of an interrupted sweep (`partial`:
 /// a last line without its newline, cut off by the interruption, is
 /// dropped). Throws InputError naming the path and line of a row that is
-/// not a sweep row or repeats a run.
-SweepTable ReadSweepTable(const std::string& path, bool partial);
+/// not a sweep row or repeats a run, of a line over 1 MiB, and (with
+/// `check`) of a row the sweep could not have written (so there are never
+/// more rows than runs, and an endless stream is refused early).
+SweepTable ReadSweepTable(const std::string& path, bool partial,
+                          const SweepRowCheck* check = nullptr);
 
 /// Writes the folder's summary (summary.csv, summary.md, grouped by the
 /// axis `group_by`, else metric.type when swept), the `worst` worst runs of

@@ -420,7 +420,7 @@ TEST(CmdRunTest, JobsReportsTheThreadsItUses) {
   EXPECT_THAT(r.err, HasSubstr("on 28 threads"));
   r = Roterr(dir, "reproduce --jobs -1");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("--jobs: Value -1 not in range 0 to 1024"));
+  EXPECT_THAT(r.err, HasSubstr("--jobs: -1 is out of range; give a whole number from 0 to 1024"));
 }
 
 // An output folder that cannot be written is found before the run, not

@@ -65,5 +65,142 @@ TEST(SweepInputTest, SweepJsonRecordsTheThreadsThatRan) {
   EXPECT_THAT(r.err, HasSubstr("x 3 thread(s)"));
 }
 
+// A quick two-shard sweep of so3_recovery into dir/s1 and dir/s2.
+void TwoShards(const fs::path& dir) {
+  for (int k = 1; k <= 2; ++k) {
+    const Result r = RunRoterr(
+        dir, "sweep '" + kSo3 + "' --set simulation.duration_s=0.2 --limit 16 --shard " +
+                 std::to_string(k) + "/2 --progress never --no-plot --worst 0 --out '" +
+                 (dir / ("s" + std::to_string(k))).string() + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+}
+
+void Replace(const fs::path& file, const std::string& from, const std::string& to) {
+  std::string text = ReadFile(file);
+  const size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from << " not in " << file;
+  text.replace(at, from.size(), to);
+  WriteFile(file, text);
+}
+
+std::string Merge(const fs::path& dir) {
+  return "sweep merge '" + (dir / "s1").string() + "' '" + (dir / "s2").string() +
+         "' --no-plot --worst 0 --out '" + (dir / "m").string() + "'";
+}
+
+// A shard's rows must be rows this sweep could have written: each row's
+// axis values re-derived from the sweep file, its measures finite or empty
+// (before: edited axis values and NaN measures were merged).
+TEST(SweepInputTest, MergeRefusesRowsTheSweepCouldNotHaveWritten) {
+  const fs::path dir = WorkDir();
+  TwoShards(dir);
+  ASSERT_EQ(RunRoterr(dir, Merge(dir)).exit_code, 0);
+  const std::string good = ReadFile(dir / "s1" / "sweep.csv");
+  // An edited axis value: run 0's metric.
+  Replace(dir / "s1" / "sweep.csv", ",A,", ",B,");
+  Result r = RunRoterr(dir, Merge(dir));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("sweep.csv:2: run 0: metric.type is 'B', but the sweep file "
+                               "gives run 0 'A'"));
+  // A measure written as nan (the sweep writes an empty cell).
+  WriteFile(dir / "s1" / "sweep.csv", good);
+  std::string text = good;
+  const size_t row = text.find('\n') + 1;
+  const size_t last = text.find('\n', row);
+  const size_t cut = text.rfind(',', last);
+  text.replace(cut + 1, last - cut - 1, "nan");
+  WriteFile(dir / "s1" / "sweep.csv", text);
+  r = RunRoterr(dir, Merge(dir));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("initial_yaw_error_deg is 'nan', not a finite number"));
+  // A row beyond the sweep.
+  WriteFile(dir / "s1" / "sweep.csv", good + "99" + good.substr(row + 1, last - row));
+  r = RunRoterr(dir, Merge(dir));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("run 99 is beyond the sweep (runs 0 to 15)"));
+  // A sweep.json without its shard key.
+  WriteFile(dir / "s1" / "sweep.csv", good);
+  Replace(dir / "s1" / "sweep.json", "\"shard\"", "\"shard_\"");
+  r = RunRoterr(dir, Merge(dir));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("sweep.json: no \"shard\""));
+}
+
+// --resume takes only rows the sweep could have written (before: a row past
+// the last run made the final file one row too long, and edited values
+// were kept).
+TEST(SweepInputTest, ResumeRefusesRowsTheSweepCouldNotHaveWritten) {
+  const fs::path dir = WorkDir();
+  const fs::path out = dir / "o";
+  const std::string args = "sweep '" + kSo3 +
+                           "' --set simulation.duration_s=0.2 --limit 8 --progress never "
+                           "--no-plot --worst 0 --out '" + out.string() + "'";
+  ASSERT_EQ(RunRoterr(dir, args).exit_code, 0);
+  const std::string csv = ReadFile(out / "sweep.csv");
+  std::vector<std::string> lines;
+  for (size_t at = 0; at < csv.size();) {
+    const size_t nl = csv.find('\n', at);
+    lines.push_back(csv.substr(at, nl - at + 1));
+    at = nl + 1;
+  }
+  ASSERT_EQ(lines.size(), 9u);
+  // What an interrupted run of the same command leaves: its id, the rows
+  // done so far, no sweep.json.
+  const std::string json = ReadFile(out / "sweep.json");
+  const size_t id_at = json.find("\"sweep_id\": \"") + 13;
+  WriteFile(out / "sweep.id", json.substr(id_at, 16) + " 8 \n");
+  fs::remove(out / "sweep.json");
+  fs::remove(out / "sweep.csv");
+  std::string beyond = lines[3];
+  beyond.replace(0, 1, "8");
+  WriteFile(out / "sweep.partial.csv", lines[0] + lines[1] + lines[2] + beyond);
+  Result r = RunRoterr(dir, args + " --resume");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("sweep.partial.csv:4: run 8 is beyond the sweep (runs 0 to 7)"));
+  std::string edited = lines[2];
+  edited.replace(edited.find(",B,"), 3, ",C,");
+  WriteFile(out / "sweep.partial.csv", lines[0] + lines[1] + edited);
+  r = RunRoterr(dir, args + " --resume");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("run 1: metric.type is 'C', but the sweep file gives run 1 'B'"));
+  // The untouched rows resume to the same table as the whole run.
+  WriteFile(out / "sweep.partial.csv", lines[0] + lines[1] + lines[2]);
+  r = RunRoterr(dir, args + " --resume");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(ReadFile(out / "sweep.csv"), csv);
+}
+
+// Reads stop at their limit: an endless stream where the base diagram is,
+// and a product of huge axes refused from the sizes as written, at once.
+TEST(SweepInputTest, EndlessFilesAndHugeAxesAreRefusedEarly) {
+  const fs::path dir = WorkDir();
+  WriteFile(dir / "zero.json",
+            "{\"format\":\"roterr-sweep\",\"version\":1,\"base\":\"/dev/zero\","
+            "\"axes\":[{\"path\":\"metric.type\",\"values\":[\"A\"]}]}");
+  Result r = RunRoterr(dir, "sweep '" + (dir / "zero.json").string() + "' --out '" +
+                                (dir / "o").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("/base: cannot read the base diagram '/dev/zero': has more than 16777216 bytes"));
+  std::string axes;
+  for (const char* p : {"metric.kp", "metric.kd", "plant.mass_kg"})
+    axes += std::string(axes.empty() ? "" : ",") + "{\"path\":\"" + p +
+            "\",\"uniform\":{\"count\":10000000,\"low\":1,\"high\":2,\"seed\":1}}";
+  WriteFile(dir / "huge.json", "{\"format\":\"roterr-sweep\",\"version\":1,\"base\":\"" +
+                                   std::string(ROTERR_SOURCE_DIR) +
+                                   "/diagrams/paper/exp3_diagonal.json\",\"axes\":[" + axes + "]}");
+  r = RunRoterr(dir, "sweep '" + (dir / "huge.json").string() + "' --out '" +
+                         (dir / "o").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("/axes: the product of the axes has 1e+21 runs; at most 100000000"));
+  // A shard whose sweep.csv is an endless stream.
+  TwoShards(dir);
+  fs::remove(dir / "s1" / "sweep.csv");
+  fs::create_symlink("/dev/zero", dir / "s1" / "sweep.csv");
+  r = RunRoterr(dir, Merge(dir));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("a line longer than 1 MiB"));
+}
+
 }  // namespace
 }  // namespace roterr::testing
