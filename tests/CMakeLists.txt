@@ -160,6 +160,14 @@ target_compile_definitions(sweep_cli_test PRIVATE
   TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/sweep_cli")
 add_dependencies(sweep_cli_test roterr)
 
+# `roterr view` on bad folders, logs and options, run as a program.
+roterr_add_test(view_cli_test tools/cmd_view_test.cc)
+target_compile_definitions(view_cli_test PRIVATE
+  ROTERR_EXE="$<TARGET_FILE:roterr>"
+  ROTERR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/view_cli")
+add_dependencies(view_cli_test roterr)
+
 # The same sweep under mpirun on 2 ranks gives the threaded run's bytes.
 if(ROTERR_HAVE_MPI)
   add_test(NAME sweep_mpi
