@@ -7,7 +7,7 @@
 //
 // Usage: node view_test.mjs ROTERR_EXE WORK_DIR SCREENSHOT_PNG
 import { createRequire } from "module";
-import { execFileSync } from "child_process";
+import { execFileSync, spawnSync } from "child_process";
 import fs from "fs";
 import path from "path";
 import url from "url";
@@ -175,6 +175,85 @@ check(dims.cw === 2 * dims.dw && dims.ch === 2 * dims.dh && dims.sw === dims.dw 
       `at 2 device pixels per CSS pixel the scene is ${dims.cw} x ${dims.ch} pixels shown at ` +
       `${dims.sw} x ${dims.sh} in a ${dims.dw} x ${dims.dh} panel`);
 await hidpi.close();
+
+// Hard cases, in a folder written here: 40 runs of one experiment (the
+// header's run list must not push the controls away), small negative
+// values (tick labels with a minus sign and several digits), flat signals
+// (a constant z and thrust: a small range around the value, not 0-100), a
+// thrust with gaps (NaN), a run that stops being finite (roterr view cuts
+// it and says so), and a run of one sample.
+const edge = path.join(work, "edge");
+fs.rmSync(edge, { recursive: true, force: true });
+fs.mkdirSync(path.join(edge, "runs"), { recursive: true });
+for (let k = 0; k < 40; k++) {
+  const lines = ["time_s,x_m,y_m,z_m,qw,qx,qy,qz,thrust_N"];
+  for (let i = 0; i <= 100; i++) {
+    const t = i / 100;
+    const x = k === 1 && i > 80 ? "nan" : String(0.1 * t * (k + 1) / 40);
+    const thrust = k === 2 && i % 10 === 5 ? "" : "9.81";
+    lines.push([t, x, -0.0012 + 0.0007 * t, 1.5, 1, 0, 0, 0, thrust].join(","));
+  }
+  fs.writeFileSync(path.join(edge, "runs", `edge_L${String(k).padStart(2, "0")}.csv`), lines.join("\n") + "\n");
+}
+fs.writeFileSync(path.join(edge, "runs", "single_S.csv"), "time_s,x_m,y_m,z_m,qw,qx,qy,qz\n0,1,2,3,1,0,0,0\n");
+const edgeRun = spawnSync(roterr, ["view", edge], { encoding: "utf8" });
+check(edgeRun.status === 0 && /edge_L01\.csv:83, column x_m: 'nan': the page shows the run up to t = 0\.8 s/.test(edgeRun.stderr),
+      `roterr view of the hard cases: exit ${edgeRun.status}, ${edgeRun.stderr.trim().split("\n")[0]}`);
+const edgePage = await browser.newPage({ viewport: { width: 1400, height: 800 } });
+const edgeErrors = [];
+edgePage.on("console", (m) => { if (m.type() === "error") edgeErrors.push(m.text()); });
+edgePage.on("pageerror", (e) => edgeErrors.push(String(e)));
+await edgePage.goto(url.pathToFileURL(path.join(edge, "view", "index.html")).href);
+await edgePage.waitForFunction(() => window.roterrView && window.roterrView.ready, null, { timeout: 60000 });
+await edgePage.evaluate(() => window.roterrView.selectExperiment("edge"));
+await edgePage.waitForTimeout(100);
+const layout = await edgePage.evaluate(() => {
+  const box = (el) => el.getBoundingClientRect();
+  const header = box(document.querySelector("header"));
+  // Every control of the header and footer is inside the window and on
+  // top at its centre (not covered, not pushed out).
+  const controls = [...document.querySelectorAll("header select, header button, footer button, footer input, footer select")];
+  const hidden = controls.filter((c) => {
+    const b = box(c);
+    const x = (b.left + b.right) / 2, y = (b.top + b.bottom) / 2;
+    return !(b.width > 0 && b.left >= 0 && b.right <= window.innerWidth && b.top >= 0 &&
+             b.bottom <= window.innerHeight && c.contains(document.elementFromPoint(x, y)));
+  }).map((c) => c.id || c.tagName);
+  const legend = document.getElementById("legend");
+  return { headerHeight: header.height, hidden, scrollWidth: document.documentElement.scrollWidth,
+           width: window.innerWidth, legendScrolls: legend.scrollHeight > legend.clientHeight,
+           boxes: legend.querySelectorAll("input").length, scene: box(document.getElementById("scene")).height };
+});
+check(layout.hidden.length === 0 && layout.headerHeight < 100 && layout.scrollWidth <= layout.width &&
+      layout.scene > 400 && layout.boxes === 40,
+      `40 runs: every control in view (hidden: ${layout.hidden.join(" ") || "none"}), header ` +
+      `${layout.headerHeight.toFixed(0)} px high, page ${layout.scrollWidth} px wide in ${layout.width}, ` +
+      `scene ${layout.scene.toFixed(0)} px high, the run list ${layout.legendScrolls ? "scrolls" : "fits"}`);
+const edgePlots = await edgePage.evaluate(() => window.roterrView.plots());
+const byKey = Object.fromEntries(edgePlots.map((p) => [p.key, p]));
+for (const [key, value] of [["z", 1.5], ["thrust", 9.81]]) {
+  const p = byKey[key];
+  check(p && p.yMin < value && value < p.yMax && p.yMax - p.yMin < 0.25 * value,
+        `a flat ${key} of ${value} gets a small range around it: ${p && p.yMin} to ${p && p.yMax}`);
+}
+const fits = await edgePage.evaluate((plots) => {
+  const ctx = document.createElement("canvas").getContext("2d");
+  return plots.map((p) => {
+    ctx.font = p.font;
+    const widest = Math.max(0, ...p.labels.map((l) => ctx.measureText(l).width / (window.devicePixelRatio || 1)));
+    return { key: p.key, widest, room: p.labelRoom, axisSize: p.axisSize, labels: p.labels.join(" ") };
+  });
+}, edgePlots);
+check(fits.every((f) => f.widest <= f.room + 0.5) && fits.some((f) => f.labels.includes("-")) &&
+      new Set(fits.map((f) => f.axisSize)).size === 1,
+      "every tick label fits its axis, minus sign included, and the plots' axes line up: " +
+      fits.map((f) => `${f.key} ${f.widest.toFixed(0)}/${f.room} px (${f.labels.split(" ")[0]})`).join(", "));
+await edgePage.evaluate(() => { window.roterrView.setTime(0.9); });
+await edgePage.evaluate(() => window.roterrView.selectExperiment("single"));
+await edgePage.evaluate(() => { window.roterrView.setTime(0.5); });
+await edgePage.waitForTimeout(100);
+check(edgeErrors.length === 0, `the hard cases' page has no console errors (${edgeErrors.join(" | ")})`);
+await edgePage.close();
 await browser.close();
 if (failures) {
   console.log(`${failures} check(s) failed`);

@@ -257,6 +257,7 @@
     const runs = visibleViews().map((v) => v.run);
     const t = runs.reduce((a, r) => (r.t.length > a.length ? r.t : a), []);
     plots = [];
+    axisWidth = 0;
     const shown = PLOTS.filter(([key]) => runs.some((r) => r[key]));
     // The plots share the panel's height (each has its title above it, so
     // no label is cut short), down to a readable minimum; below that the
@@ -281,9 +282,9 @@
         title: label, width: Math.max(div.clientWidth - 12, 200), height: height + (last ? 24 : 0),
         legend: { show: false },
         cursor: { sync: { key: "roterr" }, drag: { x: false, y: false } },
-        scales: { x: { time: false } },
+        scales: { x: { time: false }, y: { range: valueRange } },
         axes: [last ? { size: 30 } : { size: 6, values: (u, splits) => splits.map(() => "") },
-               { size: 50, space: 18 }],
+               { size: valueAxisSize, space: 18 }],
         series: [{ label: "t" }, ...runs.map((r) => ({ label: r.label, stroke: r.color, width: 1,
           show: !state.hidden.has(r.label) }))],
         hooks: { draw: [(u) => drawCursor(u)] },
@@ -292,8 +293,50 @@
         const left = u.cursor.left;
         if (left != null && left >= 0) setTime(u.posToVal(left, "x"));
       });
-      plots.push({ u, key, runs });
+      plots.push({ u, key, runs, el });
     }
+    // The plots share the time axis: each gets the widest value axis any
+    // of them needs, so their times line up. uPlot lays a plot out in a
+    // microtask after making it; this runs after those.
+    const built = plots;
+    queueMicrotask(() => {
+      if (built !== plots) return;  // rebuilt meanwhile
+      for (const p of plots) {
+        if (p.u.axes[1]._size !== axisWidth) p.u.setSize({ width: p.u.width, height: p.u.height });
+        const title = p.el.querySelector(".u-title");
+        if (title) title.style.paddingLeft = (axisWidth + 4) + "px";
+      }
+    });
+  }
+
+  // The value axis as wide as its longest tick label (a minus sign and
+  // five digits need more than a fixed width), and no narrower than the
+  // other plots' (axisWidth, reset per build of the plots).
+  let axisWidth = 0;
+  function valueAxisSize(u, values, axisIdx, cycleNum) {
+    const axis = u.axes[axisIdx];
+    if (cycleNum > 1) return axis._size;  // uPlot's layout converges
+    let size = axis.ticks.size + axis.gap + 2;
+    const longest = (values || []).reduce((a, v) => (String(v).length > a.length ? String(v) : a), "");
+    if (longest !== "") {
+      u.ctx.font = axis.font[0];
+      size += u.ctx.measureText(longest).width / (window.devicePixelRatio || 1);
+    }
+    axisWidth = Math.max(axisWidth, Math.ceil(size), 40);
+    return axisWidth;
+  }
+
+  // A value axis around the data; a flat signal (a constant, or one that
+  // varies by float rounding only) gets a small range around its value
+  // rather than uPlot's 0-100, and a plot with no value a unit range.
+  function valueRange(u, min, max) {
+    if (min == null || max == null || !Number.isFinite(min) || !Number.isFinite(max)) return [0, 1];
+    const mid = (min + max) / 2, magnitude = Math.max(Math.abs(min), Math.abs(max));
+    if (max - min <= 1e-6 * magnitude || max - min < 1e-12) {
+      const pad = magnitude > 0 ? 0.1 * magnitude : 1;
+      return [mid - pad, mid + pad];
+    }
+    return uPlot.rangeNum(min, max, 0.1, true);
   }
 
   // uPlot's canvases asked for as CPU-backed (the willReadFrequently hint):
@@ -379,6 +422,7 @@
     state.experiment = name;
     $("experiment").value = name;
     buildLegend();
+    resize();  // the legend may have changed the header's height
     buildPlots();
     showGoals();
     setCamera("3d");
@@ -453,7 +497,13 @@
     goals: () => goals.map((g) => g.slice()),
     toggle,
     play: (on) => { state.playing = on; },
-    plots: () => plots.map((p) => ({ key: p.key, shown: p.runs.map((r, i) => ({ label: r.label, show: p.u.series[i + 1].show })) })),
+    plots: () => plots.map((p) => ({
+      key: p.key, shown: p.runs.map((r, i) => ({ label: r.label, show: p.u.series[i + 1].show })),
+      // The value axis: its range, width, tick labels and their font.
+      yMin: p.u.scales.y.min, yMax: p.u.scales.y.max, axisSize: p.u.axes[1]._size,
+      labelRoom: p.u.axes[1]._size - p.u.axes[1].ticks.size - p.u.axes[1].gap,
+      labels: (p.u.axes[1]._values || []).map(String), font: p.u.axes[1].font[0],
+    })),
     vehicles: () => visibleViews().map((v) => ({
       label: v.run.label, experiment: v.run.experiment, color: v.run.color, file: v.run.file,
       visible: v.group.visible,
