@@ -155,12 +155,27 @@ void WriteResultJson(const std::string& dir, ojson j) {
   WriteFileAtomically(dir + "/sweep.json", j.dump(2) + "\n");
 }
 
+void SweepOnRank(const SweepOptions& o, int rank, int ranks);
+
 void Sweep(const SweepOptions& o) {
   int rank = 0;
   const int ranks = MpiStart(&rank);
   struct MpiGuard {
     ~MpiGuard() { MpiStop(); }
   } mpi_guard;
+  try {
+    SweepOnRank(o, rank, ranks);
+  } catch (const ExitWith&) {
+    throw;
+  } catch (const std::exception& e) {
+    // Any rank's error, before or during the runs, ends every rank with
+    // its message (the others would wait for this one forever).
+    MpiAbortOnError(e);
+    throw;
+  }
+}
+
+void SweepOnRank(const SweepOptions& o, int rank, int ranks) {
   if (ranks > 1 && (!o.shard.empty() || o.resume || o.only_given))
     throw InputError("--shard, --resume and --only are for runs without mpirun");
 

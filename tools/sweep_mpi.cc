@@ -47,6 +47,15 @@ std::string RunChunk(const SweepRunner& runner, const std::vector<int64_t>& indi
 
 bool MpiBuilt() { return true; }
 
+void MpiAbortOnError(const std::exception& e) {
+  if (!g_started) return;
+  int size = 1, rank = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  if (size < 2) return;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  Abort(rank, e);
+}
+
 int MpiStart(int* rank) {
   *rank = 0;
   // Started by mpirun (Open MPI or a PMIx launcher): join the world.

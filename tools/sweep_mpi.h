@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <string>
 #include <vector>
@@ -20,6 +21,11 @@ bool MpiBuilt();
 /// MPI) and sets *rank.
 int MpiStart(int* rank);
 void MpiStop();
+
+/// Under mpirun with more than one rank: prints `e` (naming this rank) and
+/// ends every rank with exit 2 for an InputError, else 1, so that no rank
+/// waits forever for one that failed. Returns without MPI.
+void MpiAbortOnError(const std::exception& e);
 
 /// Runs `indices` over every rank: rank 0 hands out chunks of kSweepChunk
 /// runs on request and runs chunks itself on `jobs - 1` threads (at least

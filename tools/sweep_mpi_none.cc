@@ -13,6 +13,8 @@ int MpiStart(int* rank) {
 
 void MpiStop() {}
 
+void MpiAbortOnError(const std::exception&) {}
+
 void RunOverRanks(const SweepRunner&, const std::vector<int64_t>&, int,
                   const std::function<void(int64_t, const std::string&)>&) {
   throw std::logic_error("RunOverRanks: this roterr was built without MPI");
