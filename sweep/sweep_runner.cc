@@ -177,6 +177,9 @@ SweepRunner::SweepRunner(const SweepSpec& spec, bool fresh_builds)
   BuiltDiagram built;
   try {
     built = BuildDiagram(d);
+    // The limits `roterr run` checks up front (steps, max_steps, events):
+    // a 1e300 s run is refused here, not counted in garbage steps/s.
+    CheckRunSize(d, *built.diagram, d.simulation.duration_s);
   } catch (const DiagramError& e) {
     throw InputError(spec.file + ": run 0: " + e.what());
   }
@@ -268,6 +271,7 @@ RunMeasures SweepRunner::RunOnClone(Workspace& ws, int64_t index) const {
       proto->spec = LoadDiagramString(spec_.base_text, spec_.base_file, options);
       proto->spec.log_signals.clear();
       proto->built = BuildDiagram(proto->spec);
+      CheckRunSize(proto->spec, *proto->built.diagram, proto->spec.simulation.duration_s);
     } catch (const DiagramError& e) {
       throw InputError(spec_.file + ": run " + std::to_string(index) + ": " + e.what());
     }
@@ -382,6 +386,7 @@ RunMeasures SweepRunner::RunFresh(int64_t index, const std::string& dir) const {
   BuiltDiagram built;
   try {
     built = BuildDiagram(d);
+    CheckRunSize(d, *built.diagram, d.simulation.duration_s);
   } catch (const DiagramError& e) {
     throw InputError(spec_.file + ": run " + std::to_string(index) + ": " + e.what());
   }

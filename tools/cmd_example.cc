@@ -40,6 +40,15 @@ void AddExampleCommand(CLI::App& app) {
                        FormatParamValue(steps) + " steps and log " + FormatParamValue(logged) +
                        " numbers; at most " + FormatParamValue(kMaxRunSteps) + " and " +
                        FormatParamValue(kMaxLogValues));
+    // The simulator stops at max_steps, which `example` has no option for:
+    // say so now, not after the steps.
+    if (settings.max_steps > 0 && steps > static_cast<double>(settings.max_steps) * (1 + 1e-12))
+      throw InputError("--t-end " + t_end_text + ": the run would take " +
+                       FormatParamValue(steps) + " steps of " + FormatParamValue(settings.step_s) +
+                       " s, more than the simulator's max_steps (" +
+                       std::to_string(settings.max_steps) + "); give --t-end at most " +
+                       FormatParamValue(static_cast<double>(settings.max_steps) *
+                                        settings.step_s));
     MassSpringDamper msd = BuildMassSpringDamper(p);
     Simulator sim(*msd.diagram, nullptr, settings.options());
     const auto t0 = std::chrono::steady_clock::now();

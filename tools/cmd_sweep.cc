@@ -248,6 +248,7 @@ void SweepOnRank(const SweepOptions& o, int rank, int ranks) {
   OutputFolder folder(o.out, "roterr sweep " + o.file);
   if (!o.resume) {
     fs::remove(o.out + "/sweep.csv", ec);
+    ClearSweepOutputs(o.out);  // an earlier sweep's worst runs and figures
     WriteFileAtomically(partial, header);
     WriteFileAtomically(o.out + "/sweep.id",
                         id + " " + std::to_string(num_runs) + " " + o.shard + "\n");
@@ -303,7 +304,9 @@ void SweepOnRank(const SweepOptions& o, int rank, int ranks) {
   std::string text = header;
   for (const auto& [i, l] : lines) text += l;
   WriteFileAtomically(o.out + "/sweep.csv", text);
-  fs::remove(partial, ec);
+  // The partial rows stay until sweep.json is written: a failure in what
+  // follows (a full disk while re-running the worst runs) leaves a folder
+  // that --resume finishes without running the rows again.
   std::vector<std::string> written = {"sweep.csv (" + std::to_string(lines.size()) + " runs)"};
   const bool shard = !o.shard.empty();
   if (!shard)
@@ -343,6 +346,7 @@ void SweepOnRank(const SweepOptions& o, int rank, int ranks) {
   j["axes_that_rebuild"] = runner.rebuild_paths();
   j["fresh_builds"] = o.fresh_builds;
   WriteResultJson(o.out, j);
+  fs::remove(partial, ec);
   fs::remove(o.out + "/sweep.id", ec);
   folder.MarkComplete();
   written.push_back("sweep.json");
@@ -434,6 +438,7 @@ void Merge(const MergeOptions& o) {
   std::error_code ec;
   fs::remove(o.out + "/sweep.json", ec);
   OutputFolder folder(o.out, "roterr sweep merge");
+  ClearSweepOutputs(o.out);
   std::string text = all.header;
   for (const auto& [i, l] : all.lines) text += l;
   WriteFileAtomically(o.out + "/sweep.csv", text);

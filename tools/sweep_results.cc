@@ -23,6 +23,19 @@ namespace roterr::cli {
 
 namespace fs = std::filesystem;
 
+void ClearSweepOutputs(const std::string& dir) {
+  std::error_code ec;
+  fs::remove_all(dir + "/runs", ec);
+  for (const char* f : {"summary.csv", "summary.md"}) fs::remove(dir + "/" + f, ec);
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const std::string ext = it->path().extension().string();
+    if (name.rfind("sweep_", 0) == 0 && (ext == ".png" || ext == ".svg") &&
+        it->is_regular_file(ec))
+      fs::remove(it->path(), ec);
+  }
+}
+
 std::string SweepRowProblem(const SweepSpec& spec, int64_t num_runs, int64_t index,
                             const std::string& line) {
   if (index >= num_runs)

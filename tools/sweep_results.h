@@ -45,6 +45,11 @@ std::string SweepRowProblem(const SweepSpec& spec, int64_t num_runs, int64_t ind
 SweepTable ReadSweepTable(const std::string& path, bool partial,
                           const SweepRowCheck* check = nullptr);
 
+/// Removes what a finished sweep leaves in `dir` besides its table: the
+/// worst runs (runs/), the summary and the figures (sweep_*.png, .svg), so
+/// that a new sweep into the folder shows none of an earlier one's.
+void ClearSweepOutputs(const std::string& dir);
+
 /// Writes the folder's summary (summary.csv, summary.md, grouped by the
 /// axis `group_by`, else metric.type when swept), the `worst` worst runs of
 /// each group with full logs, and the figures (`plot`), from its table;

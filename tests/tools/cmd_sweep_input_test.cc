@@ -202,5 +202,55 @@ TEST(SweepInputTest, EndlessFilesAndHugeAxesAreRefusedEarly) {
   EXPECT_THAT(r.err, HasSubstr("a line longer than 1 MiB"));
 }
 
+// A sweep's runs are held to the limits `roterr run` checks up front
+// (before: a 1e300 s duration ran, and sweep.json said steps_per_s
+// -1.98e+18).
+TEST(SweepInputTest, RunsBeyondTheRunLimitsAreRefusedBeforeRunning) {
+  const fs::path dir = WorkDir();
+  Result r = RunRoterr(dir, Sweep(dir, "--limit 2 --set simulation.duration_s=1e300"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("run 0: "));
+  EXPECT_THAT(r.err, HasSubstr("= 1e+303 steps; a run may take at most 1e+08"));
+  r = RunRoterr(dir, Sweep(dir, "--limit 2 --set simulation.max_steps=100"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("= 5000 steps, more than max_steps (100)"));
+  EXPECT_FALSE(fs::exists(dir / "o" / "sweep.json"));
+  r = RunRoterr(dir, "example --t-end 1e5 --out '" + (dir / "ex").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("more than the simulator's max_steps (10000000); give --t-end at "
+                               "most 10000"));
+  EXPECT_FALSE(fs::exists(dir / "ex"));
+}
+
+// What fails after the runs (here the figures: a matplotlib that cannot
+// be imported) keeps the runs: --resume then finishes the folder without
+// running them again (before: the partial rows were already gone, and
+// --resume said there was nothing to resume).
+TEST(SweepInputTest, AFailureAfterTheRunsKeepsThemForResume) {
+  const fs::path dir = WorkDir();
+  fs::create_directories(dir / "fake" / "matplotlib");
+  WriteFile(dir / "fake" / "matplotlib" / "__init__.py", "raise ImportError('not here')\n");
+  const std::string args = "sweep '" + kSo3 +
+                           "' --set simulation.duration_s=0.2 --limit 8 --worst 1 "
+                           "--progress never --out '" + (dir / "o").string() + "'";
+  Result r = RunRoterr(dir, args, "", "PYTHONPATH='" + (dir / "fake").string() + "'");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("cannot draw the figures"));
+  EXPECT_TRUE(fs::exists(dir / "o" / "INCOMPLETE"));
+  EXPECT_TRUE(fs::exists(dir / "o" / "sweep.partial.csv"));
+  r = RunRoterr(dir, args + " --resume");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("resuming: 8 of 8 runs done, 0 to go"));
+  EXPECT_TRUE(fs::exists(dir / "o" / "sweep.json"));
+  EXPECT_FALSE(fs::exists(dir / "o" / "sweep.partial.csv"));
+  EXPECT_FALSE(fs::exists(dir / "o" / "INCOMPLETE"));
+  // Another sweep into the folder, without worst runs or figures, leaves
+  // none of the first one's.
+  r = RunRoterr(dir, Sweep(dir, "--limit 4 --worst 0 --set simulation.duration_s=0.2"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "o" / "runs"));
+  EXPECT_FALSE(fs::exists(dir / "o" / "sweep_map.png"));
+}
+
 }  // namespace
 }  // namespace roterr::testing
