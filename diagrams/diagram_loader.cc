@@ -25,6 +25,7 @@
 #include "roterr/diagrams/block_types.h"
 #include "roterr/diagrams/strict_json.h"
 #include "roterr/framework/csv_writer.h"
+#include "roterr/framework/system.h"
 #include "roterr/plants/quadrotor_plant.h"
 
 namespace roterr {
@@ -413,6 +414,7 @@ class Loader {
     block.name = b["name"].get<std::string>();  // checked by ReadBlockNames
     std::string type_where = path + "/type";
     std::string type_name = String(Required(b, "type", path, "the block's type"), type_where);
+    const std::string file_type_name = type_name;
     std::vector<Entry> entries;
     if (const json* p = Optional(b, "params")) {
       Object(*p, path + "/params", "\"params\"");
@@ -435,9 +437,24 @@ class Loader {
     if (const json* d = Optional(b, "description"))
       block.description = String(*d, path + "/description");
     block.type = registry_->Find(type_name);
-    if (block.type == nullptr)
-      Fail(type_where, "unknown block type '" + type_name + "'; valid types are: " +
-                           JoinNames(registry_->type_names()));
+    if (block.type == nullptr) {
+      // A changed type is most likely meant as one of its kind (a metric for
+      // a metric): those are listed, with their aliases, when the file's own
+      // type is known; else every type.
+      const BlockType* file_type = registry_->Find(file_type_name);
+      if (file_type == nullptr || type_where == path + "/type")
+        Fail(type_where, "unknown block type '" + type_name + "'; valid types are: " +
+                             JoinNames(registry_->type_names()));
+      std::vector<std::string> kin;
+      for (const std::string& n : registry_->type_names()) {
+        const BlockType* t = registry_->Find(n);
+        if (t->defaults.type() != file_type->defaults.type()) continue;
+        kin.push_back(t->aliases.empty() ? n : n + " (" + JoinNames(t->aliases) + ")");
+      }
+      Fail(type_where, "unknown block type '" + type_name + "'; the types like the file's " +
+                           file_type->name + " (taking its parameters) are: " + JoinNames(kin) +
+                           "; `roterr blocks` lists every type");
+    }
     block.params = block.type->defaults;
     ApplyVehicle(entries, &block);
     ApplyEntries(entries, &block.params, block.type,
@@ -561,7 +578,12 @@ class Loader {
       } else if (s.is_object()) {
         CheckKeys(s, path, "a log signal", {"from", "name", "components"});
         sig.from = PortName(Required(s, "from", path, "\"block.output\""), path + "/from");
-        if (const json* n = Optional(s, "name")) sig.name = String(*n, path + "/name");
+        if (const json* n = Optional(s, "name")) {
+          sig.name = String(*n, path + "/name");
+          // The name heads log.csv's columns.
+          if (const std::string problem = ControlCharacterProblem(sig.name); !problem.empty())
+            Fail(path + "/name", "'" + Printable(sig.name) + "' " + problem);
+        }
         if (const json* c = Optional(s, "components")) {
           if (!c->is_array() || c->empty() || c->size() > kMaxArrayElements)
             Fail(path + "/components", "must be a non-empty array of names");

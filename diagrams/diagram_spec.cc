@@ -362,4 +362,21 @@ void CheckRunSize(const DiagramSpec& spec, const Diagram& diagram, double durati
   }
 }
 
+std::string StepCapNote(const DiagramSpec& spec, const Diagram& diagram) {
+  if (spec.simulation.integrator != IntegratorType::kRk4) return "";
+  const LeafSystem* fastest = nullptr;
+  double period_s = 0;
+  for (const auto& leaf : diagram.flat().leaves)
+    for (const PeriodicEvent& e : leaf.system->periodic_events())
+      if (e.period_s < spec.simulation.step_s && (fastest == nullptr || e.period_s < period_s)) {
+        fastest = leaf.system;
+        period_s = e.period_s;
+      }
+  if (fastest == nullptr) return "";
+  return "simulation.step_s (" + FormatParamValue(spec.simulation.step_s) +
+         " s) is longer than block '" + fastest->name() + "''s period_s (" +
+         FormatParamValue(period_s) + " s): steps end at its events, so the run steps " +
+         FormatParamValue(period_s) + " s at most";
+}
+
 }  // namespace roterr

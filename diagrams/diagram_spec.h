@@ -184,4 +184,9 @@ inline constexpr double kMaxLogValues = 1e8;
 /// `diagram` for `duration_s` would exceed the limits.
 void CheckRunSize(const DiagramSpec& spec, const Diagram& diagram, double duration_s);
 
+/// When RK4's step_s is longer than a block's period (a hold, a logger),
+/// the steps are cut at its events: a note saying so, naming the block and
+/// the step the run takes, for the tools to print; "" otherwise.
+std::string StepCapNote(const DiagramSpec& spec, const Diagram& diagram);
+
 }  // namespace roterr

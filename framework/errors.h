@@ -2,15 +2,28 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 
 namespace roterr {
+
+/// `text` with its control characters (below 0x20 but newline and tab, and
+/// 0x7F) written as \xNN and everything else as it is (UTF-8 stays
+/// readable). The errors below store their message so: input quoted in a
+/// message can neither move the terminal's cursor or clear it (ESC) nor
+/// cut the message short (a NUL ends what()).
+std::string EscapeControlCharacters(std::string_view text);
+/// Empty when `text` holds no control character (newline and tab
+/// included), else what is wrong, naming the first one: for names and
+/// labels that end up in files' headers.
+std::string ControlCharacterProblem(std::string_view text);
 
 /// Thrown for bad user input: a wrong name, a bad parameter value, a bad
 /// connection, a malformed file. Tools map it to exit code 2.
 class InputError : public std::runtime_error {
  public:
-  explicit InputError(const std::string& what) : std::runtime_error(what) {}
+  explicit InputError(const std::string& what)
+      : std::runtime_error(EscapeControlCharacters(what)) {}
 };
 
 /// Bad input about one parameter field: carries the field's name, so a
@@ -39,7 +52,7 @@ class AlgebraicLoopError : public InputError {
 class SimulationError : public std::runtime_error {
  public:
   explicit SimulationError(const std::string& what)
-      : std::runtime_error(what) {}
+      : std::runtime_error(EscapeControlCharacters(what)) {}
 };
 
 /// Thrown when a block breaks one of the framework's rules: a calc that reads

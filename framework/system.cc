@@ -33,6 +33,34 @@ std::string Printable(const std::string& text) {
   return out;
 }
 
+std::string EscapeControlCharacters(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char ch : text) {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    if ((c < 0x20 && c != '\n' && c != '\t') || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof(buf), "\\x%02X", c);
+      out += buf;
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
+std::string ControlCharacterProblem(std::string_view text) {
+  for (size_t i = 0; i < text.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c < 0x20 || c == 0x7f) {
+      char buf[80];
+      std::snprintf(buf, sizeof(buf), "holds the control character \\x%02X at byte %zu", c, i);
+      return buf;
+    }
+  }
+  return "";
+}
+
 std::string System::PathName() const {
   std::string path = name_.empty() ? "<" + type_name() + ">" : name_;
   // The root diagram's name is not part of the path: paths are relative to

@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "roterr/framework/errors.h"
 #include "roterr/framework/port.h"
 
 namespace roterr {
@@ -21,6 +22,7 @@ std::string NameProblem(const std::string& name);
 /// `text` with every character outside printable ASCII written as \xNN,
 /// for error messages that quote user input.
 std::string Printable(const std::string& text);
+/// EscapeControlCharacters and ControlCharacterProblem: errors.h.
 
 /// A block with named, typed input and output ports. Either a LeafSystem
 /// (computes things) or a Diagram (connects other systems).

@@ -1,6 +1,7 @@
 #include "roterr/sweep/sweep_spec.h"
 
 #include "roterr/framework/csv_writer.h"
+#include "roterr/framework/system.h"
 
 #include <algorithm>
 #include <charconv>
@@ -340,7 +341,18 @@ class SweepReader {
     const json& body = a[axis.kind];
     const std::string body_where = Join(where, axis.kind);
     std::string name = axis.paths.size() == 1 ? axis.paths[0] : JoinNames(axis.paths);
-    if (const json* n = Optional(a, "name")) name = String(*n, Join(where, "name"));
+    if (const json* n = Optional(a, "name")) {
+      name = String(*n, Join(where, "name"));
+      // The name heads sweep.csv's columns and the figures' labels.
+      if (name.empty()) Fail(Join(where, "name"), "must not be empty");
+      if (const std::string problem = ControlCharacterProblem(name); !problem.empty())
+        Fail(Join(where, "name"), "'" + Printable(name) + "' " + problem);
+      for (const SweepAxis& other : spec_.axes)
+        for (const std::string& c : other.columns)
+          if (c == name || c.rfind(name + ".", 0) == 0)
+            Fail(Join(where, "name"), "'" + name + "' is already a column of " + other.where +
+                                          "; give each axis its own name");
+    }
 
     auto add = [&](std::vector<std::string> settings, std::vector<std::string> cells) {
       axis.settings.push_back(std::move(settings));

@@ -97,6 +97,8 @@ void CheckRunnable(const DiagramSpec& spec, const BuiltDiagram& built, double t_
               "a diagram with exported inputs cannot run on its own: feed them "
               "from a block (exports are for nesting the diagram in C++)");
   CheckRunSize(spec, *built.diagram, t_end);
+  if (const std::string note = StepCapNote(spec, *built.diagram); !note.empty())
+    spdlog::info("{}: {}", spec.file, note);
 }
 
 // Non-finite numbers in a log (possible only with check_finite off).

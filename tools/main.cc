@@ -9,19 +9,45 @@
 #include <cstring>
 #include <iostream>
 #include <exception>
+#include <memory>
+#include <string_view>
 #include <string>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/pattern_formatter.h>
 #include <spdlog/spdlog.h>
 
 #include "roterr/framework/csv_writer.h"
 #include "roterr/framework/errors.h"
+#include "roterr/framework/system.h"
 #include "roterr/version.h"
 #include "roterr/tools/cli_common.h"
 #include "roterr/tools/commands.h"
 
 namespace {
+
+// Every message's text with its control characters escaped (an ESC from a
+// file name or a --set value would otherwise reach the terminal, a NUL cut
+// the message short); the pattern around it is the program's own.
+class EscapingFormatter final : public spdlog::formatter {
+ public:
+  explicit EscapingFormatter(std::unique_ptr<spdlog::formatter> inner)
+      : inner_(std::move(inner)) {}
+  void format(const spdlog::details::log_msg& msg, spdlog::memory_buf_t& dest) override {
+    const std::string text =
+        roterr::EscapeControlCharacters(std::string_view(msg.payload.data(), msg.payload.size()));
+    spdlog::details::log_msg escaped = msg;
+    escaped.payload = spdlog::string_view_t(text.data(), text.size());
+    inner_->format(escaped, dest);
+  }
+  std::unique_ptr<spdlog::formatter> clone() const override {
+    return std::make_unique<EscapingFormatter>(inner_->clone());
+  }
+
+ private:
+  std::unique_ptr<spdlog::formatter> inner_;
+};
 
 // Ctrl-C or a kill: remove the temporary files of writes under way (an
 // output folder then still holds INCOMPLETE and no run.json), and die of
@@ -51,10 +77,15 @@ int main(int argc, char** argv) {
   // Messages go to standard error so standard output stays for data.
   auto logger = spdlog::stderr_color_mt("roterr");
   spdlog::set_default_logger(logger);
-  spdlog::set_pattern("%^%l%$: %v");
+  spdlog::set_formatter(std::make_unique<EscapingFormatter>(
+      std::make_unique<spdlog::pattern_formatter>("%^%l%$: %v")));
 
   CLI::App app{"roterr: rotational error metrics for quadrotor control"};
   app.require_subcommand(1);
+  // CLI11's own messages quote the command line: escaped like the rest.
+  app.failure_message([](const CLI::App* a, const CLI::Error& e) {
+    return roterr::EscapeControlCharacters(CLI::FailureMessage::simple(a, e));
+  });
   bool verbose = false, quiet = false;
   app.add_flag("-v,--verbose", verbose, "more messages");
   app.add_flag("-q,--quiet", quiet, "errors only");

@@ -13,6 +13,7 @@
 
 #include "roterr/tools/sweep_mpi.h"
 #include "roterr/framework/parallel_for.h"
+#include "roterr/framework/system.h"
 
 namespace roterr::cli {
 namespace {
@@ -22,7 +23,8 @@ constexpr int kTagChunk = 2;  // 0 -> worker: the next chunk, or -1
 bool g_started = false;
 
 [[noreturn]] void Abort(int rank, const std::exception& e) {
-  std::fprintf(stderr, "roterr sweep (rank %d): %s\n", rank, e.what());
+  std::fprintf(stderr, "roterr sweep (rank %d): %s\n", rank,
+               EscapeControlCharacters(e.what()).c_str());
   std::fflush(stderr);
   MPI_Abort(MPI_COMM_WORLD, dynamic_cast<const InputError*>(&e) ? 2 : 1);
   std::abort();

@@ -122,6 +122,19 @@ TEST(CmdRunTest, ASimulationThatBlowsUpExitsWithOne) {
   EXPECT_FALSE(fs::exists(dir / "out/run.json"));
 }
 
+// A step_s longer than a hold's period is cut at its events: said, not
+// silent (validate and run check the same).
+TEST(CmdRunTest, AStepLongerThanAHoldsPeriodIsNamed) {
+  const fs::path dir = WorkDir();
+  Result r = Roterr(dir, "validate '" + kExp1 + "' --set simulation.step_s=0.01");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("simulation.step_s (0.01 s) is longer than block '"));
+  EXPECT_THAT(r.err, HasSubstr("'s period_s (0.001 s): steps end at its events, so the run "
+                               "steps 0.001 s at most"));
+  r = Roterr(dir, "validate '" + kExp1 + "'");
+  EXPECT_THAT(r.err, ::testing::Not(HasSubstr("is longer than block")));
+}
+
 TEST(CmdRunTest, ValidateExitsWithZeroOrTwo) {
   const fs::path dir = WorkDir();
   Result r = Roterr(dir, "validate '" + kExp1 + "'");
@@ -130,7 +143,10 @@ TEST(CmdRunTest, ValidateExitsWithZeroOrTwo) {
   EXPECT_EQ(Roterr(dir, "--quiet validate '" + kExp1 + "'").err, "");
   r = Roterr(dir, "validate '" + kExp1 + "' --set metric.type=metric_Q");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("unknown block type 'metric_Q'; valid types are:"));
+  EXPECT_THAT(r.err, HasSubstr("unknown block type 'metric_Q'; the types like the file's "
+                               "metric_decomposed_half_angle (taking its parameters) are: "
+                               "metric_so3_sin (metric_A, A), metric_quat_half_angle (metric_B, "
+                               "B)"));
   std::string text = ReadFile(kExp1);
   text.replace(text.find("\"plant.w_B\""), 11, "\"plant.w\"");
   WriteFile(dir / "bad_port.json", text);

@@ -252,5 +252,40 @@ TEST(SweepInputTest, AFailureAfterTheRunsKeepsThemForResume) {
   EXPECT_FALSE(fs::exists(dir / "o" / "sweep_map.png"));
 }
 
+// Control characters from the input never reach the terminal raw: every
+// message escapes them (before: --set metric.type=$'\e[2J' cleared the
+// terminal, a NUL cut a message short); names that head a file's columns
+// refuse them, and two axes may not share a column name.
+TEST(SweepInputTest, ControlCharactersAreEscapedInMessagesAndRefusedInNames) {
+  const fs::path dir = WorkDir();
+  Result r = RunRoterr(dir, Sweep(dir, "--limit 1 --set \"metric.type=$(printf '\\033[2J\\007')\""));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.err.find('\x1b'), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\a'), std::string::npos) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("metric.type=\\x1B[2J\\x07"));
+  // A NUL inside a JSON string: the message goes on after it.
+  WriteFile(dir / "nul.json",
+            "{\"format\": \"roterr-diagram\", \"version\": 1, \"blocks\": [{\"name\": \"a\", "
+            "\"type\": \"con\\u0000stant\"}], \"connections\": []}");
+  r = RunRoterr(dir, "validate '" + (dir / "nul.json").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("con\\x00stant"));
+  auto sweep_with_axes = [&](const std::string& axes) {
+    WriteFile(dir / "axes.json", "{\"format\":\"roterr-sweep\",\"version\":1,\"base\":\"" +
+                                     std::string(ROTERR_SOURCE_DIR) +
+                                     "/diagrams/paper/exp3_diagonal.json\",\"axes\":[" + axes +
+                                     "]}");
+    return RunRoterr(dir, "sweep '" + (dir / "axes.json").string() + "' --out '" +
+                              (dir / "o").string() + "'");
+  };
+  r = sweep_with_axes(R"({"path": "metric.type", "values": ["A"], "name": "m\u001b[2J"})");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("/axes/0/name: 'm\\x1B[2J' holds the control character \\x1B"));
+  r = sweep_with_axes(R"({"path": "metric.type", "values": ["A"], "name": "k"},
+                         {"path": "metric.kp", "values": [1], "name": "k"})");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("/axes/1/name: 'k' is already a column of /axes/0"));
+}
+
 }  // namespace
 }  // namespace roterr::testing
