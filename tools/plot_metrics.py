@@ -13,6 +13,8 @@ import csv
 import os
 import sys
 
+import metric_style
+
 EXIT_NO_MATPLOTLIB = 3
 
 CASES = [
@@ -26,19 +28,13 @@ ROWS = [
     ("tilt", "tilt part |e_R,xy|"),
     ("yaw", "yaw part |e_R,z|"),
 ]
-# Drawn in this order, wide to narrow, dashed or with markers, so that curves
-# that coincide (B and E; C, G and ZYX; A and D below 90 deg) stay visible.
-STYLES = {
-    "A": dict(color="tab:blue", linestyle="-", linewidth=4.0),
-    "B": dict(color="tab:orange", linestyle="-", linewidth=3.4),
-    "C": dict(color="tab:green", linestyle="-", linewidth=3.4),
-    "D": dict(color="tab:red", linestyle="-", linewidth=2.2),
-    "E": dict(color="tab:purple", linestyle=(0, (4, 2)), linewidth=1.8),
-    "F": dict(color="tab:brown", linestyle="-", linewidth=1.8),
-    "G": dict(color="black", linestyle=(0, (4, 2)), linewidth=1.4),
-    "ZYX": dict(color="tab:gray", linestyle=(0, (1, 1.5)), linewidth=1.6,
-                marker="o", markersize=5, fillstyle="none", markevery=15),
-}
+# Colours and line styles: tools/metric_style.py, as in every figure.
+# Drawn in this order, wide to narrow, so that curves that coincide over
+# part of the range (A and D below 90 deg) stay visible; curves that
+# coincide over the whole range (B and E; C, G and ZYX) are also dashed in
+# turns and named in their panel (metric_style.plot_lines).
+WIDTHS = {"A": 4.0, "B": 3.4, "C": 3.4, "D": 2.2, "E": 1.8, "F": 1.8, "G": 1.4,
+          "ZYX": 1.6}
 
 
 def fail(message):
@@ -97,7 +93,8 @@ def main():
     for col, ((_, title, xlabel), table) in enumerate(zip(CASES, data)):
         for row, (part, ylabel) in enumerate(ROWS):
             ax = axes[row][col]
-            for letter in letters:
+            curves = []
+            for i, letter in enumerate(letters):
                 label = letter
                 if letter in names:
                     label += " " + names[letter]
@@ -105,8 +102,14 @@ def main():
                     label += f" (a_yaw={args.a_yaw})"
                 if letter == "D":
                     label += f" (yaw: {args.d_yaw})"
-                ax.plot(table["angle_deg"], table[f"{letter}_{part}"],
-                        label=label, **STYLES.get(letter, {}))
+                curves.append((letter, table["angle_deg"], table[f"{letter}_{part}"],
+                               dict(metric_style.style(letter, i), label=label,
+                                    linewidth=WIDTHS.get(letter, 1.4))))
+            notes = metric_style.plot_lines(ax, curves)
+            if notes:
+                ax.text(0.02, 0.98, "\n".join(notes), transform=ax.transAxes,
+                        ha="left", va="top", fontsize="small", fontstyle="italic",
+                        bbox=dict(facecolor="white", edgecolor="none", alpha=0.8))
             ax.set_xlim(0, 180)
             ax.set_xticks(range(0, 181, 30))
             ax.set_ylim(0, 1.05 * max(row_top[row], 1e-3))
@@ -117,7 +120,13 @@ def main():
                 ax.set_xlabel(xlabel)
             if col == 0:
                 ax.set_ylabel(ylabel)
-    handles, labels = axes[0][0].get_legend_handles_labels()
+    # The legend shows each metric's own style (a panel may have dashed it
+    # over a coincident curve).
+    from matplotlib.lines import Line2D
+    _, labels = axes[0][0].get_legend_handles_labels()
+    handles = [Line2D([], [], **metric_style.style(letter, i),
+                      linewidth=WIDTHS.get(letter, 1.4))
+               for i, letter in enumerate(letters)]
     fig.legend(handles, labels, loc="lower center", ncol=4, frameon=False,
                fontsize="medium")
     fig.suptitle("Rotation error metrics of Table I: response to roll, yaw "

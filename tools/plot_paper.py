@@ -40,12 +40,12 @@ PAPER_METRICS = {
     "exp2_yaw_step": {"A", "B", "C", "E", "F", "G", "ZYX"},
     "exp3_diagonal": {"A", "B", "C", "E", "F", "G", "ZYX"},
 }
-COLORS = {"A": "#d62728", "B": "#1f77b4", "C": "#2ca02c", "D": "#8c564b",
-          "E": "#ff7f0e", "F": "#9467bd", "G": "#17becf", "ZYX": "#7f7f7f"}
-STYLES = {"B": (0, (5, 2)), "E": "-"}  # B and E coincide in exp. 1
-
 
 import numpy as np  # noqa: E402  (a dependency of matplotlib)
+
+# Colours and line styles of the metrics, and the marking of curves that
+# coincide (B and E in Fig. 2, for one): shared with the other figures.
+import metric_style  # noqa: E402
 
 # The columns the figures use, in the order roterr sends them (--stdin).
 COLUMNS = ["time_s", "x_m", "y_m", "z_m", "roll_deg", "eR_x", "eR_y", "eR_z"]
@@ -82,12 +82,33 @@ def read_stdin():
             name: table[:, k] for k, name in enumerate(COLUMNS)}
 
 
-def style(letter, key):
+def style(letter, key, index=0):
+    """The metric's colour and line style; thinner and lighter when the
+    paper's figure does not show it."""
     in_paper = letter in PAPER_METRICS[key]
-    return dict(color=COLORS.get(letter, "k"),
-                linestyle=STYLES.get(letter, "-") if in_paper else ":",
+    return dict(metric_style.style(letter, index),
                 linewidth=1.8 if in_paper else 1.0,
                 alpha=1.0 if in_paper else 0.7)
+
+
+def plot(ax, key, metrics, runs, x, y, labelled=False):
+    """One line per metric of runs[letter][x] against [y]; returns the
+    notes on the curves that coincide (metric_style.plot_lines)."""
+    curves = []
+    for i, (letter, name) in enumerate(metrics):
+        r = runs[letter]
+        kw = style(letter, key, i)
+        if labelled:
+            kw["label"] = label(letter, name)
+        curves.append((letter, x(r) if callable(x) else r[x],
+                       y(r) if callable(y) else r[y], kw))
+    return metric_style.plot_lines(ax, curves)
+
+
+def legend(ax, notes, **kwargs):
+    """The axes' legend, with the coincidence notes (alone when the axes
+    has no labelled curves)."""
+    metric_style.legend_with_notes(ax, notes, fontsize=8, **kwargs)
 
 
 # The process that started this script (in workers too: set at import in
@@ -134,10 +155,8 @@ def fig2(run_dir, out_dir, metrics):
     runs = read_experiment(run_dir, key, metrics)
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7.5, 8))
     fig.subplots_adjust(left=0.1, right=0.97, bottom=0.07, top=0.92, hspace=0.3)
-    for letter, name in metrics:
-        r = runs[letter]
-        ax1.plot(r["y_m"], r["z_m"], label=label(letter, name), **style(letter, key))
-        ax2.plot(r["time_s"], r["roll_deg"], **style(letter, key))
+    notes1 = plot(ax1, key, metrics, runs, "y_m", "z_m", labelled=True)
+    notes2 = plot(ax2, key, metrics, runs, "time_s", "roll_deg")
     ax1.plot([0], [0], "ko", ms=4)
     ax1.plot([3], [0], "k*", ms=10, label="goal")
     ax1.set_xlabel("y (m)")
@@ -145,7 +164,8 @@ def fig2(run_dir, out_dir, metrics):
     ax1.set_title("Fig. 2: direction change, side view\n"
                   "(start at the origin with v0 = -5 m/s along y and 80 deg roll)")
     ax1.grid(alpha=0.3)
-    ax1.legend(fontsize=8, ncol=2)
+    legend(ax1, notes1, ncol=2)
+    legend(ax2, notes2)
     ax2.axhspan(-5, 5, color="0.9", zorder=0)
     ax2.set_xlabel("time (s)")
     ax2.set_ylabel("roll (deg)")
@@ -160,15 +180,15 @@ def fig3(run_dir, out_dir, metrics):
     runs = read_experiment(run_dir, key, metrics)
     fig, axes = plt.subplots(3, 1, figsize=(7.5, 10))
     fig.subplots_adjust(left=0.1, right=0.97, bottom=0.05, top=0.96, hspace=0.35)
-    for letter, name in metrics:
-        r = runs[letter]
-        axes[0].plot(r["y_m"], r["z_m"], label=label(letter, name), **style(letter, key))
-        axes[1].plot(r["y_m"], r["x_m"], **style(letter, key))
-        axes[2].plot(r["time_s"], r["x_m"], **style(letter, key))
+    notes = [plot(axes[0], key, metrics, runs, "y_m", "z_m", labelled=True),
+             plot(axes[1], key, metrics, runs, "y_m", "x_m"),
+             plot(axes[2], key, metrics, runs, "time_s", "x_m")]
     axes[0].set_xlabel("y (m)")
     axes[0].set_ylabel("z (m)")
     axes[0].set_title("Fig. 3: 3 m step in y with a 90 deg yaw step, side view")
-    axes[0].legend(fontsize=8, ncol=2)
+    legend(axes[0], notes[0], ncol=2)
+    legend(axes[1], notes[1])
+    legend(axes[2], notes[2])
     axes[1].set_xlabel("y (m)")
     axes[1].set_ylabel("x (m)")
     axes[1].set_title("top view: x should stay at 0")
@@ -187,15 +207,13 @@ def fig4(run_dir, out_dir, metrics):
     fig, ax = plt.subplots(figsize=(7, 7))
     fig.subplots_adjust(left=0.1, right=0.97, bottom=0.08, top=0.94)
     ax.plot([0, 3], [0, 3], color="k", lw=0.8, ls="--", label="straight line")
-    for letter, name in metrics:
-        r = runs[letter]
-        ax.plot(r["x_m"], r["y_m"], label=label(letter, name), **style(letter, key))
+    notes = plot(ax, key, metrics, runs, "x_m", "y_m", labelled=True)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title("Fig. 4: diagonal step to (3, 3, 0), top view")
     ax.set_aspect("equal", adjustable="datalim")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    legend(ax, notes)
     save(fig, out_dir, "fig4_diagonal")
 
 
@@ -204,16 +222,15 @@ def fig_error(run_dir, out_dir, metrics, key, title):
     runs = read_experiment(run_dir, key, metrics)
     fig, ax = plt.subplots(figsize=(7.5, 4))
     fig.subplots_adjust(left=0.1, right=0.97, bottom=0.13, top=0.9)
-    for letter, name in metrics:
-        r = runs[letter]
-        norm = np.sqrt(r["eR_x"] ** 2 + r["eR_y"] ** 2 + r["eR_z"] ** 2)
-        ax.plot(r["time_s"], norm, label=label(letter, name), **style(letter, key))
+    notes = plot(ax, key, metrics, runs, "time_s",
+                 lambda r: np.sqrt(r["eR_x"] ** 2 + r["eR_y"] ** 2 + r["eR_z"] ** 2),
+                 labelled=True)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("|e_R| (metric's own units)")
     ax.set_title(f"{title}: attitude error magnitude")
     ax.set_xlim(0, 2.5)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, ncol=2)
+    legend(ax, notes, ncol=2)
     save(fig, out_dir, f"eR_{key}")
 
 
