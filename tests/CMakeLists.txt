@@ -123,6 +123,12 @@ add_test(NAME interrupt_reproduce
           $<TARGET_FILE:roterr> ${CMAKE_CURRENT_BINARY_DIR}/interrupt)
 set_tests_properties(diagram_schema diagrams_doc_commands results_doc interrupt_reproduce
                      PROPERTIES TIMEOUT 600)
+# The figures' conventions on small made-up inputs (no roterr run): one
+# colour per metric in every plot script and the viewer, coincident curves
+# marked, sweep legends and which sweep figures are drawn.
+add_test(NAME plot_figures
+  COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+          ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_figures_test.py)
 
 # plant_bench's hand-written baselines fly the framework's trajectories.
 add_library(roterr_hand_written STATIC benchmarks/hand_written.cc)

@@ -37,7 +37,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The static figures' colours (tools/plot_paper.py).
+// The static figures' colours (tools/metric_style.py, which every plot
+// script imports; tests/tools/plot_figures_test.py keeps the two equal).
 const std::map<std::string, std::string> kColors = {
     {"A", "#d62728"}, {"B", "#1f77b4"}, {"C", "#2ca02c"}, {"D", "#8c564b"},
     {"E", "#ff7f0e"}, {"F", "#9467bd"}, {"G", "#17becf"}, {"ZYX", "#7f7f7f"}};

@@ -35,6 +35,8 @@ function readCsv(file) {
   return { header, rows: lines.slice(1).map((l) => l.split(",").map(Number)) };
 }
 
+// The figures' colours (tools/metric_style.py; tests/tools/plot_figures_test.py
+// checks that these are the same).
 const COLORS = { A: "#d62728", B: "#1f77b4", C: "#2ca02c", D: "#8c564b", E: "#ff7f0e",
                  F: "#9467bd", G: "#17becf", ZYX: "#7f7f7f" };
 
