@@ -120,6 +120,16 @@ void DiagramBuilder::Connect(const OutputPort& source,
                      destination.TypeDescription() + "): the sizes differ (" +
                      std::to_string(source.size()) + " vs " +
                      std::to_string(destination.size()) + ")");
+  // Numbers of one quantity must not become another: rotor speeds (rad/s)
+  // are not thrusts (N). A port without a unit connects to any port.
+  if (!source.unit().empty() && !destination.unit().empty() &&
+      source.unit() != destination.unit())
+    throw InputError("DiagramBuilder: cannot connect '" + source.FullName() +
+                     "' (" + source.TypeDescription() + ", " + source.unit() +
+                     ") to '" + destination.FullName() + "' (" +
+                     destination.TypeDescription() + ", " + destination.unit() +
+                     "): the units differ (" + source.unit() + " vs " +
+                     destination.unit() + ")");
   diagram_->connections_.push_back({&source, &destination});
 }
 
@@ -153,6 +163,16 @@ void DiagramBuilder::ExportInput(const InputPort& input, std::string name) {
                          first.TypeDescription() + "); cannot also feed '" +
                          input.FullName() + "' (" + input.TypeDescription() +
                          ")");
+      // The diagram input has the unit of the inputs it feeds that have one.
+      InputPort& exported = *diagram_->inputs_[&e - diagram_->exported_inputs_.data()];
+      if (!exported.unit().empty() && !input.unit().empty() && exported.unit() != input.unit())
+        throw InputError("DiagramBuilder: diagram input '" + name + "' (" +
+                         exported.unit() + ") feeds '" + first.FullName() +
+                         "'; cannot also feed '" + input.FullName() + "' (" +
+                         input.TypeDescription() + ", " + input.unit() +
+                         "): the units differ (" + exported.unit() + " vs " +
+                         input.unit() + ")");
+      if (exported.unit().empty()) exported.unit_ = input.unit();
       e.destinations.push_back(&input);
       return;
     }
@@ -163,6 +183,7 @@ void DiagramBuilder::ExportInput(const InputPort& input, std::string name) {
   diagram_->inputs_.push_back(std::make_unique<InputPort>(
       diagram_.get(), diagram_->num_input_ports(), name, input.type(),
       input.size(), input.component_names(), input.abstract_type()));
+  diagram_->inputs_.back()->unit_ = input.unit();
 }
 
 void DiagramBuilder::ExportOutput(const OutputPort& output, std::string name) {
@@ -180,6 +201,7 @@ void DiagramBuilder::ExportOutput(const OutputPort& output, std::string name) {
       diagram_.get(), diagram_->num_output_ports(), name, output.type(),
       output.size(), output.component_names(), output.abstract_type(),
       PortDeps::All()));
+  diagram_->outputs_.back()->unit_ = output.unit();
 }
 
 namespace {

@@ -42,13 +42,16 @@ class DiagramBuilder {
   /// Connects an output to an input. Checks, in order: not built yet, both
   /// systems belong to this builder, the input is not connected yet, the
   /// types are equal (a scalar and a vector of size 1 count as equal), the
-  /// sizes are equal.
+  /// sizes are equal, and the units (PortBase::unit) are equal when both
+  /// ports have one: a unit-less port connects to any port.
   void Connect(const OutputPort& source, const InputPort& destination);
   /// Connects "block.port" to "block.port".
   void Connect(std::string_view source, std::string_view destination);
 
   /// Makes an input of a subsystem an input of the diagram, named `name`.
-  /// Exporting several inputs under one name feeds them all from it.
+  /// Exporting several inputs under one name feeds them all from it (their
+  /// units must agree; the diagram input takes the unit they have). An
+  /// exported output keeps its unit too.
   void ExportInput(const InputPort& input, std::string name);
   /// Makes an output of a subsystem an output of the diagram.
   void ExportOutput(const OutputPort& output, std::string name);

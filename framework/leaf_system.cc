@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <string_view>
 #include <typeinfo>
 
 #include "roterr/framework/context.h"
@@ -86,6 +87,42 @@ void LeafSystem::SetInputDefault(const InputPort& declared,
                      std::to_string(port.size()));
   port.has_default_ = true;
   port.default_ = value;
+}
+
+namespace {
+
+// Why `unit` cannot be a port's unit, or "" if it can.
+std::string UnitProblem(const std::string& unit) {
+  if (unit.empty()) return "is empty (leave the port unit-less instead)";
+  for (char ch : unit) {
+    const bool ok = (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') ||
+                    (ch >= '0' && ch <= '9') ||
+                    std::string_view("*/^ ,()-").find(ch) != std::string_view::npos;
+    if (!ok) return "has a character outside [A-Za-z0-9*/^ ,()-]";
+  }
+  return "";
+}
+
+}  // namespace
+
+void LeafSystem::SetPortUnit(const PortBase& declared, bool input, std::string unit) {
+  const std::string where = "block '" + PathName() + "': SetUnit on port '" + declared.FullName() + "'";
+  if (&declared.system() != this) throw InputError(where + " of another block");
+  if (declared.type() == PortType::kAbstract)
+    throw InputError(where + ": an abstract port carries a C++ type, not a unit");
+  if (const std::string problem = UnitProblem(unit); !problem.empty())
+    throw InputError(where + ": unit '" + Printable(unit) + "' " + problem);
+  PortBase& port = input ? static_cast<PortBase&>(*inputs_[declared.index()])
+                         : static_cast<PortBase&>(*outputs_[declared.index()]);
+  port.unit_ = std::move(unit);
+}
+
+void LeafSystem::SetUnit(const InputPort& declared, std::string unit) {
+  SetPortUnit(declared, /*input=*/true, std::move(unit));
+}
+
+void LeafSystem::SetUnit(const OutputPort& declared, std::string unit) {
+  SetPortUnit(declared, /*input=*/false, std::move(unit));
 }
 
 OutputPort& LeafSystem::AddOutput(

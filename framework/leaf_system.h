@@ -118,6 +118,13 @@ class LeafSystem : public System {
   }
   /// Makes an input optional: while unconnected it reads `value`.
   void SetInputDefault(const InputPort& port, const Eigen::VectorXd& value);
+  /// Gives a port of this block its physical unit (PortBase::unit), which
+  /// DiagramBuilder::Connect compares: "N", "N*m", "rad/s", "m/s^2". Ports
+  /// of rotations and dimensionless values, and of generic blocks, keep
+  /// none. Throws InputError for a port of another block, an abstract port
+  /// or a unit with characters outside [A-Za-z0-9*/^ ,()-].
+  void SetUnit(const InputPort& port, std::string unit);
+  void SetUnit(const OutputPort& port, std::string unit);
 
   /// Declares a numeric output computed by `calc(context, out)`.
   template <typename S>
@@ -309,6 +316,7 @@ class LeafSystem : public System {
   void DoFlatten(FlatSystem* flat) const override;
 
  private:
+  void SetPortUnit(const PortBase& port, bool input, std::string unit);
   InputPort& AddInput(std::string name, PortType type, int size,
                       std::vector<std::string> components,
                       std::type_index abstract_type);

@@ -37,6 +37,10 @@ std::string PortBase::TypeDescription() const {
   return "?";
 }
 
+std::string PortBase::UnitDescription() const {
+  return unit_.empty() ? "no unit" : unit_;
+}
+
 Eigen::Map<const Eigen::VectorXd> OutputPort::Eval(
     const Context& context) const {
   return Eigen::Map<const Eigen::VectorXd>(context.EvalOutput(*this), size());

@@ -24,6 +24,21 @@ enum class PortType { kScalar, kVector, kRotation, kAbstract };
 
 std::string_view PortTypeName(PortType type);
 
+/// Units of ports (PortBase::unit), spelt one way so that two blocks that
+/// mean the same quantity compare equal.
+namespace units {
+inline constexpr const char* kMeter = "m";
+inline constexpr const char* kMeterPerSecond = "m/s";
+inline constexpr const char* kMeterPerSecond2 = "m/s^2";
+inline constexpr const char* kMeterPerSecond3 = "m/s^3";
+inline constexpr const char* kMeterPerSecond4 = "m/s^4";
+inline constexpr const char* kRadian = "rad";
+inline constexpr const char* kRadianPerSecond = "rad/s";
+inline constexpr const char* kRadianPerSecond2 = "rad/s^2";
+inline constexpr const char* kNewton = "N";
+inline constexpr const char* kNewtonMeter = "N*m";
+}  // namespace units
+
 /// Which inputs an output depends on directly (feedthrough). Outputs that
 /// depend on state only (integrators, plants, holds) declare None(), which
 /// is what lets a feedback loop through them be non-algebraic. The context
@@ -66,12 +81,24 @@ class PortBase {
     return components_;
   }
   std::type_index abstract_type() const { return abstract_type_; }
+  /// The physical unit of the numbers ("N", "N*m", "rad/s", "m/s^2"), or
+  /// "" for a port that has none: rotation matrices, dimensionless values,
+  /// and generic blocks (gain, adder, hold, logger) that carry whatever they
+  /// are given. DiagramBuilder::Connect refuses to connect two ports whose
+  /// units are both given and differ; a unit-less port connects to any
+  /// port. A port whose components differ in unit names them by group
+  /// ("thrust N, tau N*m"). Blocks set it with LeafSystem::SetUnit.
+  const std::string& unit() const { return unit_; }
   /// "block.port" (with the block's name inside its diagram).
   std::string FullName() const;
   /// "vector(3)", "rotation", "scalar", "abstract(T)".
   std::string TypeDescription() const;
+  /// unit(), or "no unit" when there is none (for messages).
+  std::string UnitDescription() const;
 
  private:
+  friend class LeafSystem;
+  friend class DiagramBuilder;
   const System* system_;
   int index_;
   std::string name_;
@@ -79,6 +106,7 @@ class PortBase {
   int size_;
   std::vector<std::string> components_;
   std::type_index abstract_type_;
+  std::string unit_;
 };
 
 /// An input port. Leaf systems read it inside their calc methods with

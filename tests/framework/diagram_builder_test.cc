@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "roterr/framework/context.h"
+#include "roterr/framework/leaf_system.h"
 #include "roterr/framework/primitives/adder.h"
 #include "roterr/framework/primitives/constant.h"
 #include "roterr/framework/primitives/gain.h"
@@ -76,6 +77,114 @@ TEST(DiagramBuilderTest, SizeMismatchIsRejected) {
   EXPECT_EQ(ErrorOf([&] { b.Connect(c->y(), k->u()); }),
             "DiagramBuilder: cannot connect 'c.y' (vector(3)) to 'k.u' "
             "(vector(4)): the sizes differ (3 vs 4)");
+}
+
+// y = u, 4 numbers each, with the given units ("" for none); u is
+// optional, so a test need not feed it.
+class UnitPass final : public LeafSystem {
+ public:
+  UnitPass(const std::string& in_unit, const std::string& out_unit) {
+    const InputPort& u = DeclareVectorInputPort("u", 4);
+    SetInputDefault(u, Eigen::Vector4d::Zero());
+    if (!in_unit.empty()) SetUnit(u, in_unit);
+    const OutputPort& y = DeclareVectorOutputPort("y", 4, &UnitPass::CalcY);
+    if (!out_unit.empty()) SetUnit(y, out_unit);
+  }
+  std::string type_name() const override { return "UnitPass"; }
+  using LeafSystem::SetUnit;  // public here, for the tests of its checks
+
+ private:
+  void CalcY(const LeafContext& c, VectorOut y) const { y = get_input_port(0).Eval(c); }
+};
+
+// A block with an abstract input, for SetUnit's check of abstract ports.
+class TextIn final : public LeafSystem {
+ public:
+  TextIn() { DeclareAbstractInputPort<std::string>("text"); }
+  std::string type_name() const override { return "TextIn"; }
+  using LeafSystem::SetUnit;
+};
+
+TEST(DiagramBuilderTest, UnitMismatchIsRejectedNamingBothPortsAndUnits) {
+  // Rotor speeds into a thrust input, and thrusts into a speed input: the
+  // sizes and types agree, the units do not.
+  DiagramBuilder b;
+  auto* speeds = b.AddSystem("mixer", std::make_unique<UnitPass>("N", "rad/s"));
+  auto* thrusts = b.AddSystem("plant", std::make_unique<UnitPass>("N", "N"));
+  EXPECT_EQ(ErrorOf([&] { b.Connect(speeds->get_output_port(0), thrusts->get_input_port(0)); }),
+            "DiagramBuilder: cannot connect 'mixer.y' (vector(4), rad/s) to 'plant.u' "
+            "(vector(4), N): the units differ (rad/s vs N)");
+  auto* speed_plant = b.AddSystem("speed_plant", std::make_unique<UnitPass>("rad/s", "rad/s"));
+  EXPECT_EQ(ErrorOf([&] { b.Connect("plant.y", "speed_plant.u"); }),
+            "DiagramBuilder: cannot connect 'plant.y' (vector(4), N) to 'speed_plant.u' "
+            "(vector(4), rad/s): the units differ (N vs rad/s)");
+  // The same unit connects.
+  b.Connect(speeds->get_output_port(0), speed_plant->get_input_port(0));
+  EXPECT_NO_THROW(b.Build());
+}
+
+TEST(DiagramBuilderTest, UnitlessPortsConnectToAnyUnit) {
+  DiagramBuilder b;
+  auto* c = b.AddSystem("c", std::make_unique<Constant>(Eigen::VectorXd::Ones(4)));
+  auto* thrusts = b.AddSystem("thrusts", std::make_unique<UnitPass>("N", "N"));
+  auto* k = b.AddSystem("k", std::make_unique<Gain>(4, 2.0));
+  auto* speeds = b.AddSystem("speeds", std::make_unique<UnitPass>("rad/s", "rad/s"));
+  auto* none = b.AddSystem("none", std::make_unique<UnitPass>("", ""));
+  EXPECT_TRUE(k->u().unit().empty());
+  EXPECT_EQ(k->u().UnitDescription(), "no unit");
+  EXPECT_EQ(thrusts->get_input_port(0).unit(), "N");
+  b.Connect(c->y(), thrusts->get_input_port(0));   // none -> N
+  b.Connect(thrusts->get_output_port(0), k->u());  // N -> none
+  b.Connect(k->y(), speeds->get_input_port(0));    // none -> rad/s (a gain converts)
+  b.Connect(speeds->get_output_port(0), none->get_input_port(0));
+  auto d = b.Build();
+  auto ctx = d->CreateDefaultContext();
+  EXPECT_EQ(Eigen::Vector4d(none->get_output_port(0).Eval(*ctx)), Eigen::Vector4d::Constant(2));
+}
+
+TEST(DiagramBuilderTest, ExportedPortsKeepTheirUnits) {
+  DiagramBuilder inner_b;
+  auto* plant = inner_b.AddSystem("plant", std::make_unique<UnitPass>("N", "m"));
+  auto* also = inner_b.AddSystem("also", std::make_unique<UnitPass>("", ""));
+  auto* speed = inner_b.AddSystem("speed", std::make_unique<UnitPass>("rad/s", ""));
+  inner_b.ExportInput(also->get_input_port(0), "cmd");  // unit-less first ...
+  inner_b.ExportInput(plant->get_input_port(0), "cmd");  // ... then N: cmd is in N
+  EXPECT_EQ(ErrorOf([&] { inner_b.ExportInput(speed->get_input_port(0), "cmd"); }),
+            "DiagramBuilder: diagram input 'cmd' (N) feeds 'also.u'; cannot also feed "
+            "'speed.u' (vector(4), rad/s): the units differ (N vs rad/s)");
+  inner_b.ExportOutput(plant->get_output_port(0), "position");
+  auto inner = inner_b.Build("inner");
+  EXPECT_EQ(inner->GetInputPort("cmd").unit(), "N");
+  EXPECT_EQ(inner->GetOutputPort("position").unit(), "m");
+
+  DiagramBuilder b;
+  b.AddSystem("inner", std::move(inner));
+  b.AddSystem("mixer", std::make_unique<UnitPass>("", "rad/s"));
+  b.AddSystem("speeds", std::make_unique<UnitPass>("rad/s", ""));
+  EXPECT_EQ(ErrorOf([&] { b.Connect("mixer.y", "inner.cmd"); }),
+            "DiagramBuilder: cannot connect 'mixer.y' (vector(4), rad/s) to 'inner.cmd' "
+            "(vector(4), N): the units differ (rad/s vs N)");
+  EXPECT_EQ(ErrorOf([&] { b.Connect("inner.position", "speeds.u"); }),
+            "DiagramBuilder: cannot connect 'inner.position' (vector(4), m) to 'speeds.u' "
+            "(vector(4), rad/s): the units differ (m vs rad/s)");
+}
+
+TEST(DiagramBuilderTest, SetUnitChecksThePortAndTheUnit) {
+  UnitPass a("", ""), b("", "");
+  TextIn text;
+  EXPECT_EQ(ErrorOf([&] { a.SetUnit(b.get_input_port(0), "N"); }),
+            "block '<UnitPass>': SetUnit on port '<UnitPass>.u' of another block");
+  EXPECT_EQ(ErrorOf([&] { text.SetUnit(text.get_input_port(0), "N"); }),
+            "block '<TextIn>': SetUnit on port '<TextIn>.text': an abstract port carries a C++ "
+            "type, not a unit");
+  EXPECT_EQ(ErrorOf([&] { a.SetUnit(a.get_output_port(0), ""); }),
+            "block '<UnitPass>': SetUnit on port '<UnitPass>.y': unit '' is empty (leave the "
+            "port unit-less instead)");
+  EXPECT_EQ(ErrorOf([&] { a.SetUnit(a.get_output_port(0), "N\n"); }),
+            "block '<UnitPass>': SetUnit on port '<UnitPass>.y': unit 'N\\x0A' has a character "
+            "outside [A-Za-z0-9*/^ ,()-]");
+  a.SetUnit(a.get_output_port(0), "N*m");
+  EXPECT_EQ(a.get_output_port(0).unit(), "N*m");
 }
 
 TEST(DiagramBuilderTest, MisspeltNamesListTheValidOnes) {
