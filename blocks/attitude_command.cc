@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "roterr/blocks/attitude_command_math.h"
+#include "roterr/blocks/reference_sources.h"
 
 namespace roterr {
 
@@ -48,12 +49,19 @@ AttitudeCommand::AttitudeCommand(const AttitudeCommandParams& params) {
   SetInputDefault(*j_, Eigen::Vector3d::Zero());
   SetInputDefault(*s_, Eigen::Vector3d::Zero());
   SetInputDefault(*a_ref_, Eigen::Vector3d::Zero());
+  SetUnit(*a_des_, units::kMeterPerSecond2);
+  SetUnit(*yaw_, kYawDesUnit);
+  SetUnit(*j_, units::kMeterPerSecond3);
+  SetUnit(*s_, units::kMeterPerSecond4);
+  SetUnit(*a_ref_, units::kMeterPerSecond2);
   // One solve gives all four outputs: they view its cache entry in place.
   const int command = DeclareCacheEntry(16, &AttitudeCommand::CalcCommand);
   DeclareCacheOutputPort("R_WD", command, 0, 9, PortType::kRotation);
-  DeclareCacheOutputPort("thrust_N", command, 15, 1, PortType::kScalar);
-  DeclareCacheOutputPort("w_des_B", command, 9, 3, PortType::kVector, xyz);
-  DeclareCacheOutputPort("alpha_des_B", command, 12, 3, PortType::kVector, xyz);
+  SetUnit(DeclareCacheOutputPort("thrust_N", command, 15, 1, PortType::kScalar), units::kNewton);
+  SetUnit(DeclareCacheOutputPort("w_des_B", command, 9, 3, PortType::kVector, xyz),
+          units::kRadianPerSecond);
+  SetUnit(DeclareCacheOutputPort("alpha_des_B", command, 12, 3, PortType::kVector, xyz),
+          units::kRadianPerSecond2);
 }
 
 void AttitudeCommand::CalcCommand(const LeafContext& c, VectorOut command) const {

@@ -38,8 +38,14 @@ AttitudeController::AttitudeController(const AttitudeControllerParams& params) {
   alpha_des_ = &DeclareVectorInputPort("alpha_des_B", 3, xyz);
   SetInputDefault(*w_des_, Eigen::Vector3d::Zero());
   SetInputDefault(*alpha_des_, Eigen::Vector3d::Zero());
-  DeclareVectorOutputPort<&AttitudeController::CalcTorque>("torque_Nm_B", 3, PortDeps::All(),
-                                                           xyz);
+  // e_R_B stays unit-less: it takes any metric's error, and metrics differ
+  // (a rotation vector in rad, the vee of a skew part dimensionless).
+  SetUnit(*w_, units::kRadianPerSecond);
+  SetUnit(*w_des_, units::kRadianPerSecond);
+  SetUnit(*alpha_des_, units::kRadianPerSecond2);
+  SetUnit(DeclareVectorOutputPort<&AttitudeController::CalcTorque>("torque_Nm_B", 3,
+                                                                   PortDeps::All(), xyz),
+          units::kNewtonMeter);
 }
 
 void AttitudeController::CalcTorque(const LeafContext& c, VectorOut tau) const {

@@ -36,7 +36,10 @@ RotorDrag::RotorDrag(const RotorDragParams& params) {
   R_ = &DeclareRotationInputPort("R_WB");
   wind_ = &DeclareVectorInputPort("wind_W", 3, kXyz);
   SetInputDefault(*wind_, Eigen::Vector3d::Zero());
-  DeclareVectorOutputPort("force_N_W", 3, &RotorDrag::CalcForce, PortDeps::All(), kXyz);
+  SetUnit(*v_, units::kMeterPerSecond);
+  SetUnit(*wind_, units::kMeterPerSecond);
+  SetUnit(DeclareVectorOutputPort("force_N_W", 3, &RotorDrag::CalcForce, PortDeps::All(), kXyz),
+          units::kNewton);
 }
 
 void RotorDrag::CalcForce(const LeafContext& context, VectorOut f_W) const {
@@ -72,7 +75,8 @@ Wind::Wind(const WindParams& p) : period_s_(p.period_s) {
   DeclareParameters(p);
   DeclareDiscreteState(Eigen::Vector3d::Zero());
   DeclarePeriodicDiscreteUpdate(p.period_s, 0.0, &Wind::Update);
-  DeclareVectorOutputPort("wind_W", 3, &Wind::CalcWind, PortDeps::None(), kXyz);
+  SetUnit(DeclareVectorOutputPort("wind_W", 3, &Wind::CalcWind, PortDeps::None(), kXyz),
+          units::kMeterPerSecond);
 }
 
 void Wind::Update(const LeafContext& context, VectorOut next) const {
@@ -132,15 +136,21 @@ StateEstimate::StateEstimate(const StateEstimateParams& params)
   v_ = &DeclareVectorInputPort("velocity_W", 3, kXyz);
   R_ = &DeclareRotationInputPort("R_WB");
   w_ = &DeclareVectorInputPort("w_B", 3, kXyz);
+  SetUnit(*p_, units::kMeter);
+  SetUnit(*v_, units::kMeterPerSecond);
+  SetUnit(*w_, units::kRadianPerSecond);
   Eigen::VectorXd slot = Eigen::VectorXd::Zero(kSample);
   Eigen::Map<Eigen::Matrix3d>(slot.data() + 6).setIdentity();
   DeclareDiscreteState(slot.replicate(params.delay_steps + 1, 1));
   DeclarePeriodicDiscreteUpdate(params.period_s, 0.0, &StateEstimate::Shift);
   // The oldest slot, on each output (state only: no feedthrough).
-  DeclareVectorOutputPort("position_W", 3, &StateEstimate::CalcP, PortDeps::None(), kXyz);
-  DeclareVectorOutputPort("velocity_W", 3, &StateEstimate::CalcV, PortDeps::None(), kXyz);
+  SetUnit(DeclareVectorOutputPort("position_W", 3, &StateEstimate::CalcP, PortDeps::None(), kXyz),
+          units::kMeter);
+  SetUnit(DeclareVectorOutputPort("velocity_W", 3, &StateEstimate::CalcV, PortDeps::None(), kXyz),
+          units::kMeterPerSecond);
   DeclareRotationOutputPort("R_WB", &StateEstimate::CalcR, PortDeps::None());
-  DeclareVectorOutputPort("w_B", 3, &StateEstimate::CalcW, PortDeps::None(), kXyz);
+  SetUnit(DeclareVectorOutputPort("w_B", 3, &StateEstimate::CalcW, PortDeps::None(), kXyz),
+          units::kRadianPerSecond);
 }
 
 void StateEstimate::Sample(const LeafContext& context, int64_t k, double* out) const {

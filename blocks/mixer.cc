@@ -17,18 +17,25 @@ Mixer::Mixer(const QuadrotorParams& vehicle, MixerParams::Mode mode) {
   A_inv_ = A_.inverse();
   thrust_ = &DeclareScalarInputPort("thrust_N");
   torque_ = &DeclareVectorInputPort("torque_Nm_B", 3, {"x", "y", "z"});
+  SetUnit(*thrust_, units::kNewton);
+  SetUnit(*torque_, units::kNewtonMeter);
   rotor_speed_ = vehicle.motor_model == MotorModel::kRotorSpeed;
   k_ = vehicle.rotor_thrust_coefficient;
   speed_min_T_ = std::max(0.0, vehicle.rotor_thrust_min_N);
+  // The command's unit follows the motor model, as the plant's input does:
+  // a speed command cannot reach a thrust input, nor the reverse.
   if (rotor_speed_) {
-    DeclareVectorOutputPort<&Mixer::CalcSpeeds>("rotor_speed_cmd_radps", 4, PortDeps::All(),
-                                                {"0", "1", "2", "3"});
+    SetUnit(DeclareVectorOutputPort<&Mixer::CalcSpeeds>("rotor_speed_cmd_radps", 4,
+                                                        PortDeps::All(), {"0", "1", "2", "3"}),
+            units::kRadianPerSecond);
   } else {
-    DeclareVectorOutputPort<&Mixer::CalcRotors>("rotor_thrust_cmd_N", 4, PortDeps::All(),
-                                                {"0", "1", "2", "3"});
+    SetUnit(DeclareVectorOutputPort<&Mixer::CalcRotors>("rotor_thrust_cmd_N", 4, PortDeps::All(),
+                                                        {"0", "1", "2", "3"}),
+            units::kNewton);
   }
-  DeclareVectorOutputPort("achieved_wrench", 4, &Mixer::CalcWrench,
-                          PortDeps::All(), {"thrust", "tau_x", "tau_y", "tau_z"});
+  SetUnit(DeclareVectorOutputPort("achieved_wrench", 4, &Mixer::CalcWrench, PortDeps::All(),
+                                  {"thrust", "tau_x", "tau_y", "tau_z"}),
+          "thrust N, tau N*m");
 }
 
 void Mixer::CalcRotors(const LeafContext& c, VectorOut rotors) const {

@@ -24,7 +24,14 @@ PositionController::PositionController(const PositionControllerParams& params) {
   a_ff_ = &DeclareVectorInputPort("a_ff_W", 3, xyz);
   SetInputDefault(*v_des_, Eigen::Vector3d::Zero());
   SetInputDefault(*a_ff_, Eigen::Vector3d::Zero());
-  DeclareVectorOutputPort<&PositionController::CalcAccel>("a_des_W", 3, PortDeps::All(), xyz);
+  SetUnit(*p_, units::kMeter);
+  SetUnit(*v_, units::kMeterPerSecond);
+  SetUnit(*p_des_, units::kMeter);
+  SetUnit(*v_des_, units::kMeterPerSecond);
+  SetUnit(*a_ff_, units::kMeterPerSecond2);
+  SetUnit(DeclareVectorOutputPort<&PositionController::CalcAccel>("a_des_W", 3, PortDeps::All(),
+                                                                  xyz),
+          units::kMeterPerSecond2);
 }
 
 void PositionController::CalcAccel(const LeafContext& context,

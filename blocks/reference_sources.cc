@@ -7,13 +7,19 @@ namespace roterr {
 ReferenceSource::ReferenceSource() {
   const std::vector<std::string> xyz = {"x", "y", "z"};
   flat_ = DeclareCacheEntry(18, &ReferenceSource::CalcFlat);
-  DeclareVectorOutputPort("p_des_W", 3, &ReferenceSource::CalcP, PortDeps::None(), xyz);
-  DeclareVectorOutputPort("v_des_W", 3, &ReferenceSource::CalcV, PortDeps::None(), xyz);
-  DeclareVectorOutputPort("a_ref_W", 3, &ReferenceSource::CalcA, PortDeps::None(), xyz);
-  DeclareVectorOutputPort("j_ref_W", 3, &ReferenceSource::CalcJ, PortDeps::None(), xyz);
-  DeclareVectorOutputPort("s_ref_W", 3, &ReferenceSource::CalcS, PortDeps::None(), xyz);
-  DeclareVectorOutputPort("yaw_des", 3, &ReferenceSource::CalcYaw, PortDeps::None(),
-                          {"yaw", "rate", "accel"});
+  SetUnit(DeclareVectorOutputPort("p_des_W", 3, &ReferenceSource::CalcP, PortDeps::None(), xyz),
+          units::kMeter);
+  SetUnit(DeclareVectorOutputPort("v_des_W", 3, &ReferenceSource::CalcV, PortDeps::None(), xyz),
+          units::kMeterPerSecond);
+  SetUnit(DeclareVectorOutputPort("a_ref_W", 3, &ReferenceSource::CalcA, PortDeps::None(), xyz),
+          units::kMeterPerSecond2);
+  SetUnit(DeclareVectorOutputPort("j_ref_W", 3, &ReferenceSource::CalcJ, PortDeps::None(), xyz),
+          units::kMeterPerSecond3);
+  SetUnit(DeclareVectorOutputPort("s_ref_W", 3, &ReferenceSource::CalcS, PortDeps::None(), xyz),
+          units::kMeterPerSecond4);
+  SetUnit(DeclareVectorOutputPort("yaw_des", 3, &ReferenceSource::CalcYaw, PortDeps::None(),
+                                  {"yaw", "rate", "accel"}),
+          kYawDesUnit);
 }
 
 void ReferenceSource::CalcFlat(const LeafContext& c, VectorOut flat) const {

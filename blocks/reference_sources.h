@@ -6,6 +6,15 @@
 
 namespace roterr {
 
+/// The unit of a yaw reference port (yaw_des: yaw, its rate and its
+/// acceleration), as the reference sources give it and AttitudeCommand
+/// takes it.
+inline constexpr const char* kYawDesUnit = "yaw rad, rate rad/s, accel rad/s^2";
+
+}  // namespace roterr
+
+namespace roterr {
+
 /// A reference for the cascade at one instant: position and its first four
 /// derivatives, yaw and its first two.
 struct FlatReference {

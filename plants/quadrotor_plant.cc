@@ -39,37 +39,45 @@ QuadrotorPlant::QuadrotorPlant(const QuadrotorParams& params, int engine_states,
   params_.Validate();
   ideal_thrust_motors_ = !has_motor_state() && params_.motor_model != MotorModel::kRotorSpeed;
   const std::vector<std::string> xyz = {"x", "y", "z"};
-  cmd_ = &DeclareVectorInputPort(params_.motor_model == MotorModel::kRotorSpeed
-                                     ? "rotor_speed_cmd_radps"
-                                     : "rotor_thrust_cmd_N",
+  // The command's name and unit follow the motor model (the mixer's output
+  // does the same), so a thrust command cannot drive speed motors.
+  const bool speed_command = params_.motor_model == MotorModel::kRotorSpeed;
+  cmd_ = &DeclareVectorInputPort(speed_command ? "rotor_speed_cmd_radps" : "rotor_thrust_cmd_N",
                                  4, {"0", "1", "2", "3"});
+  SetUnit(*cmd_, speed_command ? units::kRadianPerSecond : units::kNewton);
   f_ext_ = &DeclareVectorInputPort("external_force_N_W", 3, xyz);
   SetInputDefault(*f_ext_, Eigen::Vector3d::Zero());
+  SetUnit(*f_ext_, units::kNewton);
   // Outputs the engine stores as they are read its state in place.
   if (stored.p_W >= 0) {
-    DeclareStateOutputPort("position_W", stored.p_W, 3, xyz);
+    SetUnit(DeclareStateOutputPort("position_W", stored.p_W, 3, xyz), units::kMeter);
   } else {
-    DeclareVectorOutputPort("position_W", 3, &QuadrotorPlant::CalcPosition,
-                            PortDeps::None(), xyz);
+    SetUnit(DeclareVectorOutputPort("position_W", 3, &QuadrotorPlant::CalcPosition,
+                                    PortDeps::None(), xyz),
+            units::kMeter);
   }
   if (stored.v_W >= 0) {
-    DeclareStateOutputPort("velocity_W", stored.v_W, 3, xyz);
+    SetUnit(DeclareStateOutputPort("velocity_W", stored.v_W, 3, xyz), units::kMeterPerSecond);
   } else {
-    DeclareVectorOutputPort("velocity_W", 3, &QuadrotorPlant::CalcVelocity,
-                            PortDeps::None(), xyz);
+    SetUnit(DeclareVectorOutputPort("velocity_W", 3, &QuadrotorPlant::CalcVelocity,
+                                    PortDeps::None(), xyz),
+            units::kMeterPerSecond);
   }
   DeclareRotationOutputPort("R_WB", &QuadrotorPlant::CalcAttitude, PortDeps::None());
   if (stored.w_B >= 0) {
-    DeclareStateOutputPort("w_B", stored.w_B, 3, xyz);
+    SetUnit(DeclareStateOutputPort("w_B", stored.w_B, 3, xyz), units::kRadianPerSecond);
   } else {
-    DeclareVectorOutputPort("w_B", 3, &QuadrotorPlant::CalcRate, PortDeps::None(), xyz);
+    SetUnit(DeclareVectorOutputPort("w_B", 3, &QuadrotorPlant::CalcRate, PortDeps::None(), xyz),
+            units::kRadianPerSecond);
   }
-  DeclareVectorOutputPort("rotor_thrust_N", 4, &QuadrotorPlant::CalcRotors,
-                          has_motor_state() ? PortDeps::None() : PortDeps::On({0}),
-                          {"0", "1", "2", "3"});
-  DeclareVectorOutputPort(
-      "state", 13, &QuadrotorPlant::CalcState, PortDeps::None(),
-      {"px", "py", "pz", "vx", "vy", "vz", "qw", "qx", "qy", "qz", "wx", "wy", "wz"});
+  SetUnit(DeclareVectorOutputPort("rotor_thrust_N", 4, &QuadrotorPlant::CalcRotors,
+                                  has_motor_state() ? PortDeps::None() : PortDeps::On({0}),
+                                  {"0", "1", "2", "3"}),
+          units::kNewton);
+  SetUnit(DeclareVectorOutputPort(
+              "state", 13, &QuadrotorPlant::CalcState, PortDeps::None(),
+              {"px", "py", "pz", "vx", "vy", "vz", "qw", "qx", "qy", "qz", "wx", "wy", "wz"}),
+          "p m, v m/s, q 1, w rad/s");
 }
 
 Eigen::VectorXd QuadrotorPlant::InitialVector(const PlantInitialState& s) const {

@@ -90,6 +90,77 @@ TEST(BlockTypesTest, EveryTypeIsDocumentedAndItsDefaultsValidate) {
   }
 }
 
+// Every port of a project block that carries a physical quantity has a
+// unit, so that a connection between different quantities is refused. The
+// generic blocks carry whatever they are given and have none; rotations
+// (and the metrics' e_R_B, which is in rad for some metrics and
+// dimensionless for others) have none either.
+TEST(BlockTypesTest, EveryPortOfAProjectBlockThatCarriesAQuantityHasAUnit) {
+  const std::set<std::string> generic = {
+      "constant", "gain",           "adder", "integrator", "zero_order_hold", "saturation",
+      "first_order_lag", "discrete_delay", "mux", "demux", "random_source",   "logger"};
+  const std::set<std::string> unitless_names = {"e_R_B"};
+  const BlockRegistry& r = ProjectBlocks();
+  int with_unit = 0;
+  for (int i = 0; i < r.size(); ++i) {
+    const BlockType& t = r.at(i);
+    SCOPED_TRACE(t.name);
+    const auto block = t.MakeDefault();
+    std::vector<const PortBase*> ports;
+    for (int k = 0; k < block->num_input_ports(); ++k) ports.push_back(&block->get_input_port(k));
+    for (int k = 0; k < block->num_output_ports(); ++k) ports.push_back(&block->get_output_port(k));
+    for (const PortBase* p : ports) {
+      const bool unitless = generic.count(t.name) > 0 || p->type() == PortType::kRotation ||
+                            p->type() == PortType::kAbstract ||
+                            unitless_names.count(p->name()) > 0;
+      if (unitless) {
+        EXPECT_EQ(p->unit(), "") << p->name();
+      } else {
+        EXPECT_NE(p->unit(), "") << p->name();
+        ++with_unit;
+      }
+    }
+  }
+  EXPECT_GE(with_unit, 50);
+  // Names that say their unit agree with it.
+  const auto plant = r.Get("rigid_body_quadrotor_plant").MakeDefault();
+  EXPECT_EQ(plant->GetInputPort("rotor_thrust_cmd_N").unit(), "N");
+  EXPECT_EQ(plant->GetInputPort("external_force_N_W").unit(), "N");
+  EXPECT_EQ(plant->GetOutputPort("w_B").unit(), "rad/s");
+  EXPECT_EQ(r.Get("attitude_controller").MakeDefault()->GetOutputPort("torque_Nm_B").unit(),
+            "N*m");
+}
+
+// The rotor command's unit follows the motor model, on the mixer's output
+// and on both plants' input: thrusts in N, rotor speeds in rad/s.
+TEST(BlockTypesTest, RotorCommandUnitFollowsTheMotorModel) {
+  const BlockRegistry& r = ProjectBlocks();
+  for (const std::string motors : {"thrust_lag", "rotor_speed"}) {
+    SCOPED_TRACE(motors);
+    const bool speeds = motors == "rotor_speed";
+    for (const std::string mode : {"ideal", "saturated"}) {
+      BlockParams mixer = r.Get("mixer").defaults;
+      mixer.Set("mode", mode);
+      mixer.Set("motor_model", motors);
+      const auto m = r.Get("mixer").Make(mixer);
+      const OutputPort& cmd = m->get_output_port(0);
+      EXPECT_EQ(cmd.name(), speeds ? "rotor_speed_cmd_radps" : "rotor_thrust_cmd_N");
+      EXPECT_EQ(cmd.unit(), speeds ? "rad/s" : "N") << mode;
+      EXPECT_EQ(m->GetOutputPort("achieved_wrench").unit(), "thrust N, tau N*m");
+    }
+    for (const char* type : {"rigid_body_quadrotor_plant", "simbody_quadrotor_plant"}) {
+      BlockParams plant = r.Get(type).defaults;
+      plant.Set("motor_model", motors);
+      const auto p = r.Get(type).Make(plant);
+      const InputPort& cmd = p->get_input_port(0);
+      EXPECT_EQ(cmd.name(), speeds ? "rotor_speed_cmd_radps" : "rotor_thrust_cmd_N") << type;
+      EXPECT_EQ(cmd.unit(), speeds ? "rad/s" : "N") << type;
+      // The plant's actual thrusts are thrusts whatever its motors.
+      EXPECT_EQ(p->GetOutputPort("rotor_thrust_N").unit(), "N") << type;
+    }
+  }
+}
+
 TEST(BlockTypesTest, MetricTypesHaveLetterAliases) {
   const BlockRegistry& r = ProjectBlocks();
   EXPECT_EQ(r.Get("A").name, "metric_so3_sin");

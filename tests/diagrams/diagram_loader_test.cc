@@ -225,6 +225,56 @@ TEST(DiagramLoaderTest, TypeOrSizeMismatch) {
               {"cannot connect 'k.y' (vector(1)) to 'x.u' (vector(2)): the sizes differ (1 vs 2)"});
 }
 
+// A mixer feeding a plant, each with its own motor model (a block's own
+// params override the vehicle's): the command's unit follows it.
+std::string MixerIntoPlant(const std::string& mixer_motors, const std::string& plant_motors,
+                           const std::string& command) {
+  return R"({
+  "format": "roterr-diagram",
+  "version": 1,
+  "blocks": [
+    {"name": "thrust", "type": "constant", "params": {"value": [6.5]}},
+    {"name": "torque", "type": "constant", "params": {"value": [0, 0, 0]}},
+    {"name": "mixer", "type": "mixer", "params": {"motor_model": ")" + mixer_motors + R"("}},
+    {"name": "plant", "type": "rigid_body_quadrotor_plant",
+     "params": {"motor_model": ")" + plant_motors + R"("}}
+  ],
+  "connections": [
+    ["thrust.y", "mixer.thrust_N"],
+    ["torque.y", "mixer.torque_Nm_B"],
+    )" + command + R"(
+  ],
+  "simulation": {"duration_s": 0.1}
+})";
+}
+
+TEST(DiagramLoaderTest, RotorSpeedsIntoThrustsOrTheReverseIsRefused) {
+  // Before ports had units, both passed validate (4 numbers each way).
+  ExpectError(MixerIntoPlant("rotor_speed", "thrust_lag",
+                             R"(["mixer.rotor_speed_cmd_radps", "plant.rotor_thrust_cmd_N"])"),
+              "/connections/2",
+              {"cannot connect 'mixer.rotor_speed_cmd_radps' (vector(4), rad/s) to "
+               "'plant.rotor_thrust_cmd_N' (vector(4), N): the units differ (rad/s vs N)"});
+  ExpectError(MixerIntoPlant("thrust_lag", "rotor_speed",
+                             R"({"from": "mixer.rotor_thrust_cmd_N", "to": "plant.rotor_speed_cmd_radps"})"),
+              "/connections/2",
+              {"cannot connect 'mixer.rotor_thrust_cmd_N' (vector(4), N) to "
+               "'plant.rotor_speed_cmd_radps' (vector(4), rad/s): the units differ (N vs rad/s)"});
+  // Matching motor models build, in both modes.
+  EXPECT_NO_THROW(BuildDiagram(Load(MixerIntoPlant(
+      "rotor_speed", "rotor_speed", R"(["mixer.rotor_speed_cmd_radps", "plant.rotor_speed_cmd_radps"])"))));
+  EXPECT_NO_THROW(BuildDiagram(Load(MixerIntoPlant(
+      "thrust_lag", "thrust_lag", R"(["mixer.rotor_thrust_cmd_N", "plant.rotor_thrust_cmd_N"])"))));
+  // A unit-less block between them is the user's explicit conversion.
+  const std::string through_gain = Edit(
+      R"({"name": "thrust", "type": "constant", "params": {"value": [6.5]}},)",
+      R"({"name": "thrust", "type": "constant", "params": {"value": [6.5]}},
+    {"name": "k", "type": "gain", "params": {"size": 4, "k": [1, 1, 1, 1]}},)",
+      MixerIntoPlant("rotor_speed", "thrust_lag",
+                     R"(["mixer.rotor_speed_cmd_radps", "k.u"], ["k.y", "plant.rotor_thrust_cmd_N"])"));
+  EXPECT_NO_THROW(BuildDiagram(Load(through_gain)));
+}
+
 TEST(DiagramLoaderTest, InputConnectedTwice) {
   ExpectError(Edit("[\"k.y\", \"x.u\"]", "[\"k.y\", \"x.u\"], [\"c.y\", \"x.u\"]"),
               "/connections/2",
