@@ -218,7 +218,9 @@ std::string DiagramJsonSchema(const BlockRegistry& registry) {
          {"minItems", 2},
          {"maxItems", 2},
          {"items", {{"$ref", "#/definitions/port"}}},
-         {"description", "[\"block.output\", \"block.input\"]"}},
+         {"description",
+          "[\"block.output\", \"block.input\"]: the same type and size, and the same unit "
+          "where both ports have one (roterr blocks TYPE)"}},
         {{"type", "object"},
          {"required", {"from", "to"}},
          {"additionalProperties", false},

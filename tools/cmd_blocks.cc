@@ -44,6 +44,9 @@ std::string Deps(const OutputPort& p, const System& s) {
   return "depends on " + names;
 }
 
+// A port's unit in the ports table: "-" for none.
+std::string UnitColumn(const PortBase& p) { return p.unit().empty() ? "-" : p.unit(); }
+
 // One line of the parameter table's kind column.
 std::string Kind(const ParamField& f, const BlockType& t) {
   std::string k = KindName(f.kind, f.rows, f.cols);
@@ -82,9 +85,15 @@ void PrintList(const BlockRegistry& r) {
 
 void PrintType(const BlockType& t) {
   const auto block = t.MakeDefault();
+  // The unit column is as wide as the block's longest unit.
+  size_t unit_width = 5;
+  for (int i = 0; i < block->num_input_ports(); ++i)
+    unit_width = std::max(unit_width, UnitColumn(block->get_input_port(i)).size());
+  for (int i = 0; i < block->num_output_ports(); ++i)
+    unit_width = std::max(unit_width, UnitColumn(block->get_output_port(i)).size());
   std::printf("%s", t.name.c_str());
   if (!t.aliases.empty()) std::printf(" (aliases: %s)", JoinNames(t.aliases).c_str());
-  std::printf("\n  %s\n\nInputs (for the default parameters):\n", t.doc.c_str());
+  std::printf("\n  %s\n\nInputs (for the default parameters; unit - is none):\n", t.doc.c_str());
   for (int i = 0; i < block->num_input_ports(); ++i) {
     const InputPort& p = block->get_input_port(i);
     std::string extra;
@@ -94,15 +103,17 @@ void PrintType(const BlockType& t) {
         extra += (k ? ", " : "") + FormatParamValue(p.default_value()[k]);
       extra += "]";
     }
-    std::printf("  %s %s %s\n", Pad(p.name(), 22).c_str(),
-                Pad(p.TypeDescription(), 11).c_str(), extra.c_str());
+    std::printf("  %s %s %s %s\n", Pad(p.name(), 22).c_str(),
+                Pad(p.TypeDescription(), 11).c_str(), Pad(UnitColumn(p), unit_width).c_str(),
+                extra.c_str());
   }
   if (block->num_input_ports() == 0) std::printf("  (none)\n");
   std::printf("\nOutputs:\n");
   for (int i = 0; i < block->num_output_ports(); ++i) {
     const OutputPort& p = block->get_output_port(i);
-    std::printf("  %s %s %s\n", Pad(p.name(), 22).c_str(),
-                Pad(p.TypeDescription(), 11).c_str(), Deps(p, *block).c_str());
+    std::printf("  %s %s %s %s\n", Pad(p.name(), 22).c_str(),
+                Pad(p.TypeDescription(), 11).c_str(), Pad(UnitColumn(p), unit_width).c_str(),
+                Deps(p, *block).c_str());
   }
   std::printf("\nParameters (%s):\n", t.schema().struct_name().c_str());
   for (const ParamField& f : t.schema().fields()) {
@@ -144,11 +155,12 @@ ordered_json TypeJson(const BlockType& t) {
   for (int i = 0; i < block->num_input_ports(); ++i) {
     const InputPort& p = block->get_input_port(i);
     in.push_back({{"name", p.name()}, {"type", p.TypeDescription()}, {"size", p.size()},
-                  {"optional", p.has_default()}});
+                  {"unit", p.unit()}, {"optional", p.has_default()}});
   }
   for (int i = 0; i < block->num_output_ports(); ++i) {
     const OutputPort& p = block->get_output_port(i);
-    out.push_back({{"name", p.name()}, {"type", p.TypeDescription()}, {"size", p.size()}});
+    out.push_back({{"name", p.name()}, {"type", p.TypeDescription()}, {"size", p.size()},
+                   {"unit", p.unit()}});
   }
   j["inputs"] = in;
   j["outputs"] = out;

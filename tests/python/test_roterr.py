@@ -280,3 +280,21 @@ def test_a_missing_compiled_core_says_how_to_build_it(tmp_path):
     assert r.returncode != 0
     assert "compiled core" in r.stderr and "--target roterr_python" in r.stderr
     assert "circular import" not in r.stderr.splitlines()[-1]
+
+
+def test_rotor_speeds_into_a_thrust_input_are_refused_at_load():
+    # A rotor-speed mixer (rad/s) into a thrust plant (N): four numbers
+    # either way, but not the same quantity.
+    d = json.loads((SOURCE / "diagrams/examples/hover_step.json").read_text())
+    for b in d["blocks"]:
+        if b["name"] == "mixer":
+            b["params"]["motor_model"] = "rotor_speed"
+    d["connections"][16] = ["mixer.rotor_speed_cmd_radps", "plant.rotor_thrust_cmd_N"]
+    d["log"]["signals"] = [s for s in d["log"]["signals"]
+                           if not (isinstance(s, dict) and s["from"].startswith("mixer."))]
+    with pytest.raises(roterr.InputError) as e:
+        roterr.load_diagram_string(json.dumps(d), "units.json")
+    assert e.value.where == "/connections/16"
+    assert ("cannot connect 'mixer.rotor_speed_cmd_radps' (vector(4), rad/s) to "
+            "'plant.rotor_thrust_cmd_N' (vector(4), N): the units differ (rad/s vs N)"
+            in str(e.value))

@@ -140,6 +140,53 @@ TEST(CmdRunTest, ValidateExitsWithZeroOrTwo) {
                                "(SimbodyQuadrotorPlant) has no output port 'w'"));
 }
 
+// A rotor-speed mixer wired into a thrust plant, or the reverse: the four
+// numbers fit, the units do not. validate and run refuse it with exit 2
+// (it used to validate, and the vehicle fell).
+TEST(CmdRunTest, RotorSpeedsIntoAThrustInputExitsWithTwo) {
+  const fs::path dir = WorkDir();
+  const std::string hover = ReadFile(kHover);
+  auto edited = [&](const std::string& from, const std::string& to) {
+    std::string text = hover;
+    const std::string connection =
+        R"({"from": "mixer.rotor_thrust_cmd_N", "to": "plant.rotor_thrust_cmd_N"})";
+    text.replace(text.find(connection), connection.size(),
+                 R"({"from": ")" + from + R"(", "to": ")" + to + R"("})");
+    const std::string logged = R"({"from": "mixer.rotor_thrust_cmd_N", "name": "rotor_cmd_N"},)";
+    text.replace(text.find(logged), logged.size(), "");
+    return text;
+  };
+  WriteFile(dir / "speeds_into_thrusts.json",
+            edited("mixer.rotor_speed_cmd_radps", "plant.rotor_thrust_cmd_N"));
+  WriteFile(dir / "thrusts_into_speeds.json",
+            edited("mixer.rotor_thrust_cmd_N", "plant.rotor_speed_cmd_radps"));
+  const std::string speeds_message =
+      "error: speeds_into_thrusts.json: /connections/16: cannot connect "
+      "'mixer.rotor_speed_cmd_radps' (vector(4), rad/s) to 'plant.rotor_thrust_cmd_N' "
+      "(vector(4), N): the units differ (rad/s vs N)";
+  for (const char* cmd : {"validate", "run"}) {
+    SCOPED_TRACE(cmd);
+    const std::string out = std::string(cmd) == "run" ? " --out out" : "";
+    Result r = Roterr(dir, std::string(cmd) +
+                               " speeds_into_thrusts.json --set mixer.motor_model=rotor_speed" + out);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(speeds_message));
+    r = Roterr(dir, std::string(cmd) +
+                        " thrusts_into_speeds.json --set plant.motor_model=rotor_speed" + out);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_THAT(r.err, HasSubstr("cannot connect 'mixer.rotor_thrust_cmd_N' (vector(4), N) to "
+                                 "'plant.rotor_speed_cmd_radps' (vector(4), rad/s): the units "
+                                 "differ (N vs rad/s)"));
+  }
+  EXPECT_FALSE(fs::exists(dir / "out/run.json"));
+  // With both on rotor speeds, speeds into speeds is valid.
+  WriteFile(dir / "speeds_into_speeds.json",
+            edited("mixer.rotor_speed_cmd_radps", "plant.rotor_speed_cmd_radps"));
+  const Result ok = Roterr(dir, "validate speeds_into_speeds.json --set mixer.motor_model=rotor_speed "
+                                "--set plant.motor_model=rotor_speed");
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+}
+
 TEST(CmdRunTest, GraphWritesDotAndSvg) {
   const fs::path dir = WorkDir();
   Result r = Roterr(dir, "graph '" + kHover + "'");
@@ -179,7 +226,11 @@ TEST(CmdRunTest, BlocksListsTypesPortsAndParameters) {
   r = Roterr(dir, "blocks zero_order_hold");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("period_s (real, s)  default 0.001"));
-  EXPECT_THAT(r.out, HasSubstr("y                      vector(1)   depends on state/time only"));
+  EXPECT_THAT(r.out, HasSubstr("y                      vector(1)   -     depends on state/time only"));
+  // Ports show their units; the mixer's command follows the motor model.
+  r = Roterr(dir, "blocks mixer");
+  EXPECT_THAT(r.out, HasSubstr("torque_Nm_B            vector(3)   N*m "));
+  EXPECT_THAT(r.out, HasSubstr("rotor_thrust_cmd_N     vector(4)   N "));
   r = Roterr(dir, "blocks E");
   EXPECT_THAT(r.out, StartsWith("metric_decomposed_half_angle (aliases: metric_E, E)"));
   r = Roterr(dir, "blocks plant");
@@ -193,6 +244,11 @@ TEST(CmdRunTest, BlocksListsTypesPortsAndParameters) {
   const auto plant = nlohmann::json::parse(Roterr(dir, "blocks --json simbody_quadrotor_plant").out);
   EXPECT_EQ(plant[0]["params"][0]["name"], "mass_kg");
   EXPECT_EQ(plant[0]["inputs"][1]["optional"], true);
+  EXPECT_EQ(plant[0]["inputs"][0]["unit"], "N");
+  EXPECT_EQ(plant[0]["inputs"][1]["unit"], "N");
+  EXPECT_EQ(plant[0]["outputs"][2]["name"], "R_WB");
+  EXPECT_EQ(plant[0]["outputs"][2]["unit"], "");
+  EXPECT_EQ(plant[0]["outputs"][3]["unit"], "rad/s");
   EXPECT_EQ(plant[0]["params"][0]["from_vehicle"], true);
   // What a context may not change is marked, in the listing and the JSON.
   r = Roterr(dir, "blocks wind");
