@@ -166,6 +166,11 @@ target_compile_definitions(sweep_cli_test PRIVATE
   TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/sweep_cli")
 add_dependencies(sweep_cli_test roterr)
 
+# The command outputs the docs show are what the tool prints now.
+add_test(NAME doc_outputs
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/update_doc_outputs.py --check
+          --source ${PROJECT_SOURCE_DIR} --tool $<TARGET_FILE:roterr>)
+
 # `roterr sweep` against hostile input, one test per class.
 roterr_add_test(sweep_input_cli_test tools/cmd_sweep_input_test.cc)
 target_compile_definitions(sweep_input_cli_test PRIVATE
