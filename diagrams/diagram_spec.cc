@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "roterr/framework/leaf_system.h"
@@ -335,6 +336,26 @@ void CheckRunSize(const DiagramSpec& spec, const Diagram& diagram, double durati
                   fmt(spec.simulation.step_s) + ") = " + fmt(steps) +
                   " steps, more than max_steps (" +
                   std::to_string(spec.simulation.max_steps) + ")");
+  // A first-order motor lag far shorter than RK4's step makes the motor
+  // states unstable (RK4 is stable for h / tau <= 2.78): the run would blow
+  // up at once and a finite-value check would name whichever block read the
+  // values first. Named here, at the parameter.
+  if (spec.simulation.integrator == IntegratorType::kRk4)
+    for (const BlockSpec& b : spec.blocks) {
+      if (!b.params.schema().has_field("motor_time_constant_s")) continue;
+      const ParamValue v = b.params.Get("motor_time_constant_s");
+      const double* tau = std::get_if<double>(&v);
+      if (tau == nullptr || *tau <= 0) continue;
+      if (spec.simulation.step_s / *tau > 2.78) {
+        char limit[32];
+        std::snprintf(limit, sizeof limit, "%.3g", spec.simulation.step_s / 2.78);
+        spec.Fail(b.WhereIs("motor_time_constant_s"),
+                  "block '" + b.name + "': motor_time_constant_s (" + fmt(*tau) +
+                      " s) is below step_s / 2.78 (" + limit +
+                      " s), where RK4 is unstable for the motors' lag; give 0 (ideal "
+                      "motors), a longer time constant, or a smaller simulation.step_s");
+      }
+    }
   const FlatSystem& flat = diagram.flat();
   for (int i = 0; i < static_cast<int>(flat.leaves.size()); ++i) {
     const LeafSystem& leaf = *flat.leaves[i].system;

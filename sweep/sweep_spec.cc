@@ -250,12 +250,26 @@ class SweepReader {
   }
 
   std::string Scaled(const ParamValue& v, double f, const std::string& where) const {
-    if (const double* d = std::get_if<double>(&v)) return FormatNumber(*d * f);
-    if (const int* i = std::get_if<int>(&v)) return FormatNumber(*i * f);
-    if (const Eigen::VectorXd* x = std::get_if<Eigen::VectorXd>(&v))
-      return ParamValueJson(Eigen::VectorXd(*x * f));
-    if (const Eigen::MatrixXd* m = std::get_if<Eigen::MatrixXd>(&v))
-      return ParamValueJson(Eigen::MatrixXd(*m * f));
+    // A product that overflows is named with both factors (JSON has no
+    // infinity: it would otherwise read as a list of nulls).
+    auto finite = [&](double base, double scaled) {
+      if (!std::isfinite(scaled))
+        Fail(where, "scale " + FormatNumber(f) + " times the base value " + FormatNumber(base) +
+                        " is not a finite number");
+      return scaled;
+    };
+    if (const double* d = std::get_if<double>(&v)) return FormatNumber(finite(*d, *d * f));
+    if (const int* i = std::get_if<int>(&v)) return FormatNumber(finite(*i, *i * f));
+    if (const Eigen::VectorXd* x = std::get_if<Eigen::VectorXd>(&v)) {
+      const Eigen::VectorXd y = *x * f;
+      for (Eigen::Index k = 0; k < y.size(); ++k) finite((*x)[k], y[k]);
+      return ParamValueJson(y);
+    }
+    if (const Eigen::MatrixXd* m = std::get_if<Eigen::MatrixXd>(&v)) {
+      const Eigen::MatrixXd y = *m * f;
+      for (Eigen::Index k = 0; k < y.size(); ++k) finite(m->data()[k], y.data()[k]);
+      return ParamValueJson(y);
+    }
     Fail(where, "a \"scale\" axis multiplies numbers; this parameter is not a number");
   }
 

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -286,7 +287,8 @@ void SweepOnRank(const SweepOptions& o, int rank, int ranks) {
   }
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   progress.Finish();
-  std::fclose(out);
+  if (std::fclose(out) != 0)
+    throw std::runtime_error("cannot write " + partial + ": " + std::strerror(errno));
   const int64_t ran = static_cast<int64_t>(todo.size()) -
                       static_cast<int64_t>(indices.size() - lines.size());
   if (g_stop) {

@@ -287,5 +287,32 @@ TEST(SweepInputTest, ControlCharactersAreEscapedInMessagesAndRefusedInNames) {
   EXPECT_THAT(r.err, HasSubstr("/axes/1/name: 'k' is already a column of /axes/0"));
 }
 
+// Small ones: a scale that overflows names its factors (before: "got
+// [null,null,null]"); a motor lag RK4 cannot integrate is named at its
+// parameter before running (before: the run blew up and the finite-value
+// check blamed thrust_hold).
+TEST(SweepInputTest, OverflowsAndUnstableLagsAreNamedAtTheirSetting) {
+  const fs::path dir = WorkDir();
+  WriteFile(dir / "scale.json",
+            "{\"format\":\"roterr-sweep\",\"version\":1,\"base\":\"" +
+                std::string(ROTERR_SOURCE_DIR) +
+                "/diagrams/paper/exp3_diagonal.json\",\"axes\":[{\"path\":"
+                "\"position_controller.kp_per_s2\",\"scale\":[1,1e308]}]}");
+  Result r = RunRoterr(dir, "sweep '" + (dir / "scale.json").string() + "' --out '" +
+                                (dir / "o").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("scale 1e+308 times the base value"));
+  EXPECT_THAT(r.err, HasSubstr("is not a finite number"));
+  r = RunRoterr(dir, "validate '" + std::string(ROTERR_SOURCE_DIR) +
+                         "/diagrams/paper/exp3_diagonal.json' --set vehicle.motor_time_constant_s=1e-9");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("--set vehicle.motor_time_constant_s=1e-9"));
+  EXPECT_THAT(r.err, HasSubstr("motor_time_constant_s (1e-09 s) is below step_s / 2.78"));
+  EXPECT_THAT(r.err, ::testing::Not(HasSubstr("thrust_hold")));
+  r = RunRoterr(dir, Sweep(dir, "--limit 2 --set vehicle.motor_time_constant_s=1e-9"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("is below step_s / 2.78"));
+}
+
 }  // namespace
 }  // namespace roterr::testing
