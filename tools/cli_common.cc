@@ -45,38 +45,40 @@ int64_t ParseWholeNumber(const std::string& text, const std::string& option, int
   return v;
 }
 
-CLI::Option* AddWholeNumberOption(CLI::App* cmd, const std::string& name, int64_t* value,
-                                  const std::string& description, int64_t min, int64_t max,
-                                  bool* given) {
-  const std::string option = name.substr(name.rfind(',') == std::string::npos
-                                             ? 0
-                                             : name.rfind(',') + 1);
+namespace {
+// The option's long name ("-j,--jobs" -> "--jobs"), for messages.
+std::string LongName(const std::string& name) {
+  const size_t comma = name.rfind(',');
+  return comma == std::string::npos ? name : name.substr(comma + 1);
+}
+
+template <typename T>
+CLI::Option* AddWholeNumber(CLI::App* cmd, const std::string& name, T* value,
+                            const std::string& description, int64_t min, int64_t max,
+                            bool* given) {
+  const std::string option = LongName(name);
   return cmd
       ->add_option_function<std::string>(
           name,
           [=](const std::string& text) {
-            *value = ParseWholeNumber(text, option, min, max);
+            *value = static_cast<T>(ParseWholeNumber(text, option, min, max));
             if (given != nullptr) *given = true;
           },
           description)
       ->type_name("N");
 }
+}  // namespace
+
+CLI::Option* AddWholeNumberOption(CLI::App* cmd, const std::string& name, int64_t* value,
+                                  const std::string& description, int64_t min, int64_t max,
+                                  bool* given) {
+  return AddWholeNumber(cmd, name, value, description, min, max, given);
+}
 
 CLI::Option* AddWholeNumberOption(CLI::App* cmd, const std::string& name, int* value,
                                   const std::string& description, int64_t min, int64_t max,
                                   bool* given) {
-  const std::string option = name.substr(name.rfind(',') == std::string::npos
-                                             ? 0
-                                             : name.rfind(',') + 1);
-  return cmd
-      ->add_option_function<std::string>(
-          name,
-          [=](const std::string& text) {
-            *value = static_cast<int>(ParseWholeNumber(text, option, min, max));
-            if (given != nullptr) *given = true;
-          },
-          description)
-      ->type_name("N");
+  return AddWholeNumber(cmd, name, value, description, min, max, given);
 }
 
 int CoreCount() {
