@@ -177,8 +177,8 @@ void Sweep(const SweepOptions& o) {
 }
 
 void SweepOnRank(const SweepOptions& o, int rank, int ranks) {
-  if (ranks > 1 && (!o.shard.empty() || o.resume || o.only_given))
-    throw InputError("--shard, --resume and --only are for runs without mpirun");
+  if (ranks > 1 && (!o.shard.empty() || o.only_given))
+    throw InputError("--shard and --only are for runs without mpirun");
 
   const SweepSpec spec = LoadSweepFile(o.file, ParseSets(o.sets));
   const SweepRunner runner(spec, o.fresh_builds);
@@ -212,7 +212,14 @@ void SweepOnRank(const SweepOptions& o, int rank, int ranks) {
   const std::string header = runner.HeaderLine();
 
   if (rank != 0) {
-    RunOverRanks(runner, indices, jobs, nullptr);
+    // Rank 0 sends the runs to do (after --resume, those not yet done).
+    g_stop = false;
+    MpiSweepEnd end;
+    {
+      InterruptScope interrupts;
+      end = RunOverRanks(runner, {}, jobs, &g_stop, nullptr);
+    }
+    if (end.interrupted) throw ExitWith{130};  // rank 0 says what was kept
     return;
   }
 
@@ -276,10 +283,11 @@ void SweepOnRank(const SweepOptions& o, int rank, int ranks) {
   };
   const auto t0 = Clock::now();
   g_stop = false;
+  MpiSweepEnd mpi_end;
   {
     InterruptScope interrupts;
     if (ranks > 1) {
-      RunOverRanks(runner, todo, threads, on_line);
+      mpi_end = RunOverRanks(runner, todo, threads, &g_stop, on_line);
     } else {
       RunParallel(runner, todo, threads, &g_stop,
                   [&](int64_t i, const RunMeasures& m) { on_line(i, runner.RowLine(i, m)); });
@@ -292,9 +300,13 @@ void SweepOnRank(const SweepOptions& o, int rank, int ranks) {
   const int64_t ran = static_cast<int64_t>(todo.size()) -
                       static_cast<int64_t>(indices.size() - lines.size());
   if (g_stop) {
-    spdlog::warn("interrupted: {} of {} runs done, kept in {}; continue with the same command "
+    const std::string who =
+        mpi_end.stopped_rank > 0
+            ? " (rank " + std::to_string(mpi_end.stopped_rank) + " had a signal; every rank stopped)"
+            : "";
+    spdlog::warn("interrupted{}: {} of {} runs done, kept in {}; continue with the same command "
                  "and --resume",
-                 lines.size(), indices.size(), partial);
+                 who, lines.size(), indices.size(), partial);
     throw ExitWith{130};
   }
 

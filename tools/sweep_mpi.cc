@@ -18,8 +18,19 @@
 namespace roterr::cli {
 namespace {
 
-constexpr int kTagRows = 1;   // worker -> 0: the rows of its last chunk
-constexpr int kTagChunk = 2;  // 0 -> worker: the next chunk, or -1
+// The protocol. A worker sends the rows of its last chunk (none at first)
+// with kTagRows to ask for more, or with kTagStopped when a signal stopped
+// it; rank 0 answers each such message with a chunk index, kDone, or
+// kInterrupted. When the sweep stops (a signal to any rank), rank 0 first
+// sends kTagHalt to every worker still at work, so that a long chunk ends
+// after its current runs; a worker that is answered kInterrupted receives
+// that halt before it returns, so no message is left unread.
+constexpr int kTagRows = 1;     // worker -> 0: the rows of its last chunk; more, please
+constexpr int kTagChunk = 2;    // 0 -> worker: the next chunk, kDone or kInterrupted
+constexpr int kTagStopped = 3;  // worker -> 0: its last rows; a signal stopped it
+constexpr int kTagHalt = 4;     // 0 -> worker: stop after the current runs
+constexpr int64_t kDone = -1;
+constexpr int64_t kInterrupted = -2;
 bool g_started = false;
 
 [[noreturn]] void Abort(int rank, const std::exception& e) {
@@ -30,19 +41,81 @@ bool g_started = false;
   std::abort();
 }
 
-// The lines of chunk `c` of `indices`, run on `jobs` threads.
+// The lines of chunk `c` of `indices`, run on `jobs` threads; a set `stop`
+// ends it after the current runs, with the lines of the runs that finished.
 std::string RunChunk(const SweepRunner& runner, const std::vector<int64_t>& indices, int64_t c,
-                     int jobs) {
+                     int jobs, const std::atomic<bool>* stop) {
   const size_t begin = static_cast<size_t>(c * kSweepChunk);
   const size_t end = std::min(indices.size(), begin + static_cast<size_t>(kSweepChunk));
   const std::vector<int64_t> part(indices.begin() + begin, indices.begin() + end);
   std::map<int64_t, std::string> lines;
-  RunParallel(runner, part, jobs, nullptr, [&](int64_t i, const RunMeasures& m) {
+  RunParallel(runner, part, jobs, stop, [&](int64_t i, const RunMeasures& m) {
     lines[i] = runner.RowLine(i, m);
   });
   std::string text;
   for (const auto& [i, line] : lines) text += line;
   return text;
+}
+
+// Rank 0 and the workers share the run list: rank 0's (after --resume, the
+// runs still to do) is sent to all.
+std::vector<int64_t> ShareIndices(std::vector<int64_t> indices) {
+  int64_t n = static_cast<int64_t>(indices.size());
+  MPI_Bcast(&n, 1, MPI_INT64_T, 0, MPI_COMM_WORLD);
+  indices.resize(static_cast<size_t>(n));
+  if (n > 0) MPI_Bcast(indices.data(), static_cast<int>(n), MPI_INT64_T, 0, MPI_COMM_WORLD);
+  return indices;
+}
+
+// A worker: chunks from rank 0 until it says done or the sweep stops.
+MpiSweepEnd Work(const SweepRunner& runner, const std::vector<int64_t>& indices, int jobs,
+                 const std::atomic<bool>& signalled, int rank) {
+  std::string rows;
+  std::atomic<bool> stop_chunk{false};
+  for (;;) {
+    const bool stopped = signalled.load();
+    MPI_Send(rows.data(), static_cast<int>(rows.size()), MPI_CHAR, 0,
+             stopped ? kTagStopped : kTagRows, MPI_COMM_WORLD);
+    int64_t c = kDone;
+    MPI_Recv(&c, 1, MPI_INT64_T, 0, kTagChunk, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    if (c == kDone) return {};
+    if (c == kInterrupted) {
+      char halt = 0;
+      MPI_Recv(&halt, 1, MPI_CHAR, 0, kTagHalt, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      return {true, stopped ? rank : -1};
+    }
+    // The chunk runs on its own threads while this one (the only one that
+    // calls MPI) watches for a halt from rank 0 and for this rank's signal.
+    stop_chunk = false;
+    std::exception_ptr error;
+    std::atomic<bool> finished{false};
+    std::thread chunk([&]() {
+      try {
+        rows = RunChunk(runner, indices, c, jobs, &stop_chunk);
+      } catch (...) {
+        error = std::current_exception();
+      }
+      finished = true;
+    });
+    bool halted = false;
+    while (!finished.load()) {
+      if (!halted) {
+        int flag = 0;
+        MPI_Iprobe(0, kTagHalt, MPI_COMM_WORLD, &flag, MPI_STATUS_IGNORE);
+        halted = flag != 0;  // received after the answer kInterrupted
+      }
+      if (halted || signalled.load()) stop_chunk = true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    chunk.join();
+    if (error) {
+      try {
+        std::rethrow_exception(error);
+      } catch (const std::exception& e) {
+        Abort(rank, e);
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -79,29 +152,16 @@ void MpiStop() {
   g_started = false;
 }
 
-void RunOverRanks(const SweepRunner& runner, const std::vector<int64_t>& indices, int jobs,
-                  const std::function<void(int64_t, const std::string&)>& on_line) {
+MpiSweepEnd RunOverRanks(const SweepRunner& runner, const std::vector<int64_t>& rank0_indices,
+                         int jobs, std::atomic<bool>* stop,
+                         const std::function<void(int64_t, const std::string&)>& on_line) {
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
+  const std::vector<int64_t> indices = ShareIndices(rank0_indices);
   const int64_t num_chunks =
       (static_cast<int64_t>(indices.size()) + kSweepChunk - 1) / kSweepChunk;
-
-  if (rank != 0) {
-    std::string rows;
-    for (;;) {
-      MPI_Send(rows.data(), static_cast<int>(rows.size()), MPI_CHAR, 0, kTagRows,
-               MPI_COMM_WORLD);
-      int64_t c = -1;
-      MPI_Recv(&c, 1, MPI_INT64_T, 0, kTagChunk, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      if (c < 0) return;
-      try {
-        rows = RunChunk(runner, indices, c, jobs);
-      } catch (const std::exception& e) {
-        Abort(rank, e);
-      }
-    }
-  }
+  if (rank != 0) return Work(runner, indices, jobs, *stop, rank);
 
   std::atomic<int64_t> next{0};
   std::mutex mutex;
@@ -121,10 +181,11 @@ void RunOverRanks(const SweepRunner& runner, const std::vector<int64_t>& indices
   std::thread local([&]() {
     ParallelFor(static_cast<size_t>(local_jobs), local_jobs, [&](size_t) {
       for (;;) {
+        if (stop->load()) return;
         const int64_t c = next.fetch_add(1);
         if (c >= num_chunks) return;
         try {
-          const std::string text = RunChunk(runner, indices, c, 1);
+          const std::string text = RunChunk(runner, indices, c, 1, stop);
           std::lock_guard<std::mutex> lock(mutex);
           deliver(text);
         } catch (const std::exception& e) {
@@ -133,34 +194,57 @@ void RunOverRanks(const SweepRunner& runner, const std::vector<int64_t>& indices
       }
     });
   });
-  int active = size - 1;
+  std::vector<bool> active(static_cast<size_t>(size), true);
+  int num_active = size - 1;
+  bool stopping = false;
+  MpiSweepEnd end;
+  auto start_stopping = [&]() {
+    stopping = true;
+    end.interrupted = true;
+    *stop = true;  // rank 0's own threads too
+    const char halt = 1;
+    for (int r = 1; r < size; ++r)
+      if (active[static_cast<size_t>(r)])
+        MPI_Send(&halt, 1, MPI_CHAR, r, kTagHalt, MPI_COMM_WORLD);
+  };
   std::string buffer;
-  while (active > 0) {
+  while (num_active > 0) {
+    if (!stopping && stop->load()) start_stopping();
     int flag = 0;
     MPI_Status status;
-    MPI_Iprobe(MPI_ANY_SOURCE, kTagRows, MPI_COMM_WORLD, &flag, &status);
+    MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
     if (!flag) {
       // Not MPI_Recv: Open MPI's blocking receive spins a core.
       std::this_thread::sleep_for(std::chrono::microseconds(500));
       continue;
     }
+    const int source = status.MPI_SOURCE;
+    const bool stopped = status.MPI_TAG == kTagStopped;
     int count = 0;
     MPI_Get_count(&status, MPI_CHAR, &count);
     buffer.resize(static_cast<size_t>(count));
-    MPI_Recv(buffer.data(), count, MPI_CHAR, status.MPI_SOURCE, kTagRows, MPI_COMM_WORLD,
+    MPI_Recv(buffer.data(), count, MPI_CHAR, source, status.MPI_TAG, MPI_COMM_WORLD,
              MPI_STATUS_IGNORE);
     {
       std::lock_guard<std::mutex> lock(mutex);
       deliver(buffer);
     }
-    int64_t c = next.fetch_add(1);
-    if (c >= num_chunks) {
-      c = -1;
-      --active;
+    if (stopped && !stopping) {
+      end.stopped_rank = source;
+      start_stopping();
     }
-    MPI_Send(&c, 1, MPI_INT64_T, status.MPI_SOURCE, kTagChunk, MPI_COMM_WORLD);
+    int64_t c = stopping ? kInterrupted : next.fetch_add(1);
+    if (c >= num_chunks) c = kDone;
+    if (c < 0) {
+      active[static_cast<size_t>(source)] = false;
+      --num_active;
+    }
+    MPI_Send(&c, 1, MPI_INT64_T, source, kTagChunk, MPI_COMM_WORLD);
   }
   local.join();
+  // A signal that came while the last rows arrived still counts.
+  if (stop->load()) end.interrupted = true;
+  return end;
 }
 
 }  // namespace roterr::cli

@@ -27,12 +27,28 @@ void MpiStop();
 /// waits forever for one that failed. Returns without MPI.
 void MpiAbortOnError(const std::exception& e);
 
-/// Runs `indices` over every rank: rank 0 hands out chunks of kSweepChunk
-/// runs on request and runs chunks itself on `jobs - 1` threads (at least
-/// one); each other rank runs its chunks on `jobs` threads and sends the
-/// CSV lines back. On rank 0, `on_line(index, line)` is called for every
-/// run, from rank 0's main thread or under a lock; on the others never.
-void RunOverRanks(const SweepRunner& runner, const std::vector<int64_t>& indices, int jobs,
-                  const std::function<void(int64_t, const std::string&)>& on_line);
+/// How a sweep over ranks ended.
+struct MpiSweepEnd {
+  /// A signal (SIGINT or SIGTERM) to some rank stopped the sweep; every
+  /// rank stopped after its current runs, and rank 0 has every row that
+  /// finished.
+  bool interrupted = false;
+  /// On rank 0: the worker rank whose own signal stopped the sweep, or -1
+  /// (rank 0's own, or none).
+  int stopped_rank = -1;
+};
+
+/// Runs rank 0's `indices` over every rank (the others' are ignored: rank 0
+/// sends its list, which after --resume holds only the runs to do). Rank 0
+/// hands out chunks of kSweepChunk runs on request and runs chunks itself
+/// on `jobs - 1` threads (at least one); each other rank runs its chunks on
+/// `jobs` threads and sends the CSV lines back. On rank 0,
+/// `on_line(index, line)` is called for every run, from rank 0's main thread
+/// or under a lock; on the others never. `*stop` is this rank's signal
+/// flag: set on any rank, every rank stops after its current runs; on
+/// rank 0 it is also set when another rank stopped.
+MpiSweepEnd RunOverRanks(const SweepRunner& runner, const std::vector<int64_t>& indices, int jobs,
+                         std::atomic<bool>* stop,
+                         const std::function<void(int64_t, const std::string&)>& on_line);
 
 }  // namespace roterr::cli

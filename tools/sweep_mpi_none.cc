@@ -15,8 +15,8 @@ void MpiStop() {}
 
 void MpiAbortOnError(const std::exception&) {}
 
-void RunOverRanks(const SweepRunner&, const std::vector<int64_t>&, int,
-                  const std::function<void(int64_t, const std::string&)>&) {
+MpiSweepEnd RunOverRanks(const SweepRunner&, const std::vector<int64_t>&, int, std::atomic<bool>*,
+                         const std::function<void(int64_t, const std::string&)>&) {
   throw std::logic_error("RunOverRanks: this roterr was built without MPI");
 }
 
