@@ -13,9 +13,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <limits>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -52,8 +52,12 @@ struct Table {
   std::vector<int> lines;  // each row's line in the file (the header is line 1)
   int Col(std::initializer_list<const char*> names) const {
     for (const char* n : names)
-      for (size_t i = 0; i < header.size(); ++i)
-        if (header[i] == n) return static_cast<int>(i);
+      if (const int i = Col(std::string(n)); i >= 0) return i;
+    return -1;
+  }
+  int Col(const std::string& name) const {
+    for (size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
     return -1;
   }
   // A cell as written in the file ("" for an empty one), read again for a
@@ -117,6 +121,9 @@ Table ReadCsv(const fs::path& p) {
 struct Run {
   std::string experiment, label, file;
   std::vector<double> goal;  // the set-point reference's p_W, when known
+  // The log columns of the reference position (the signal wired into a
+  // p_des_W input, as the diagram logs it), when the diagram says.
+  std::vector<std::string> reference_columns;
 };
 
 // run.json, read strictly: it is roterr's own record of the folder, so a
@@ -202,6 +209,58 @@ std::string MetricOf(const nlohmann::json& diagram) {
   return letter;
 }
 
+// The log column holding the x of the position reference: the diagram's
+// log signal whose source is wired into an input named p_des_W (the
+// position controller's, whatever block feeds it: a step, a set point, a
+// trajectory): its three columns, or none when the diagram does not log it.
+std::vector<std::string> ReferenceColumnsOf(const nlohmann::json& diagram) {
+  if (!diagram.is_object() || !diagram.contains("connections") ||
+      !diagram["connections"].is_array() || !diagram.contains("log") ||
+      !diagram["log"].is_object() || !diagram["log"].contains("signals") ||
+      !diagram["log"]["signals"].is_array())
+    return {};
+  std::string source;
+  for (const auto& c : diagram["connections"]) {
+    std::string from, to;
+    if (c.is_array() && c.size() == 2 && c[0].is_string() && c[1].is_string()) {
+      from = c[0];
+      to = c[1];
+    } else if (c.is_object() && c.contains("from") && c.contains("to") && c["from"].is_string() &&
+               c["to"].is_string()) {
+      from = c["from"];
+      to = c["to"];
+    }
+    const std::string port = ".p_des_W";
+    if (to.size() > port.size() && to.compare(to.size() - port.size(), port.size(), port) == 0) {
+      source = from;
+      break;
+    }
+  }
+  if (source.empty()) return {};
+  for (const auto& sig : diagram["log"]["signals"]) {
+    std::string from, name;
+    if (sig.is_string()) {
+      from = sig;
+    } else if (sig.is_object() && sig.contains("from") && sig["from"].is_string()) {
+      from = sig["from"];
+      if (sig.contains("name") && sig["name"].is_string()) name = sig["name"];
+    }
+    if (from != source) continue;
+    if (name.empty()) name = from.substr(from.find('.') + 1);  // the port's name
+    std::vector<std::string> columns;
+    const bool named = sig.is_object() && sig.contains("components") &&
+                       sig["components"].is_array() && sig["components"].size() == 3;
+    for (int c = 0; c < 3; ++c) {
+      const auto& component = named ? sig["components"][c] : nlohmann::json();
+      columns.push_back(name + "." +
+                        (component.is_string() ? component.get<std::string>()
+                                               : std::string(1, static_cast<char>('x' + c))));
+    }
+    return columns;
+  }
+  return {};
+}
+
 std::string Pointer(size_t i, const char* key) {
   return "/runs/" + std::to_string(i) + "/" + key;
 }
@@ -233,23 +292,27 @@ std::vector<Run> FindRuns(const fs::path& dir) {
                                     : stem;
       runs.push_back({experiment, label, csv,
                       r.contains("diagram") ? GoalOf(*run_json, r["diagram"], Pointer(i, "diagram"))
-                                            : std::vector<double>{}});
+                                            : std::vector<double>{},
+                      r.contains("diagram") ? ReferenceColumnsOf(r["diagram"])
+                                            : std::vector<std::string>{}});
     }
     if (!runs.empty()) return runs;
   }
   if (fs::is_regular_file(dir / "log.csv", ec)) {
     std::vector<double> goal;
     std::string label = "run", experiment = "run";
+    std::vector<std::string> reference;
     if (run_json && run_json->json().contains("diagram")) {
       const nlohmann::json& diagram = run_json->json()["diagram"];
       goal = GoalOf(*run_json, diagram, "/diagram");
       if (const std::string metric = MetricOf(diagram); !metric.empty()) label = metric;
+      reference = ReferenceColumnsOf(diagram);
     }
     if (run_json && run_json->json().contains("file") && run_json->json()["file"].is_string()) {
       const std::string stem = fs::path(run_json->json()["file"].get<std::string>()).stem();
       if (!stem.empty()) experiment = stem;
     }
-    runs.push_back({experiment, label, "log.csv", goal});
+    runs.push_back({experiment, label, "log.csv", goal, reference});
   }
   if (fs::is_directory(dir / "runs", ec)) {
     std::vector<fs::path> entries;
@@ -264,10 +327,10 @@ std::vector<Run> FindRuns(const fs::path& dir) {
         const size_t u = stem.rfind('_');
         runs.push_back({u == std::string::npos ? "runs" : stem.substr(0, u),
                         u == std::string::npos ? stem : stem.substr(u + 1),
-                        "runs/" + e.filename().string(), {}});
+                        "runs/" + e.filename().string(), {}, {}});
       } else if (fs::is_regular_file(e / "log.csv", ec)) {
         runs.push_back({"worst runs", e.filename().string(),
-                        "runs/" + e.filename().string() + "/log.csv", {}});
+                        "runs/" + e.filename().string() + "/log.csv", {}, {}});
       }
     }
   }
@@ -469,6 +532,15 @@ std::string RunData(const Run& run, Table t, double rate_hz, const std::string& 
   const int thrust = t.Col({"thrust_N"});
   const int dw = t.Col({"qdes_w"}), r00 = t.Col({"R_WD.R00"});
   if (ex >= 0) entries(ex, "x", {"y", "z"});
+  // The position reference: the column the diagram names, else one named
+  // as the position controller's input or p_ref_W.
+  int ref = run.reference_columns.empty() ? -1 : t.Col(run.reference_columns[0]);
+  if (ref >= 0) {
+    need(ref, {run.reference_columns[1], run.reference_columns[2]});
+  } else {
+    ref = t.Col({"p_des_W.x", "p_ref_W.x"});
+    if (ref >= 0) entries(ref, "x", {"y", "z"});
+  }
   if (dw >= 0) entries(dw, "w", {"x", "y", "z"});
   if (r00 >= 0) entries(r00, "R00", kR);
   // Every k-th sample for rate_hz, and the last one.
@@ -509,6 +581,19 @@ std::string RunData(const Run& run, Table t, double rate_hz, const std::string& 
   for (int c = 0; c < 4; ++c) {
     const char* n[] = {"qw", "qx", "qy", "qz"};
     series(n[c], [&](const auto& r) { return r[qw + c]; });
+  }
+  if (ref >= 0) {
+    // A reference sample the page cannot hold is a gap in the path.
+    for (int c = 0; c < 3; ++c) {
+      const char* n[] = {"rx", "ry", "rz"};
+      series(n[c], [&](const auto& r) {
+        return Showable(r[ref + c]) ? r[ref + c] : std::numeric_limits<double>::quiet_NaN();
+      });
+    }
+    series("ep", [&](const auto& r) {
+      const Eigen::Vector3d e(r[x] - r[ref], r[x + 1] - r[ref + 1], r[x + 2] - r[ref + 2]);
+      return Showable(e.norm()) ? e.norm() : std::numeric_limits<double>::quiet_NaN();
+    });
   }
   if (ex >= 0)
     series("eR", [&](const auto& r) {

@@ -178,6 +178,59 @@ check(dims.cw === 2 * dims.dw && dims.ch === 2 * dims.dh && dims.sw === dims.dw 
       `${dims.sw} x ${dims.sh} in a ${dims.dw} x ${dims.dh} panel`);
 await hidpi.close();
 
+// Each plot's widest tick label, measured in the page in its own font,
+// against the room its value axis leaves for labels.
+function labelFits(page, plots) {
+  return page.evaluate((plots) => {
+    const ctx = document.createElement("canvas").getContext("2d");
+    return plots.map((p) => {
+      ctx.font = p.font;
+      const widest = Math.max(0, ...p.labels.map((l) => ctx.measureText(l).width / (window.devicePixelRatio || 1)));
+      return { key: p.key, widest, room: p.labelRoom, axisSize: p.axisSize, labels: p.labels.join(" ") };
+    });
+  }, plots);
+}
+
+// The reference path: a `roterr run` of the example step logs the
+// reference block's p_des_W; the page draws it once (dashed) with a marker
+// where the reference is now, and plots the position error. A diagram
+// that logs the reference under a name of its own is found by its wiring.
+const sourceDir = path.join(here, "../..");
+const stepDiagram = JSON.parse(fs.readFileSync(path.join(sourceDir, "diagrams/examples/hover_step.json"), "utf8"));
+stepDiagram.log.signals = stepDiagram.log.signals.map((s) =>
+  s === "reference.p_des_W" ? { from: "reference.p_des_W", name: "where_to", components: ["a", "b", "c"] } : s);
+fs.writeFileSync(path.join(work, "renamed_step.json"), JSON.stringify(stepDiagram));
+for (const [name, diagram] of [["step", path.join(sourceDir, "diagrams/examples/hover_step.json")],
+                               ["renamed", path.join(work, "renamed_step.json")]]) {
+  const out = path.join(work, name);
+  execFileSync(roterr, ["-q", "run", diagram, "--out", out, "--view"], { stdio: "inherit" });
+  const refPage = await browser.newPage({ viewport: { width: 1400, height: 800 } });
+  const refErrors = [];
+  refPage.on("pageerror", (e) => refErrors.push(String(e)));
+  refPage.on("console", (m) => { if (m.type() === "error") refErrors.push(m.text()); });
+  await refPage.goto(url.pathToFileURL(path.join(out, "view", "index.html")).href);
+  await refPage.waitForFunction(() => window.roterrView && window.roterrView.ready, null, { timeout: 60000 });
+  const at = {};
+  for (const t of [0.5, 3.5]) {
+    await refPage.evaluate((t) => window.roterrView.setTime(t), t);
+    at[t] = await refPage.evaluate(() => window.roterrView.references());
+  }
+  const refPlots = await refPage.evaluate(() => window.roterrView.plots());
+  const keys = refPlots.map((p) => p.key);
+  const refFits = await labelFits(refPage, refPlots);
+  check(refFits.every((f) => f.widest <= f.room + 0.5),
+        `${name}: every tick label fits its axis: ` +
+        refFits.map((f) => `${f.key} ${f.widest.toFixed(0)}/${f.room} px`).join(", "));
+  const near = (p, q) => p.every((c, k) => Math.abs(c - q[k]) < 1e-6);
+  check(at[0.5].length === 1 && at[0.5][0].segments > 100 && near(at[0.5][0].point, [0, 0, 1]) &&
+        near(at[3.5][0].point, [1, 0, 1.5]) && keys.includes("ep") && refErrors.length === 0,
+        `${name}: one reference path (${at[0.5].length && at[0.5][0].segments} dashes), its marker at ` +
+        `${JSON.stringify(at[0.5][0] && at[0.5][0].point)} before the step and ` +
+        `${JSON.stringify(at[3.5][0] && at[3.5][0].point)} after, a position error plot ` +
+        `(${keys.includes("ep")}), ${refErrors.length} page errors`);
+  await refPage.close();
+}
+
 // Hard cases, in a folder written here: 40 runs of one experiment (the
 // header's run list must not push the controls away), small negative
 // values (tick labels with a minus sign and several digits), flat signals
@@ -238,14 +291,7 @@ for (const [key, value] of [["z", 1.5], ["thrust", 9.81]]) {
   check(p && p.yMin < value && value < p.yMax && p.yMax - p.yMin < 0.25 * value,
         `a flat ${key} of ${value} gets a small range around it: ${p && p.yMin} to ${p && p.yMax}`);
 }
-const fits = await edgePage.evaluate((plots) => {
-  const ctx = document.createElement("canvas").getContext("2d");
-  return plots.map((p) => {
-    ctx.font = p.font;
-    const widest = Math.max(0, ...p.labels.map((l) => ctx.measureText(l).width / (window.devicePixelRatio || 1)));
-    return { key: p.key, widest, room: p.labelRoom, axisSize: p.axisSize, labels: p.labels.join(" ") };
-  });
-}, edgePlots);
+const fits = await labelFits(edgePage, edgePlots);
 check(fits.every((f) => f.widest <= f.room + 0.5) && fits.some((f) => f.labels.includes("-")) &&
       new Set(fits.map((f) => f.axisSize)).size === 1,
       "every tick label fits its axis, minus sign included, and the plots' axes line up: " +

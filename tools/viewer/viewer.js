@@ -192,6 +192,42 @@
     }
   }
 
+  // The reference paths of the shown experiment (logged p_des_W: a step,
+  // a set point, a trajectory), each drawn once however many runs flew it:
+  // a dark grey dashed line, and a small dark grey ring where the reference
+  // is at the current time (no metric's colour, and not the start's ball).
+  const referenceGroup = new THREE.Group();
+  scene.add(referenceGroup);
+  const REFERENCE_MATERIAL = flat(0x444444);
+  const REFERENCE_POINT_GEOMETRY = new THREE.TorusGeometry(0.05, 0.01, 8, 24);
+  let references = [];  // { run, line, point }
+  function referenceKey(run) {
+    const n = run.rx.length, picks = [0, n >> 2, n >> 1, (3 * n) >> 2, n - 1];
+    return n + ":" + picks.map((i) => [run.rx[i], run.ry[i], run.rz[i]].join(",")).join(";");
+  }
+  function showReferences() {
+    referenceGroup.clear();
+    references = [];
+    const seen = new Set();
+    for (const v of views) {
+      const run = v.run;
+      if (run.experiment !== state.experiment || !run.rx) continue;
+      const key = referenceKey(run);
+      if (seen.has(key)) continue;
+      seen.add(key);
+      // Dashes: every other segment between samples with finite values.
+      const points = [];
+      for (let i = 0; i + 1 < run.rx.length; i += 2) {
+        const a = [run.rx[i], run.ry[i], run.rz[i]], b = [run.rx[i + 1], run.ry[i + 1], run.rz[i + 1]];
+        if ([...a, ...b].every(Number.isFinite)) points.push(...a, ...b);
+      }
+      const line = segments(points, REFERENCE_MATERIAL);
+      const point = new THREE.Mesh(REFERENCE_POINT_GEOMETRY, REFERENCE_MATERIAL);
+      referenceGroup.add(line, point);
+      references.push({ run, line, point, segments: points.length / 6 });
+    }
+  }
+
   function visibleViews() {
     const shown = views.filter((v) => v.run.experiment === state.experiment);
     shown.forEach(buildView);
@@ -229,6 +265,10 @@
       v.trail.geometry.computeBoundingBox();
       box.union(v.trail.geometry.boundingBox);
     }
+    for (const r of references) {
+      r.line.geometry.computeBoundingBox();
+      if (!r.line.geometry.boundingBox.isEmpty()) box.union(r.line.geometry.boundingBox);
+    }
     return box;
   }
 
@@ -247,7 +287,7 @@
   // ---------------------------------------------------------------- plots
   const PLOTS = [
     ["x", "x [m]"], ["y", "y [m]"], ["z", "z [m]"], ["tilt_deg", "tilt err [deg]"],
-    ["yaw_err_deg", "yaw err [deg]"], ["eR", "|e_R|"], ["thrust", "thrust [N]"],
+    ["yaw_err_deg", "yaw err [deg]"], ["ep", "pos err [m]"], ["eR", "|e_R|"], ["thrust", "thrust [N]"],
   ];
   let plots = [];
 
@@ -315,14 +355,16 @@
   let axisWidth = 0;
   function valueAxisSize(u, values, axisIdx, cycleNum) {
     const axis = u.axes[axisIdx];
-    if (cycleNum > 1) return axis._size;  // uPlot's layout converges
+    // Each layout cycle's ticks are measured (a later cycle may have wider
+    // ones than the first, as -0.025 after -0.05); the size never shrinks
+    // within a build, so the layout converges.
     let size = axis.ticks.size + axis.gap + 2;
     const longest = (values || []).reduce((a, v) => (String(v).length > a.length ? String(v) : a), "");
     if (longest !== "") {
       u.ctx.font = axis.font[0];
       size += u.ctx.measureText(longest).width / (window.devicePixelRatio || 1);
     }
-    axisWidth = Math.max(axisWidth, Math.ceil(size), 40);
+    axisWidth = Math.max(axisWidth, Math.ceil(size), 40, cycleNum > 1 ? axis._size || 0 : 0);
     return axisWidth;
   }
 
@@ -412,6 +454,12 @@
       v.vehicle.quaternion.set(r.qx[i], r.qy[i], r.qz[i], r.qw[i]).normalize();
       v.trail.geometry.setDrawRange(0, i + 1);
     }
+    for (const ref of references) {
+      const r = ref.run, i = sampleAt(r, state.t);
+      const p = [r.rx[i], r.ry[i], r.rz[i]];
+      ref.point.visible = p.every(Number.isFinite);
+      if (ref.point.visible) ref.point.position.set(...p);
+    }
     invalidate();
     $("clock").textContent = "t = " + state.t.toFixed(3) + " s";
     $("slider").value = String(Math.round(1000 * state.t / duration()));
@@ -425,6 +473,7 @@
     resize();  // the legend may have changed the header's height
     buildPlots();
     showGoals();
+    showReferences();
     setCamera("3d");
     setTime(state.t);
   }
@@ -495,6 +544,11 @@
     setTime,
     time: () => state.t,
     goals: () => goals.map((g) => g.slice()),
+    // The reference paths drawn: the run each comes from, its dashes, and
+    // where its marker is now.
+    references: () => references.map((r) => ({
+      file: r.run.file, segments: r.segments, point: r.point.position.toArray(), visible: r.point.visible,
+    })),
     toggle,
     play: (on) => { state.playing = on; },
     plots: () => plots.map((p) => ({
