@@ -12,6 +12,7 @@
 #include "roterr/blocks/mixer.h"
 #include "roterr/blocks/position_controller.h"
 #include "roterr/blocks/reference_sources.h"
+#include "roterr/blocks/trajectories.h"
 #include "roterr/blocks/rotation_metrics.h"
 #include "roterr/framework/errors.h"
 #include "roterr/framework/primitives/adder.h"
@@ -591,6 +592,35 @@ void AddReferences(BlockRegistry& r) {
             std::vector<double>(p.yaws_rad.data(), p.yaws_rad.data() + p.yaws_rad.size()));
       });
   r.AddAlias("minimum_jerk_trajectory", "MinimumJerkTrajectory");
+  r.Add<CircleTrajectoryParams>(
+      "circle_trajectory",
+      "A horizontal circle (centre, radius, period) with position derivatives up to snap; "
+      "heading fixed, along the tangent, or turning with its own period. time_scale flies "
+      "it faster or slower.",
+      [](const CircleTrajectoryParams& p) { return std::make_unique<CircleTrajectory>(p); });
+  r.AddAlias("circle_trajectory", "CircleTrajectory");
+  r.Add<LissajousTrajectoryParams>(
+      "lissajous_trajectory",
+      "centre + amplitude sin(2 pi f t + phase) per axis: the figure-8 (the default) and "
+      "its family; heading as circle_trajectory's.",
+      [](const LissajousTrajectoryParams& p) {
+        return std::make_unique<LissajousTrajectory>(p);
+      });
+  r.AddAlias("lissajous_trajectory", "LissajousTrajectory");
+  r.Add<PolynomialTrajectoryParams>(
+      "polynomial_trajectory",
+      "Minimum-snap polynomials (degree 7) through waypoints at given times, at rest at "
+      "the ends; interior waypoints free (continuous up to the 6th derivative) or at rest.",
+      [](const PolynomialTrajectoryParams& p) {
+        return std::make_unique<PolynomialTrajectory>(p);
+      });
+  r.AddAlias("polynomial_trajectory", "PolynomialTrajectory");
+  r.Add<YawSpinParams>(
+      "yaw_spin",
+      "A yaw reference alone (yaw_des): the rate ramps from 0 to rate_radps over ramp_s, "
+      "then stays; wire it to the attitude command with any position source.",
+      [](const YawSpinParams& p) { return std::make_unique<YawSpin>(p); });
+  r.AddAlias("yaw_spin", "YawSpin");
 }
 
 void AddEnvironment(BlockRegistry& r) {

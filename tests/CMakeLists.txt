@@ -31,6 +31,7 @@ roterr_add_test(allocation_test framework/allocation_test.cc
 roterr_add_test(blocks_test blocks/rotation_metrics_test.cc
   blocks/quadrotor_params_test.cc blocks/mixer_math_test.cc
   blocks/controller_blocks_test.cc
+  blocks/trajectories_test.cc
   blocks/metric_block_test.cc
   blocks/environment_test.cc
   LIBS roterr::blocks)
