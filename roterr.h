@@ -57,6 +57,7 @@
 #include "roterr/blocks/position_controller.h"
 #include "roterr/blocks/quadrotor_params.h"
 #include "roterr/blocks/reference_sources.h"
+#include "roterr/blocks/trajectories.h"
 #include "roterr/blocks/rotation_metrics.h"
 
 // Plants: the Simbody multibody quadrotor and the rigid-body equations.

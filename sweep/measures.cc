@@ -14,6 +14,22 @@ constexpr double kDeg = M_PI / 180.0;
 // maxima the measures report are far from 0, where acos is imprecise).
 double AngleDegFromCos(double c) { return std::acos(std::clamp(c, -1.0, 1.0)) / kDeg; }
 
+}  // namespace
+
+double AcosNearOne(double c) {
+  // acos(1 - x) = sqrt(2x) (1 + x/12 + 3x^2/160 + 5x^3/896 + 35x^4/18432 + ...):
+  // below x = 1e-3 the first omitted term is under 1e-18 of the value.
+  // Most samples of a run are that close to its command, and this costs a
+  // square root where std::acos costs several times more.
+  const double x = 1.0 - c;
+  if (x >= 0 && x < 1e-3)
+    return std::sqrt(2 * x) *
+           (1 + x * (1.0 / 12 + x * (3.0 / 160 + x * (5.0 / 896 + x * (35.0 / 18432)))));
+  return std::acos(std::clamp(c, -1.0, 1.0));
+}
+
+namespace {
+
 double YawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
 double YawErrorDeg(double a, double b) {
@@ -45,6 +61,11 @@ const std::vector<RunMeasures::Field>& RunMeasures::Fields() {
       flag("diverged", &M::diverged),
       number("diverged_time_s", &M::diverged_time_s),
       Field{"diverged_reason", nullptr, nullptr, &M::diverged_reason},
+      number("rms_position_error_m", &M::rms_position_error_m),
+      number("max_position_error_m", &M::max_position_error_m),
+      number("mean_attitude_error_deg", &M::mean_attitude_error_deg),
+      number("mean_thrust_N", &M::mean_thrust_N),
+      number("tube_time_s", &M::tube_time_s),
       number("initial_attitude_error_deg", &M::initial_attitude_error_deg),
       number("initial_tilt_error_deg", &M::initial_tilt_error_deg),
       number("initial_yaw_error_deg", &M::initial_yaw_error_deg)};
@@ -90,16 +111,35 @@ bool MeasureAccumulator::Add(const MeasureSample& s) {
   const double cos_attitude = 0.5 * ((s.R_WD.array() * s.R_WB.array()).sum() - 1.0);
   const double cos_tilt = s.R_WD.col(2).dot(s.R_WB.col(2));
   const double e2 = (s.p_W - goal_W_).squaredNorm();
-  // Every entry of both rotations is in cos_attitude and every position
-  // component in e2, so a value that is not finite makes their sum not
-  // finite: one test per sample; the entries are looked at only then (huge
-  // but finite positions pass on to the bound).
-  if (!std::isfinite(cos_attitude + e2) &&
-      !(s.p_W.allFinite() && s.R_WB.allFinite() && s.R_WD.allFinite())) {
+  const double e_ref2 = (s.p_W - s.p_ref_W).squaredNorm();
+  // Every entry of both rotations is in cos_attitude, every position
+  // component in e2 or e_ref2, so a value that is not finite makes the sum
+  // not finite: one test per sample; the entries are looked at only then
+  // (huge but finite positions pass on to the bound).
+  if (!std::isfinite(cos_attitude + e2 + e_ref2 + s.thrust_N) &&
+      !(s.p_W.allFinite() && s.R_WB.allFinite() && s.R_WD.allFinite() &&
+        s.p_ref_W.allFinite() && std::isfinite(s.thrust_N))) {
     Diverge("a sample at t = " + FormatNumber(s.t) + " s is not finite");
     return false;
   }
   if (m_.samples > 0 && last_saturated_) saturated_s_ += s.t - last_t_;
+  // A sample from startup_s on weighs the time to the next one.
+  if (m_.samples > 0 && last_t_ >= settings_.startup_s) {
+    const double dt = s.t - last_t_;
+    if (dt > 0) {
+      track_s_ += dt;
+      sum_e2_ += dt * last_e2_;
+      sum_attitude_deg_ += dt * last_attitude_deg_;
+      sum_thrust_ += dt * last_thrust_;
+    }
+  }
+  if (s.t >= settings_.startup_s) max_e2_ = std::max(max_e2_, e_ref2);
+  last_e2_ = e_ref2;
+  last_attitude_deg_ = AcosNearOne(cos_attitude) / kDeg;
+  last_thrust_ = s.thrust_N;
+  const bool in_tube = e_ref2 <= settings_.tube_m * settings_.tube_m;
+  if (in_tube && !in_tube_) in_tube_since_ = s.t;
+  in_tube_ = in_tube;
   if (m_.samples == 0) {
     first_t_ = s.t;
     start_W_ = s.p_W;
@@ -132,8 +172,9 @@ bool MeasureAccumulator::Add(const MeasureSample& s) {
   const bool inside = e2 < position_tolerance2_ && cos_tilt > cos_tilt_tolerance_;
   if (inside && !inside_) inside_since_ = s.t;
   inside_ = inside;
-  if (e2 > bound2_) {
-    Diverge("left the bound: " + FormatNumber(std::sqrt(e2)) + " m from the goal (bound_m " +
+  if (e_ref2 > bound2_) {
+    Diverge("left the bound: " + FormatNumber(std::sqrt(e_ref2)) +
+            " m from the reference (bound_m " +
             FormatNumber(settings_.bound_m) + ") at t = " + FormatNumber(s.t) + " s");
     return false;
   }
@@ -165,6 +206,16 @@ RunMeasures MeasureAccumulator::Finish() const {
   const double duration_s = last_t_ - first_t_;
   m.saturated_fraction =
       duration_s > 0 ? saturated_s_ / duration_s : (last_saturated_ ? 1.0 : 0.0);
+  if (max_e2_ >= 0) {
+    // One sample after startup_s and none later has no duration: its own
+    // values are the means.
+    const bool timed = track_s_ > 0;
+    m.rms_position_error_m = std::sqrt(timed ? sum_e2_ / track_s_ : last_e2_);
+    m.max_position_error_m = std::sqrt(max_e2_);
+    m.mean_attitude_error_deg = timed ? sum_attitude_deg_ / track_s_ : last_attitude_deg_;
+    m.mean_thrust_N = timed ? sum_thrust_ / track_s_ : last_thrust_;
+  }
+  m.tube_time_s = !m.diverged && in_tube_ ? in_tube_since_ : NAN;
   m.converged = !m.diverged && inside_;
   m.settling_time_s = m.converged ? inside_since_ : NAN;
   return m;

@@ -57,6 +57,19 @@ struct RunMeasures {
   bool diverged = false;
   double diverged_time_s = NAN;
   std::string diverged_reason;
+  /// Against the moving reference (the position controller's p_des_W at
+  /// each sample; for a set point, the goal), from startup_s on: the RMS
+  /// and the largest position error, the mean attitude error against the
+  /// commanded attitude and the mean thrust, each sample weighing the time
+  /// to the next (the last, none). NaN when no sample is at or after
+  /// startup_s.
+  double rms_position_error_m = NAN;
+  double max_position_error_m = NAN;
+  double mean_attitude_error_deg = NAN;
+  double mean_thrust_N = NAN;
+  /// The first sample time from which the position error stays within
+  /// tube_m to the end; NaN when it does not.
+  double tube_time_s = NAN;
   /// At t = 0: the attitude error's angle, its tilt, and the yaw error.
   double initial_attitude_error_deg = NAN;
   double initial_tilt_error_deg = NAN;
@@ -81,12 +94,20 @@ struct RunMeasures {
   static const std::vector<Field>& Fields();
 };
 
+/// acos(c) for c in [-1, 1] (clamped), by its series where c is within
+/// 1e-3 of 1 (to the last bit; tested against std::acos) and std::acos
+/// elsewhere: the per-sample attitude angle of the mean attitude error.
+double AcosNearOne(double c);
+
 /// One sample of a run.
 struct MeasureSample {
   double t = 0;
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
   Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d R_WD = Eigen::Matrix3d::Identity();
+  /// The position reference at t (for a set point, the goal).
+  Eigen::Vector3d p_ref_W = Eigen::Vector3d::Zero();
+  double thrust_N = 0;
   bool saturated = false;
 };
 
@@ -119,6 +140,12 @@ class MeasureAccumulator {
   double saturated_s_ = 0, first_t_ = 0;
   bool inside_ = false;
   double inside_since_ = NAN;
+  // Tracking, from startup_s: time-weighted sums (each sample's values
+  // hold until the next), the largest squared error, and the tube.
+  double track_s_ = 0, sum_e2_ = 0, sum_attitude_deg_ = 0, sum_thrust_ = 0, max_e2_ = -1;
+  double last_e2_ = 0, last_attitude_deg_ = 0, last_thrust_ = 0;
+  bool in_tube_ = false;
+  double in_tube_since_ = NAN;
   // Of the last sample, what Finish() and Diverge() read: its time,
   // position, R_WB(0, 0) and R_WB(1, 0) (its yaw) and saturation.
   double last_t_ = 0;

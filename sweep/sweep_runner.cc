@@ -40,13 +40,6 @@ const BlockSpec& BlockOfType(const DiagramSpec& d, const std::vector<std::string
   return *found;
 }
 
-double Real(const BlockSpec& b, const std::string& name) {
-  const ParamValue v = b.params.Get(name);
-  if (const double* d = std::get_if<double>(&v)) return *d;
-  if (const int* i = std::get_if<int>(&v)) return *i;
-  throw InputError("block '" + b.name + "': parameter " + name + " is not a number");
-}
-
 std::string FirstLine(const std::string& s) { return s.substr(0, s.find('\n')); }
 
 DiagramSpec LoadRun(const SweepSpec& spec, int64_t index) {
@@ -85,8 +78,8 @@ std::string CsvLine(const std::vector<std::string>& cells) {
 // structural, so they belong to the build).
 struct SweepRunner::Probe {
   std::string plant, attitude_command, attitude_controller;
-  int p_i = -1, R_i = -1, Rd_i = -1, thrust_i = -1, torque_i = -1, rotors_i = -1;
-  bool speeds = false, mixer_saturates = false;
+  int p_i = -1, R_i = -1, Rd_i = -1, thrust_i = -1, torque_i = -1, rotors_i = -1, p_ref_i = -1;
+  bool speeds = false, mixer_saturates = false, constant_reference = false;
   double rotor_min_N = 0, rotor_max_N = 0, rotor_k = 1;
   Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();
   double goal_yaw = 0;
@@ -122,9 +115,43 @@ constexpr size_t kMaxBuildsPerThread = 32;
 SweepRunner::Probe SweepRunner::MakeProbe(const DiagramSpec& d, const Diagram& diagram,
                                           const Context& context) const {
   Probe p;
-  const BlockSpec& reference = BlockOfType(d, {"setpoint_reference"}, "set-point reference");
-  p.goal_W = std::get<Eigen::VectorXd>(reference.params.Get("p_W"));
-  p.goal_yaw = Real(reference, "yaw_rad");
+  auto index_of = [&](const std::string& block, const char* port) {
+    return context.OutputIndex(diagram.GetSubsystem(block).GetOutputPort(port));
+  };
+  // The reference, whatever block gives it: what is wired into the
+  // position controller's p_des_W and the attitude command's yaw_des. Its
+  // value at the end of the run is the goal (for a set point, its p_W).
+  p.attitude_command = BlockOfType(d, {"attitude_command"}, "attitude command").name;
+  const std::string position_controller =
+      BlockOfType(d, {"position_controller"}, "position controller").name;
+  auto source_of = [&](const std::string& input) -> std::string {
+    for (const ConnectionSpec& c : d.connections)
+      if (c.to == input) return c.from;
+    throw InputError(d.file + ": the sweep measures read the reference wired into " + input +
+                     ", which is not connected");
+  };
+  auto output_index = [&](const std::string& block_port) {
+    const size_t dot = block_port.find('.');
+    return index_of(block_port.substr(0, dot), block_port.substr(dot + 1).c_str());
+  };
+  const std::string p_ref = source_of(position_controller + ".p_des_W");
+  p.p_ref_i = output_index(p_ref);
+  // A reference that does not change with time (a set point) is its goal
+  // at every sample: read once, not per sample.
+  const auto* ref_leaf =
+      dynamic_cast<const LeafSystem*>(&diagram.GetSubsystem(p_ref.substr(0, p_ref.find('.'))));
+  p.constant_reference = ref_leaf != nullptr && ref_leaf->time_independent() &&
+                         ref_leaf->num_input_ports() == 0;
+  const int yaw_i = output_index(source_of(p.attitude_command + ".yaw_des"));
+  {
+    const std::unique_ptr<Context> at_end = context.Clone();
+    at_end->SetTime(d.simulation.duration_s);
+    p.goal_W = Eigen::Map<const Eigen::Vector3d>(at_end->EvalGlobalOutput(p.p_ref_i));
+    p.goal_yaw = *at_end->EvalGlobalOutput(yaw_i);
+  }
+  if (!p.goal_W.allFinite() || !std::isfinite(p.goal_yaw))
+    throw InputError(d.file + ": the reference at the end of the run (t = " +
+                     FormatNumber(d.simulation.duration_s) + " s) is not finite");
   // The plant by what it is (a QuadrotorPlant), not by its type's name,
   // so a plant of one's own registry is measured as the shipped ones are.
   const QuadrotorPlant* plant = nullptr;
@@ -141,12 +168,8 @@ SweepRunner::Probe SweepRunner::MakeProbe(const DiagramSpec& d, const Diagram& d
     throw InputError(d.file + ": the sweep measures need a quadrotor plant (a block such as "
                               "rigid_body_quadrotor_plant or simbody_quadrotor_plant); the "
                               "diagram has none");
-  p.attitude_command = BlockOfType(d, {"attitude_command"}, "attitude command").name;
   p.attitude_controller = BlockOfType(d, {"attitude_controller"}, "attitude controller").name;
   const BlockSpec& mixer = BlockOfType(d, {"mixer"}, "mixer");
-  auto index_of = [&](const std::string& block, const char* port) {
-    return context.OutputIndex(diagram.GetSubsystem(block).GetOutputPort(port));
-  };
   p.p_i = index_of(p.plant, "position_W");
   p.R_i = index_of(p.plant, "R_WB");
   p.Rd_i = index_of(p.attitude_command, "R_WD");
@@ -332,13 +355,17 @@ RunMeasures SweepRunner::Measure(Simulator* simulator, const Probe& probe,
   const double max_torque_Nm = param(probe.attitude_controller, "max_torque_norm_Nm");
   MeasureAccumulator acc(spec_.measures, probe.goal_W, probe.goal_yaw);
   MeasureSample s;
+  s.p_ref_W = probe.goal_W;  // a constant reference's, at every sample
   auto sample = [&](const Simulator& sm) {
     const Context& c = sm.context();
     s.t = c.time();
     s.p_W = Eigen::Map<const Eigen::Vector3d>(c.EvalGlobalOutput(probe.p_i));
     s.R_WB = Eigen::Map<const Eigen::Matrix3d>(c.EvalGlobalOutput(probe.R_i));
     s.R_WD = Eigen::Map<const Eigen::Matrix3d>(c.EvalGlobalOutput(probe.Rd_i));
+    if (!probe.constant_reference)
+      s.p_ref_W = Eigen::Map<const Eigen::Vector3d>(c.EvalGlobalOutput(probe.p_ref_i));
     const double thrust = *c.EvalGlobalOutput(probe.thrust_i);
+    s.thrust_N = thrust;
     const double torque =
         Eigen::Map<const Eigen::Vector3d>(c.EvalGlobalOutput(probe.torque_i)).norm();
     bool saturated = thrust <= thrust_min_N || thrust >= thrust_max_N ||

@@ -170,7 +170,8 @@ class SweepReader {
   }
 
   void ReadMeasures(const json& m) {
-    Keys(m, "/measures", {"position_tolerance_m", "tilt_tolerance_deg", "bound_m"});
+    Keys(m, "/measures",
+         {"position_tolerance_m", "tilt_tolerance_deg", "bound_m", "startup_s", "tube_m"});
     auto positive = [&](const char* key, double* out) {
       if (const json* v = Optional(m, key)) {
         const std::string where = Join("/measures", key);
@@ -181,6 +182,12 @@ class SweepReader {
     positive("position_tolerance_m", &spec_.measures.position_tolerance_m);
     positive("tilt_tolerance_deg", &spec_.measures.tilt_tolerance_deg);
     positive("bound_m", &spec_.measures.bound_m);
+    positive("tube_m", &spec_.measures.tube_m);
+    if (const json* v = Optional(m, "startup_s")) {
+      spec_.measures.startup_s = Number(*v, "/measures/startup_s");
+      if (!(spec_.measures.startup_s >= 0))
+        Fail("/measures/startup_s", "must be 0 or more, got " + Show(*v));
+    }
     if (spec_.measures.tilt_tolerance_deg >= 180)
       Fail("/measures/tilt_tolerance_deg", "must be below 180");
   }

@@ -26,8 +26,14 @@ struct MeasureSettings {
   double position_tolerance_m = 0.1;
   double tilt_tolerance_deg = 5.0;
   /// A run diverges (and stops) when the vehicle gets farther than this
-  /// from the goal.
+  /// from the reference (for a set point, the goal).
   double bound_m = 100.0;
+  /// The tracking measures (RMS and largest position error, mean attitude
+  /// error and thrust) leave out the first startup_s of the run.
+  double startup_s = 0.0;
+  /// tube_time_s is the time from which the position error stays within
+  /// tube_m of the reference to the end.
+  double tube_m = 0.02;
 };
 
 /// One axis: the diagram settings it changes and its values.

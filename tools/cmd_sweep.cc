@@ -342,7 +342,9 @@ void SweepOnRank(const SweepOptions& o, int rank, int ranks) {
   j["combine"] = spec.combine;
   j["measures"] = {{"position_tolerance_m", spec.measures.position_tolerance_m},
                    {"tilt_tolerance_deg", spec.measures.tilt_tolerance_deg},
-                   {"bound_m", spec.measures.bound_m}};
+                   {"bound_m", spec.measures.bound_m},
+                   {"startup_s", spec.measures.startup_s},
+                   {"tube_m", spec.measures.tube_m}};
   j["group_by"] = o.group_by;
   j["num_runs"] = num_runs;
   j["runs_in_file"] = lines.size();

@@ -16,6 +16,9 @@ Eigen::Matrix3d Rot(double deg, const Eigen::Vector3d& axis) {
   return Eigen::AngleAxisd(deg * kDeg, axis.normalized()).toRotationMatrix();
 }
 
+const Eigen::Vector3d kGoal(3, 0, 0);
+
+// A sample of a run to the set point kGoal (the reference at every time).
 MeasureSample At(double t, Eigen::Vector3d p, Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity(),
                  Eigen::Matrix3d R_WD = Eigen::Matrix3d::Identity(), bool sat = false) {
   MeasureSample s;
@@ -23,11 +26,10 @@ MeasureSample At(double t, Eigen::Vector3d p, Eigen::Matrix3d R_WB = Eigen::Matr
   s.p_W = p;
   s.R_WB = R_WB;
   s.R_WD = R_WD;
+  s.p_ref_W = kGoal;
   s.saturated = sat;
   return s;
 }
-
-const Eigen::Vector3d kGoal(3, 0, 0);
 
 TEST(MeasuresTest, SettlingTimeIsTheStartOfTheLastStretchInside) {
   MeasureAccumulator acc({}, kGoal, 0);
@@ -206,6 +208,58 @@ TEST(MeasuresTest, LeavingTheBoundDivergesAndStops) {
   EXPECT_NE(m.diverged_reason.find("bound"), std::string::npos) << m.diverged_reason;
   EXPECT_EQ(m.samples, 3);
   EXPECT_EQ(m.min_altitude_m, -10.5);
+}
+
+TEST(MeasuresTest, TrackingMeasuresAreAgainstTheMovingReferenceAfterStartup) {
+  // Samples at 0, 1, 2, 4 s, each weighing the time to the next; with
+  // startup_s 0.5 the one at 0 (0.4 m) is left out, so the errors 0.3 m
+  // and 0.1 m weigh 1 s and 2 s: RMS sqrt((0.09 + 2 * 0.01) / 3).
+  MeasureSettings settings;
+  settings.startup_s = 0.5;
+  settings.tube_m = 0.05;
+  MeasureAccumulator acc(settings, kGoal, 0);
+  auto at = [](double t, const Eigen::Vector3d& ref, double error, double tilt_deg, double thrust) {
+    MeasureSample s = At(t, ref + Eigen::Vector3d(0, error, 0), Rot(tilt_deg, Eigen::Vector3d::UnitX()));
+    s.p_ref_W = ref;
+    s.thrust_N = thrust;
+    return s;
+  };
+  acc.Add(at(0, {0, 0, 1}, 0.4, 20, 9));
+  acc.Add(at(1, {1, 0, 1}, 0.3, 10, 7));
+  acc.Add(at(2, {2, 1, 1}, 0.1, 4, 6));
+  acc.Add(at(4, {2, 2, 1}, 0.0, 0, 5));
+  const RunMeasures m = acc.Finish();
+  EXPECT_NEAR(m.rms_position_error_m, std::sqrt((0.09 + 2 * 0.01) / 3), 1e-12);
+  EXPECT_NEAR(m.max_position_error_m, 0.3, 1e-12);
+  EXPECT_NEAR(m.mean_attitude_error_deg, (10 + 2 * 4) / 3.0, 1e-9);
+  EXPECT_NEAR(m.mean_thrust_N, (7 + 2 * 6) / 3.0, 1e-12);
+  EXPECT_EQ(m.tube_time_s, 4);  // 0.1 m at 2 s is outside the 0.05 m tube
+  // The bound is about the reference, not the final goal: 0.4 m off a
+  // reference 3 m from kGoal does not diverge with bound_m 1.
+  settings.bound_m = 1;
+  MeasureAccumulator near(settings, kGoal, 0);
+  EXPECT_TRUE(near.Add(at(0, {0, 0, 0}, 0.4, 0, 0)));
+  EXPECT_FALSE(near.Add(at(1, {0, 0, 0}, 1.5, 0, 0)));
+  EXPECT_NE(near.Finish().diverged_reason.find("1.5 m from the reference"), std::string::npos)
+      << near.Finish().diverged_reason;
+  // No sample after startup_s: no tracking measures.
+  settings.startup_s = 10;
+  MeasureAccumulator early(settings, kGoal, 0);
+  early.Add(at(0, {0, 0, 0}, 0.01, 0, 1));
+  EXPECT_TRUE(std::isnan(early.Finish().rms_position_error_m));
+  EXPECT_EQ(early.Finish().tube_time_s, 0);
+}
+
+TEST(MeasuresTest, AcosNearOneIsAcos) {
+  // Both sides of the switch at 1 - 1e-3, tiny angles, and the far range.
+  for (double x = 1e-300; x < 2.5; x *= 1.01) {
+    const double c = 1 - x;
+    if (c < -1) break;
+    EXPECT_NEAR(AcosNearOne(c), std::acos(c), 4e-16 * std::acos(c) + 1e-300) << "1 - " << x;
+  }
+  EXPECT_EQ(AcosNearOne(1.0), 0.0);
+  EXPECT_EQ(AcosNearOne(1.0 + 1e-12), 0.0);  // rounding above 1 is clamped
+  EXPECT_EQ(AcosNearOne(-1.5), M_PI);
 }
 
 TEST(MeasuresTest, ANonFiniteSampleDiverges) {

@@ -180,7 +180,9 @@ TEST(SweepRunnerTest, AnInputErrorOfARunNamesIt) {
     SweepRunner runner(spec);
     FAIL() << "accepted a diagram without a quadrotor";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("setpoint_reference"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("need a block of type attitude_command"),
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -212,7 +212,7 @@ TEST(CmdRunTest, GraphWritesDotAndSvg) {
   size_t edges = 0;
   for (size_t at = r.out.find(" -> "); at != std::string::npos; at = r.out.find(" -> ", at + 1))
     ++edges;
-  EXPECT_EQ(edges, 17u + 6u) << "one edge per connection and logged signal";
+  EXPECT_EQ(edges, 17u + 9u) << "one edge per connection and logged signal";
   r = Roterr(dir, "graph '" + kHover + "' --out g.dot");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(ReadFile(dir / "g.dot"), StartsWith("digraph"));
@@ -255,7 +255,7 @@ TEST(CmdRunTest, BlocksListsTypesPortsAndParameters) {
   r = Roterr(dir, "blocks --json");
   ASSERT_EQ(r.exit_code, 0);
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j.size(), 32u);
+  EXPECT_EQ(j.size(), 36u);
   EXPECT_EQ(j[0]["name"], "constant");
   const auto plant = nlohmann::json::parse(Roterr(dir, "blocks --json simbody_quadrotor_plant").out);
   EXPECT_EQ(plant[0]["params"][0]["name"], "mass_kg");
