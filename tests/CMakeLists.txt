@@ -205,6 +205,9 @@ if(ROTERR_HAVE_MPI)
 else()
   message(STATUS "roterr: MPI not found; the sweep_mpi test is skipped")
 endif()
+# diagrams/tracking/*.json are what scripts/make_tracking_diagrams.py writes.
+add_test(NAME tracking_diagrams
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/make_tracking_diagrams.py --check)
 # docs/sweeps.md's yaw-step and gain tables against a fresh run of those
 # sweeps (a few seconds; so3_recovery is too long for ctest).
 add_test(NAME sweeps_doc

@@ -324,7 +324,7 @@
         cursor: { sync: { key: "roterr" }, drag: { x: false, y: false } },
         scales: { x: { time: false }, y: { range: valueRange } },
         axes: [last ? { size: 30 } : { size: 6, values: (u, splits) => splits.map(() => "") },
-               { size: valueAxisSize, space: 18 }],
+               { size: valueAxisSize, space: 18, values: tickLabels }],
         series: [{ label: "t" }, ...runs.map((r) => ({ label: r.label, stroke: r.color, width: 1,
           show: !state.hidden.has(r.label) }))],
         hooks: { draw: [(u) => drawCursor(u)] },
@@ -379,6 +379,20 @@
       return [mid - pad, mid + pad];
     }
     return uPlot.rangeNum(min, max, 0.1, true);
+  }
+
+  // Tick labels with as many digits as the tick spacing needs, so that a
+  // signal of a few micrometres reads 2e-5, 4e-5, not 0, 0, 0 (uPlot's own
+  // labels stop at a few decimals); plain decimals down to a spacing of
+  // 0.001, powers of ten below it.
+  function tickLabels(u, splits) {
+    if (splits.length < 2) return splits.map((v) => String(v));
+    const step = Math.abs(splits[1] - splits[0]);
+    if (!(step > 0)) return splits.map((v) => String(v));
+    const decimals = Math.max(0, -Math.floor(Math.log10(step) + 1e-9));
+    if (decimals <= 3) return splits.map((v) => (Math.abs(v) < step / 2 ? 0 : v).toFixed(decimals));
+    const digits = Math.max(0, Math.floor(Math.log10(Math.max(...splits.map(Math.abs)) / step) + 1e-9));
+    return splits.map((v) => (Math.abs(v) < step / 2 ? "0" : v.toExponential(Math.min(digits, 3))));
   }
 
   // uPlot's canvases asked for as CPU-backed (the willReadFrequently hint):
