@@ -174,6 +174,12 @@ FlatReference LissajousTrajectory::Evaluate(double t) const {
 
 Eigen::Matrix<double, 5, 1> PiecewisePolynomial::Evaluate(double t) const {
   Eigen::Matrix<double, 5, 1> d = Eigen::Matrix<double, 5, 1>::Zero();
+  if (periodic) {
+    const double period = knots.back() - knots.front();
+    t = knots.front() + std::fmod(t - knots.front(), period);
+    if (t < knots.front()) t += period;
+    if (!(t < knots.back())) t = knots.front();
+  }
   if (!(t > knots.front())) {
     d[0] = coefficients.front()[0];
     return d;
@@ -205,10 +211,12 @@ double PiecewisePolynomial::SegmentDerivative(size_t i, int m, bool at_end) cons
 }
 
 PiecewisePolynomial MinimumSnap(const std::vector<double>& times,
-                                const std::vector<double>& values, InteriorWaypoints interior) {
+                                const std::vector<double>& values, InteriorWaypoints interior,
+                                bool periodic) {
   const size_t n = times.size() - 1;  // segments
   PiecewisePolynomial p;
   p.knots = times;
+  p.periodic = periodic;
   // Unknowns: 8 coefficients per segment in its normalized time. Rows:
   // the two end values of each segment (2n), rest at both ends (6), and
   // per interior knot 6 more (derivatives 1..6 continuous, or 1..3 zero on
@@ -228,9 +236,20 @@ PiecewisePolynomial MinimumSnap(const std::vector<double>& times,
     add(row, i, 0, true, 1);
     b[row++] = values[i + 1];
   }
-  for (int m = 1; m <= 3; ++m) {
-    add(row++, 0, m, false, 1);
-    add(row++, n - 1, m, true, 1);
+  if (periodic) {
+    // The join: the last segment's end to the first's start, as at an
+    // interior knot.
+    const double ratio = (times[n] - times[n - 1]) / (times[1] - times[0]);
+    for (int m = 1; m <= 6; ++m) {
+      add(row, n - 1, m, true, 1);
+      add(row, 0, m, false, -std::pow(ratio, m));
+      ++row;
+    }
+  } else {
+    for (int m = 1; m <= 3; ++m) {
+      add(row++, 0, m, false, 1);
+      add(row++, n - 1, m, true, 1);
+    }
   }
   for (size_t i = 0; i + 1 < n; ++i) {
     const double ratio = (times[i + 1] - times[i]) / (times[i + 2] - times[i + 1]);
@@ -280,6 +299,9 @@ const ParamSchema& PolynomialTrajectoryParams::Schema() {
                   {{"free", InteriorWaypoints::kFree}, {"rest", InteriorWaypoints::kRest}},
                   "free: interior derivatives free (continuous up to the 6th); rest: at rest "
                   "at every waypoint")
+          .Bool("closed", &P::closed,
+                "a loop flown again and again: the last waypoint is the first, every "
+                "derivative up to the 6th joins there (interior free)")
           .Real("time_scale", &P::time_scale, "-",
                 "the path flown this many times as fast", Positive())
           .Rule([](const P& p) {
@@ -301,6 +323,20 @@ const ParamSchema& PolynomialTrajectoryParams::Schema() {
             if (p.yaws_rad.size() != n)
               throw ParamErrorOf(who, "yaws_rad", p.yaws_rad,
                                  "must have one entry per waypoint (" + std::to_string(n) + ")");
+            if (p.closed) {
+              if (p.interior != InteriorWaypoints::kFree)
+                throw ParamError("interior", std::string(who) +
+                                 ": a closed loop needs interior \"free\" (it never stops)");
+              if (n < 3)
+                throw ParamErrorOf(who, "times_s", p.times_s,
+                                   "must have 3 or more entries for a closed loop");
+              if (p.positions_W.tail<3>() != p.positions_W.head<3>())
+                throw ParamErrorOf(who, "positions_W", p.positions_W,
+                                   "must end where it starts for a closed loop");
+              if (p.yaws_rad[n - 1] != p.yaws_rad[0])
+                throw ParamErrorOf(who, "yaws_rad", p.yaws_rad,
+                                   "must end where it starts for a closed loop");
+            }
           })
           .Build();
   return s;
@@ -315,12 +351,12 @@ PolynomialTrajectory::PolynomialTrajectory(const PolynomialTrajectoryParams& par
   for (int axis = 0; axis < 3; ++axis) {
     std::vector<double> v;
     for (const auto& p : positions) v.push_back(p[axis]);
-    axes_[axis] = MinimumSnap(times, v, params.interior);
+    axes_[axis] = MinimumSnap(times, v, params.interior, params.closed);
   }
   yaw_ = MinimumSnap(times,
                      std::vector<double>(params.yaws_rad.data(),
                                          params.yaws_rad.data() + params.yaws_rad.size()),
-                     params.interior);
+                     params.interior, params.closed);
 }
 
 FlatReference PolynomialTrajectory::Evaluate(double t) const {

@@ -66,13 +66,16 @@ enum class InteriorWaypoints {
 };
 
 /// Minimum-snap piecewise polynomials (degree 7 per segment) through
-/// waypoints at given times, at rest at the first and last waypoint.
+/// waypoints at given times, at rest at the first and last waypoint; or,
+/// `closed`, a loop flown again and again (the last waypoint is the first,
+/// and the spline is continuous up to the 6th derivative across the join).
 struct PolynomialTrajectoryParams {
   Eigen::VectorXd times_s = Eigen::Vector2d(0.0, 2.0);
   /// Flat: x0, y0, z0, x1, y1, z1, ...
   Eigen::VectorXd positions_W = (Eigen::VectorXd(6) << 0, 0, 1, 1, 0, 1).finished();
   Eigen::VectorXd yaws_rad = Eigen::VectorXd::Zero(2);
   InteriorWaypoints interior = InteriorWaypoints::kFree;
+  bool closed = false;
   double time_scale = 1.0;
 
   std::vector<Eigen::Vector3d> positions() const;
@@ -97,8 +100,11 @@ struct YawSpinParams {
 struct PiecewisePolynomial {
   std::vector<double> knots;
   std::vector<Eigen::Matrix<double, 8, 1>> coefficients;  ///< c_0 + c_1 s + ... + c_7 s^7
+  /// A loop: t is taken modulo the last knot minus the first.
+  bool periodic = false;
   /// Value and derivatives in t up to the 4th (snap) at t; before the first
-  /// knot the first value, after the last the last, derivatives zero.
+  /// knot the first value, after the last the last, derivatives zero
+  /// (unless periodic).
   Eigen::Matrix<double, 5, 1> Evaluate(double t) const;
   /// The m-th derivative in t (m <= 7) at the start (`at_end` false) or
   /// end of segment i: for continuity checks.
@@ -108,9 +114,13 @@ struct PiecewisePolynomial {
 /// The minimum-snap spline through (times[i], values[i]) at rest (first,
 /// second and third derivative zero) at both ends; interior waypoints as
 /// `interior` says. Solved as one sparse linear system (Eigen's SparseLU).
-/// `times` strictly increasing, at least two.
+/// `times` strictly increasing, at least two. `periodic`: instead of the
+/// rest at the ends, derivatives 1 to 6 join the last segment's end to the
+/// first's start (values.back() must equal values.front(); interior must
+/// be kFree).
 PiecewisePolynomial MinimumSnap(const std::vector<double>& times,
-                                const std::vector<double>& values, InteriorWaypoints interior);
+                                const std::vector<double>& values, InteriorWaypoints interior,
+                                bool periodic = false);
 
 /// Yaw and its rate and acceleration for a heading mode, from the
 /// horizontal velocity, acceleration and jerk (for kTangent) at scaled time

@@ -9,7 +9,7 @@ at rest at the trajectory's start point at t = 0:
 
   circle           1 m radius, 10 s per turn, the heading turning once in 40 s
   figure8          the figure-8 (1 m by 0.5 m, 10 s per loop), heading fixed
-  min_snap_course  minimum snap through 7 waypoints in 3-D, heading varying
+  min_snap_course  a closed minimum-snap loop through 7 waypoints in 3-D, heading varying
   yaw_spin         the circle with the heading spinning at 1 rev/s
 
 Every trajectory's time_scale flies it faster (diagrams/sweeps/tracking_speed.json
@@ -106,8 +106,8 @@ def cascade(description, reference, start_p, start_yaw_rad, duration_s, yaw_sour
     }
 
 
-# Waypoints of the minimum-snap course: a 3-D loop through 7 points in
-# 14 s, ending where it started.
+# Waypoints of the minimum-snap course: a closed 3-D loop through 7
+# points in 14 s (the last is the first), flown again and again.
 COURSE_TIMES = [0, 2, 4, 6, 8, 11, 14]
 COURSE_POINTS = [[0, 0, 1], [1.5, 0.5, 1.5], [2, 2, 2], [0.5, 2.5, 1.5],
                  [-1, 1.5, 1], [-1, 0, 1.5], [0, 0, 1]]
@@ -132,11 +132,12 @@ def diagrams():
     course = {"name": "reference", "type": "polynomial_trajectory",
               "params": {"times_s": COURSE_TIMES,
                          "positions_W": [c for p in COURSE_POINTS for c in p],
-                         "yaws_rad": COURSE_YAWS, "interior": "free", "time_scale": 1}}
+                         "yaws_rad": COURSE_YAWS, "interior": "free", "closed": True,
+                         "time_scale": 1}}
     yield "min_snap_course", cascade(
-        "A minimum-snap course through 7 waypoints in 3-D (up to 2 m high) in 14 s, the "
-        "heading turning to 3 rad and back, at rest at both ends.", course, COURSE_POINTS[0],
-        0, 16)
+        "A closed minimum-snap loop through 7 waypoints in 3-D (up to 2 m high), 14 s a lap "
+        "and flown again and again, the heading turning to 3 rad and back.", course,
+        COURSE_POINTS[0], 0, 20)
     spin = {"name": "yaw", "type": "yaw_spin",
             "params": {"yaw_rad": 0, "rate_radps": 2 * math.pi, "ramp_s": 1, "time_scale": 1}}
     plain_circle = json.loads(json.dumps(circle))

@@ -46,7 +46,8 @@ DiagramSpec LoadRun(const SweepSpec& spec, int64_t index) {
   LoadOptions options;
   options.overrides = spec.Overrides(index);
   try {
-    return LoadDiagramString(spec.base_text, spec.base_file, options);
+    const size_t b = spec.BaseIndex(index);
+    return LoadDiagramString(spec.base_texts[b], spec.base_files[b], options);
   } catch (const DiagramError& e) {
     throw InputError(spec.file + ": run " + std::to_string(index) + ": " + e.what());
   }
@@ -195,20 +196,50 @@ SweepRunner::Probe SweepRunner::MakeProbe(const DiagramSpec& d, const Diagram& d
 
 SweepRunner::SweepRunner(const SweepSpec& spec, bool fresh_builds)
     : spec_(spec), fresh_builds_(fresh_builds) {
-  DiagramSpec d = LoadRun(spec, 0);
-  d.log_signals.clear();
-  BuiltDiagram built;
-  try {
-    built = BuildDiagram(d);
-    // The limits `roterr run` checks up front (steps, max_steps, events):
-    // a 1e300 s run is refused here, not counted in garbage steps/s.
-    CheckRunSize(d, *built.diagram, d.simulation.duration_s);
-  } catch (const DiagramError& e) {
-    throw InputError(spec.file + ": run 0: " + e.what());
+  // The first run of each base is built and probed: the blocks the
+  // measures read are in every base, and a path is set on a clone only
+  // where it can be in every base.
+  std::vector<bool> on_context_everywhere;
+  steps_per_run_ = 0;
+  for (size_t base = 0; base < spec.base_files.size(); ++base) {
+    const int64_t first = spec.FirstRunOfBase(base);
+    DiagramSpec d = LoadRun(spec, first);
+    d.log_signals.clear();
+    BuiltDiagram built;
+    try {
+      built = BuildDiagram(d);
+      // The limits `roterr run` checks up front (steps, max_steps, events):
+      // a 1e300 s run is refused here, not counted in garbage steps/s.
+      CheckRunSize(d, *built.diagram, d.simulation.duration_s);
+    } catch (const DiagramError& e) {
+      throw InputError(spec.file + ": run " + std::to_string(first) + ": " + e.what());
+    }
+    const auto context = built.diagram->CreateDefaultContext();
+    (void)MakeProbe(d, *built.diagram, *context);  // the blocks the measures read are there
+    // Steps per run as the bases' mean (for steps/s; exact with one base).
+    steps_per_run_ += std::llround(d.simulation.duration_s / d.simulation.step_s);
+    AnalyzePaths(d, built);
+    if (base == 0) {
+      on_context_everywhere = on_context_;
+    } else {
+      for (size_t i = 0; i < on_context_.size(); ++i)
+        on_context_everywhere[i] = on_context_everywhere[i] && on_context_[i];
+    }
   }
-  const auto context = built.diagram->CreateDefaultContext();
-  (void)MakeProbe(d, *built.diagram, *context);  // the blocks the measures read are there
-  steps_per_run_ = std::llround(d.simulation.duration_s / d.simulation.step_s);
+  steps_per_run_ /= static_cast<int64_t>(spec.base_files.size());
+  on_context_ = on_context_everywhere;
+  rebuild_paths_.clear();
+  size_t i = 0;
+  for (const SweepAxis& a : spec.axes) {
+    if (a.kind == "base") rebuild_paths_.push_back("base");
+    for (const std::string& path : a.paths)
+      if (!on_context_[i++]) rebuild_paths_.push_back(path);
+  }
+}
+
+void SweepRunner::AnalyzePaths(const DiagramSpec& d, const BuiltDiagram& built) {
+  const SweepSpec& spec = spec_;
+  on_context_.clear();
 
   // Which axis paths a clone of one build's context can take: a tunable
   // parameter (one the block reads from its context), or a plant's initial
@@ -242,7 +273,6 @@ SweepRunner::SweepRunner(const SweepSpec& spec, bool fresh_builds)
         }
       }
       on_context_.push_back(on_context);
-      if (!on_context) rebuild_paths_.push_back(path);
     }
 }
 
@@ -282,7 +312,8 @@ RunMeasures SweepRunner::RunOnClone(Workspace& ws, int64_t index) const {
       rebuild.push_back(all[i]);
     }
   }
-  std::string key;
+  const size_t base = spec_.BaseIndex(index);
+  std::string key = "base " + std::to_string(base) + "\n";
   for (const DiagramOverride& o : rebuild) key += o.block + "." + o.key + "=" + o.value + "\n";
   auto found = ws.builds.find(key);
   if (found == ws.builds.end()) {
@@ -291,7 +322,7 @@ RunMeasures SweepRunner::RunOnClone(Workspace& ws, int64_t index) const {
     LoadOptions options;
     options.overrides = rebuild;
     try {
-      proto->spec = LoadDiagramString(spec_.base_text, spec_.base_file, options);
+      proto->spec = LoadDiagramString(spec_.base_texts[base], spec_.base_files[base], options);
       proto->spec.log_signals.clear();
       proto->built = BuildDiagram(proto->spec);
       CheckRunSize(proto->spec, *proto->built.diagram, proto->spec.simulation.duration_s);
@@ -309,7 +340,7 @@ RunMeasures SweepRunner::RunOnClone(Workspace& ws, int64_t index) const {
     const BlockSpec& b = proto.spec.GetBlock(block);
     BlockParams params = b.params;
     try {
-      ApplyParamOverrides(overrides, block, *b.type, &params, spec_.base_file);
+      ApplyParamOverrides(overrides, block, *b.type, &params, spec_.base_files[base]);
     } catch (const DiagramError& e) {
       throw InputError(spec_.file + ": run " + std::to_string(index) + ": " + e.what());
     }

@@ -76,6 +76,8 @@ class SweepRunner {
   RunMeasures RunOnClone(Workspace& ws, int64_t index) const;
   RunMeasures RunFresh(int64_t index, const std::string& log_dir) const;
   RunMeasures Measure(Simulator* sim, const Probe& probe, double duration_s) const;
+  // Sets on_context_ for one base's built run.
+  void AnalyzePaths(const DiagramSpec& d, const BuiltDiagram& built);
 
   const SweepSpec& spec_;
   bool fresh_builds_ = false;

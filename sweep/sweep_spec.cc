@@ -29,6 +29,7 @@ using internal::Show;
 constexpr double kDeg = M_PI / 180.0;
 constexpr size_t kMaxSweepFileBytes = 16u << 20;
 constexpr int64_t kMaxAxisValues = 10000000;
+constexpr size_t kMaxBases = 1000;
 
 // 53 random bits as a double in [0, 1).
 double Uniform01(std::mt19937_64& rng) {
@@ -55,12 +56,35 @@ class SweepReader {
       Fail("/version", "this roterr reads version 1, got " + Show(version));
     spec_.file = file_;
     if (const json* d = Optional(root, "description")) spec_.description = String(*d, "/description");
-    ReadBase(String(Required(root, "base", "", "the base diagram file"), "/base"));
+    const json& base = Required(root, "base", "", "the base diagram file, or a list of them");
+    if (base.is_array()) {
+      if (base.empty() || base.size() > kMaxBases)
+        Fail("/base", "a list of base diagrams needs 1 to " + std::to_string(kMaxBases) +
+                          " files, got " + std::to_string(base.size()));
+      for (size_t i = 0; i < base.size(); ++i) ReadBase(String(base[i], Join("/base", i)), Join("/base", i));
+    } else {
+      ReadBase(String(base, "/base"), "/base");
+    }
+    spec_.base_file = spec_.base_files[0];
+    spec_.base_text = spec_.base_texts[0];
     if (const json* s = Optional(root, "set")) ReadSet(*s);
     for (const DiagramOverride& o : extra_) spec_.fixed.push_back(o);
-    // The base with the fixed overrides must load: every axis is checked
-    // against it.
-    base_ = LoadBase(spec_.fixed);
+    // Each base with the fixed overrides must load: every axis is checked
+    // against each.
+    for (size_t b = 0; b < spec_.base_files.size(); ++b) bases_.push_back(LoadBase(spec_.fixed, b));
+    base_ = bases_[0];
+    if (base.is_array()) {
+      // The bases are the first axis: the slowest in a product.
+      SweepAxis axis;
+      axis.where = "/base";
+      axis.kind = "base";
+      axis.columns = {"base"};
+      for (size_t i = 0; i < base.size(); ++i) {
+        axis.settings.emplace_back();
+        axis.cells.push_back({base[i].get<std::string>()});
+      }
+      spec_.axes.push_back(axis);
+    }
     if (const json* c = Optional(root, "combine")) {
       spec_.combine = String(*c, "/combine");
       if (spec_.combine != "product" && spec_.combine != "zip")
@@ -76,6 +100,7 @@ class SweepReader {
     if (spec_.combine == "product") {
       double n = 1;
       for (const json& a : axes) n *= WrittenSize(a);
+      n *= static_cast<double>(spec_.base_files.size());
       if (n > static_cast<double>(kMaxSweepRuns))
         Fail("/axes", "the product of the axes has " + FormatNumber(n) + " runs; at most " +
                           std::to_string(kMaxSweepRuns));
@@ -131,15 +156,21 @@ class SweepReader {
     return s.get<uint64_t>();
   }
 
-  void ReadBase(const std::string& base) {
+  void ReadBase(const std::string& base, const std::string& where) {
     namespace fs = std::filesystem;
     fs::path p(base);
     if (p.is_relative()) p = fs::path(file_).parent_path() / p;
-    spec_.base_file = p.lexically_normal().string();
-    if (const std::string problem =
-            ReadFileBounded(spec_.base_file, kMaxDiagramFileBytes, &spec_.base_text);
+    const std::string file = p.lexically_normal().string();
+    std::string text;
+    if (const std::string problem = ReadFileBounded(file, kMaxDiagramFileBytes, &text);
         !problem.empty())
-      Fail("/base", "cannot read the base diagram '" + spec_.base_file + "': " + problem);
+      Fail(where, "cannot read the base diagram '" + file + "': " + problem);
+    if (std::find(spec_.base_files.begin(), spec_.base_files.end(), file) != spec_.base_files.end())
+      Fail(where, "'" + base + "' is already a base of this sweep");
+    if (const std::string problem = ControlCharacterProblem(base); !problem.empty())
+      Fail(where, "'" + Printable(base) + "' " + problem);
+    spec_.base_files.push_back(file);
+    spec_.base_texts.push_back(std::move(text));
   }
 
   // "block.key" -> (block, key).
@@ -163,10 +194,10 @@ class SweepReader {
       spec_.fixed.push_back(MakeOverride(it.key(), it.value().dump(), Join("/set", it.key())));
   }
 
-  DiagramSpec LoadBase(const std::vector<DiagramOverride>& overrides) const {
+  DiagramSpec LoadBase(const std::vector<DiagramOverride>& overrides, size_t b = 0) const {
     LoadOptions options;
     options.overrides = overrides;
-    return LoadDiagramString(spec_.base_text, spec_.base_file, options);
+    return LoadDiagramString(spec_.base_texts[b], spec_.base_files[b], options);
   }
 
   void ReadMeasures(const json& m) {
@@ -283,6 +314,10 @@ class SweepReader {
   // A vehicle field given on a block would change only that block; a
   // vehicle.KEY that some block gives itself would miss that block.
   void CheckVehiclePath(const std::string& path, const std::string& where) const {
+    for (size_t b = 0; b < bases_.size(); ++b) CheckVehiclePath(path, where, bases_[b], spec_.base_files[b]);
+  }
+  void CheckVehiclePath(const std::string& path, const std::string& where,
+                        const DiagramSpec& base_, const std::string& base_file) const {
     const auto [block, key] = SplitPath(path, where);
     const ParamSchema& vehicle = QuadrotorParams::Schema();
     if (block != kVehicleName) {
@@ -298,7 +333,7 @@ class SweepReader {
       if (!b.params.schema().has_field(key)) continue;
       const auto& f = b.from_vehicle;
       if (std::find(f.begin(), f.end(), key) == f.end())
-        Fail(where, "block '" + b.name + "' of " + spec_.base_file + " gives " + key +
+        Fail(where, "block '" + b.name + "' of " + base_file + " gives " + key +
                         " itself (" + b.WhereIs(key) + "), so a sweep of vehicle." + key +
                         " would not change it; remove it there so that it takes the "
                         "vehicle's");
@@ -400,6 +435,9 @@ class SweepReader {
       const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
       to_check = {static_cast<size_t>(lo - v.begin()), static_cast<size_t>(hi - v.begin())};
     } else if (axis.kind == "scale") {
+      if (bases_.size() > 1)
+        Fail(body_where, "a \"scale\" axis multiplies the base diagram's value, and this "
+                         "sweep has several bases; give the values instead");
       const std::vector<double> f = Numbers(body, body_where);
       axis.columns = {name + ".scale"};
       std::vector<ParamValue> base;
@@ -444,7 +482,7 @@ class SweepReader {
       for (size_t k = 0; k < axis.paths.size(); ++k)
         overrides.push_back(MakeOverride(axis.paths[k], axis.settings[i][k], where));
       try {
-        LoadBase(overrides);
+        for (size_t b = 0; b < bases_.size(); ++b) LoadBase(overrides, b);
       } catch (const DiagramError& e) {
         Fail(where, "value " + std::to_string(i) + " (" + JoinNames(axis.cells[i]) +
                         ") does not fit " + e.file() + ": " +
@@ -486,7 +524,8 @@ class SweepReader {
   std::string file_;
   std::vector<DiagramOverride> extra_;
   SweepSpec spec_;
-  DiagramSpec base_;
+  std::vector<DiagramSpec> bases_;  // each base with the fixed overrides
+  DiagramSpec base_;                // the first
 };
 
 }  // namespace
@@ -502,6 +541,16 @@ std::vector<size_t> SweepSpec::ValueIndices(int64_t index) const {
     index /= static_cast<int64_t>(axes[k].size());
   }
   return v;
+}
+
+size_t SweepSpec::BaseIndex(int64_t index) const {
+  return base_files.size() > 1 ? ValueIndices(index)[0] : 0;
+}
+
+int64_t SweepSpec::FirstRunOfBase(size_t b) const {
+  if (base_files.size() < 2) return 0;
+  if (combine == "zip") return static_cast<int64_t>(b);
+  return static_cast<int64_t>(b) * (num_runs / static_cast<int64_t>(base_files.size()));
 }
 
 std::vector<DiagramOverride> SweepSpec::Overrides(int64_t index) const {

@@ -59,8 +59,11 @@ struct SweepAxis {
 struct SweepSpec {
   std::string file;       ///< the sweep file, as given
   std::string text;       ///< the sweep file's text, read once
-  std::string base_file;  ///< the base diagram's path (relative to the cwd)
+  std::string base_file;  ///< the (first) base diagram's path (relative to the cwd)
   std::string base_text;  ///< its text, read once
+  /// Every base diagram: one, or the list "base" gives (then axis 0 is the
+  /// base axis: column "base", no override, the bases in the file's order).
+  std::vector<std::string> base_files, base_texts;
   std::string description;
   /// Fixed overrides ("set", then the command line's --set).
   std::vector<DiagramOverride> fixed;
@@ -70,6 +73,10 @@ struct SweepSpec {
   MeasureSettings measures;
   int64_t num_runs = 0;
 
+  /// The index into base_files of run `index`'s base (0 with one base).
+  size_t BaseIndex(int64_t index) const;
+  /// The first run with base `b`.
+  int64_t FirstRunOfBase(size_t b) const;
   /// The value index of every axis for run `index` (0 <= index < num_runs).
   std::vector<size_t> ValueIndices(int64_t index) const;
   /// The overrides of run `index`: the fixed ones, then each axis's.

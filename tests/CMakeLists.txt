@@ -208,6 +208,12 @@ endif()
 # diagrams/tracking/*.json are what scripts/make_tracking_diagrams.py writes.
 add_test(NAME tracking_diagrams
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/make_tracking_diagrams.py --check)
+# docs/tracking.md's tables and stated findings against a fresh run of
+# diagrams/sweeps/tracking_speed.json (352 runs, a few seconds).
+add_test(NAME tracking_doc
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/update_tracking_doc.py
+          --roterr $<TARGET_FILE:roterr> --check)
+set_tests_properties(tracking_doc PROPERTIES TIMEOUT 600)
 # docs/sweeps.md's yaw-step and gain tables against a fresh run of those
 # sweeps (a few seconds; so3_recovery is too long for ctest).
 add_test(NAME sweeps_doc

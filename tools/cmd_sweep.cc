@@ -130,6 +130,7 @@ uint64_t Fnv1a(const std::string& s, uint64_t h = 1469598103934665603ull) {
 // Identifies a sweep: its file, its base and the --sets (not the folder).
 std::string SweepId(const SweepSpec& spec, const std::vector<std::string>& sets) {
   uint64_t h = Fnv1a(spec.base_text);
+  for (size_t b = 1; b < spec.base_texts.size(); ++b) h = Fnv1a(spec.base_texts[b], h);
   h = Fnv1a(spec.text, h);
   for (const std::string& x : sets) h = Fnv1a(x + "\n", h);
   char b[24];
@@ -338,6 +339,7 @@ void SweepOnRank(const SweepOptions& o, int rank, int ranks) {
   j["sweep_id"] = id;
   j["sets"] = o.sets;
   j["base_file"] = spec.base_file;
+  if (spec.base_files.size() > 1) j["base_files"] = spec.base_files;
   j["description"] = spec.description;
   j["combine"] = spec.combine;
   j["measures"] = {{"position_tolerance_m", spec.measures.position_tolerance_m},

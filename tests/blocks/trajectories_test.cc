@@ -221,6 +221,29 @@ TEST(MinimumSnapTest, RestInteriorStopsAtEveryWaypoint) {
   EXPECT_NEAR(p.Evaluate(1 + s * T)[0], closed, 1e-12);
 }
 
+TEST(MinimumSnapTest, AClosedLoopJoinsUpToTheSixthAndRepeats) {
+  const std::vector<double> times = {0, 1.0, 2.5, 4.0, 5.0};
+  const std::vector<double> values = {0, 1.0, -0.5, 0.3, 0};
+  const PiecewisePolynomial p = MinimumSnap(times, values, InteriorWaypoints::kFree, true);
+  for (int m = 1; m <= 6; ++m) {
+    const double end = p.SegmentDerivative(3, m, true), start = p.SegmentDerivative(0, m, false);
+    EXPECT_NEAR(end, start, 1e-9 * std::max(1.0, std::abs(end))) << "derivative " << m;
+  }
+  EXPECT_GT(std::abs(p.SegmentDerivative(0, 1, false)), 0.1);  // not at rest: it keeps going
+  for (double t : {0.3, 1.7, 4.9})
+    EXPECT_NEAR((p.Evaluate(t + 10) - p.Evaluate(t)).norm(), 0, 1e-9) << t;
+  EXPECT_NEAR((p.Evaluate(-0.7) - p.Evaluate(4.3)).norm(), 0, 1e-9);
+  PolynomialTrajectoryParams params;
+  params.times_s = Eigen::Map<const Eigen::VectorXd>(times.data(), 5);
+  params.positions_W = Eigen::VectorXd::Zero(15);
+  params.positions_W << 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1, 0, 0, 1;
+  params.yaws_rad = Eigen::VectorXd::Zero(5);
+  params.closed = true;
+  ExpectDerivativesMatch(PolynomialTrajectory(params), Times(0.01, 14.9, 71), 1e-6, "closed");
+  params.positions_W[14] = 2;  // ends elsewhere
+  EXPECT_THROW(PolynomialTrajectory{params}, ParamError);
+}
+
 TEST(TrajectoriesTest, PolynomialTrajectoryDerivativesMatchAndScaleWithTime) {
   PolynomialTrajectoryParams p;
   p.times_s = (Eigen::VectorXd(6) << 0, 1.5, 3, 4, 6, 7.5).finished();

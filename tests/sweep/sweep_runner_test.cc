@@ -169,6 +169,35 @@ TEST(SweepRunnerTest, RunsFromClonesOfOneBuildAreFreshRuns) {
   EXPECT_EQ(runner.Run(5).Cells(), runner.Run(5).Cells());
 }
 
+TEST(SweepRunnerTest, EachBaseOfSeveralRunsAsItsOwnSweep) {
+  // Two tracking diagrams as the bases of one sweep: each run is the run
+  // of a sweep of its base alone, and the moving reference is measured.
+  const std::string dir = std::string(ROTERR_SOURCE_DIR) + "/diagrams/tracking/";
+  auto sweep = [](const std::string& bases) {
+    return LoadSweepString(R"({"format": "roterr-sweep", "version": 1, "base": )" + bases +
+                               R"(, "set": {"simulation.duration_s": 2},
+                               "axes": [{"path": "reference.time_scale", "values": [1, 3]},
+                                        {"path": "metric.type", "values": ["A", "G"]}]})",
+                           "test.json");
+  };
+  const SweepSpec both = sweep("[\"" + dir + "circle.json\", \"" + dir + "figure8.json\"]");
+  const SweepSpec circle = sweep("\"" + dir + "circle.json\"");
+  const SweepSpec eight = sweep("\"" + dir + "figure8.json\"");
+  const SweepRunner runner(both), circle_runner(circle), eight_runner(eight);
+  EXPECT_EQ(runner.rebuild_paths(),
+            (std::vector<std::string>{"base", "reference.time_scale", "metric.type"}));
+  ASSERT_EQ(both.num_runs, 8);
+  for (int64_t i = 0; i < 8; ++i) {
+    const RunMeasures m = runner.Run(i);
+    EXPECT_EQ(m.Cells(), (i < 4 ? circle_runner : eight_runner).Run(i % 4).Cells()) << i;
+    // A vehicle hovering at the start point lags the moving reference.
+    EXPECT_GT(m.max_position_error_m, 0) << i;
+    EXPECT_LT(m.max_position_error_m, 1.0) << i;
+  }
+  EXPECT_EQ(runner.RowLine(5, runner.Run(5)).substr(0, 2 + dir.size() + 12),
+            "5," + dir + "figure8.json");
+}
+
 TEST(SweepRunnerTest, AnInputErrorOfARunNamesIt) {
   // A base without the blocks the measures read is refused up front.
   const std::string msd = std::string(ROTERR_SOURCE_DIR) + "/diagrams/examples/mass_spring_damper.json";

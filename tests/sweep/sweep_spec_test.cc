@@ -267,6 +267,53 @@ TEST(SweepSpecTest, BaseIsRelativeToTheSweepFile) {
   EXPECT_FALSE(s.base_text.empty());
 }
 
+TEST(SweepSpecTest, SeveralBasesAreTheFirstAxis) {
+  const std::string dir = std::string(ROTERR_SOURCE_DIR) + "/diagrams/tracking/";
+  auto sweep = [&](const std::string& bases, const std::string& axes,
+                   const std::string& extra = "") {
+    return R"({"format": "roterr-sweep", "version": 1, "base": )" + bases + "," + extra +
+           R"("axes": )" + axes + "}";
+  };
+  const std::string two = "[\"" + dir + "circle.json\", \"" + dir + "figure8.json\"]";
+  const SweepSpec s = Load(sweep(two, R"([
+      {"path": "reference.time_scale", "values": [1, 2, 3]},
+      {"path": "metric.type", "values": ["A", "E"]}])"));
+  ASSERT_EQ(s.num_runs, 12);
+  ASSERT_EQ(s.base_files.size(), 2u);
+  EXPECT_EQ(s.AxisColumns(), (std::vector<std::string>{"base", "reference.time_scale", "metric.type"}));
+  EXPECT_EQ(s.AxisCells(0)[0], dir + "circle.json");  // as written
+  EXPECT_EQ(s.AxisCells(7)[0], dir + "figure8.json");
+  EXPECT_EQ(s.BaseIndex(5), 0u);
+  EXPECT_EQ(s.BaseIndex(6), 1u);
+  EXPECT_EQ(s.FirstRunOfBase(1), 6);
+  // The base axis sets nothing: the overrides are the other axes'.
+  EXPECT_EQ(s.Overrides(7).size(), 2u);
+  // One base as a list is one base, with its column.
+  EXPECT_EQ(Load(sweep("[\"" + dir + "circle.json\"]", R"([{"path": "metric.type", "values": ["A"]}])"))
+                .AxisColumns()[0],
+            "base");
+  // Every value is checked on every base; a block missing in one is named.
+  const std::string with_exp3 = "[\"" + dir + "circle.json\", \"" + kBase + "\"]";
+  auto [where, detail] =
+      ErrorOf(sweep(with_exp3, R"([{"path": "reference.time_scale", "values": [2]}])"));
+  EXPECT_EQ(where, "/axes/0");
+  EXPECT_NE(detail.find("exp3_diagonal.json"), std::string::npos) << detail;
+  EXPECT_NE(detail.find("time_scale"), std::string::npos) << detail;
+  std::tie(where, detail) = ErrorOf(sweep("[\"" + dir + "circle.json\", \"" + dir + "circle.json\"]",
+                                          R"([{"path": "metric.type", "values": ["A"]}])"));
+  EXPECT_EQ(where, "/base/1");
+  EXPECT_NE(detail.find("already a base"), std::string::npos) << detail;
+  std::tie(where, detail) = ErrorOf(sweep("[\"" + dir + "nope.json\"]",
+                                          R"([{"path": "metric.type", "values": ["A"]}])"));
+  EXPECT_EQ(where, "/base/0");
+  EXPECT_NE(detail.find("cannot read the base diagram"), std::string::npos) << detail;
+  std::tie(where, detail) = ErrorOf(sweep("[]", R"([{"path": "metric.type", "values": ["A"]}])"));
+  EXPECT_EQ(where, "/base");
+  std::tie(where, detail) =
+      ErrorOf(sweep(two, R"([{"path": "reference.time_scale", "scale": [1, 2]}])"));
+  EXPECT_NE(detail.find("several bases"), std::string::npos) << detail;
+}
+
 TEST(FormatDoubleTest, ShortestTextThatReadsBack) {
   EXPECT_EQ(FormatNumber(0.1), "0.1");
   EXPECT_EQ(FormatNumber(-0.0), "0");
