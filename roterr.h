@@ -77,6 +77,7 @@
 #include "roterr/diagrams/paper_experiments.h"
 
 // Sweeps: sweep files, per-run measures, running many runs.
+#include "roterr/sweep/cascade_probe.h"
 #include "roterr/sweep/measures.h"
 #include "roterr/sweep/sweep_runner.h"
 #include "roterr/sweep/sweep_spec.h"

@@ -1,6 +1,6 @@
 roterr_add_library(sweep
-  SOURCES sweep_spec.cc measures.cc sweep_runner.cc
-  HEADERS sweep_spec.h measures.h sweep_runner.h
+  SOURCES sweep_spec.cc measures.cc cascade_probe.cc sweep_runner.cc
+  HEADERS sweep_spec.h measures.h cascade_probe.h sweep_runner.h
   PUBLIC_DEPS roterr::diagrams
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 find_package(Threads REQUIRED)

@@ -1,5 +1,7 @@
 #include "roterr/sweep/sweep_runner.h"
 
+#include "roterr/sweep/cascade_probe.h"
+
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -23,22 +25,6 @@ namespace {
 // Thrown by the step monitor to end a run that left the bound.
 struct StopRun {};
 
-const BlockSpec& BlockOfType(const DiagramSpec& d, const std::vector<std::string>& types,
-                             const std::string& what) {
-  const BlockSpec* found = nullptr;
-  for (const BlockSpec& b : d.blocks)
-    if (std::find(types.begin(), types.end(), b.type->name) != types.end()) {
-      if (found != nullptr)
-        throw InputError(d.file + ": the sweep measures read one " + what + ", but blocks '" +
-                         found->name + "' and '" + b.name + "' are both of type " +
-                         JoinNames(types));
-      found = &b;
-    }
-  if (found == nullptr)
-    throw InputError(d.file + ": the sweep measures need a block of type " + JoinNames(types) +
-                     " (the " + what + "); the diagram has none");
-  return *found;
-}
 
 std::string FirstLine(const std::string& s) { return s.substr(0, s.find('\n')); }
 
@@ -74,25 +60,13 @@ std::string CsvLine(const std::vector<std::string>& cells) {
   return line + '\n';
 }
 
-// What the measures read in one built diagram: output indices, the goal
-// and the rotor limits (the mixer's and the plant's parameters are
-// structural, so they belong to the build).
-struct SweepRunner::Probe {
-  std::string plant, attitude_command, attitude_controller;
-  int p_i = -1, R_i = -1, Rd_i = -1, thrust_i = -1, torque_i = -1, rotors_i = -1, p_ref_i = -1;
-  bool speeds = false, mixer_saturates = false, constant_reference = false;
-  double rotor_min_N = 0, rotor_max_N = 0, rotor_k = 1;
-  Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();
-  double goal_yaw = 0;
-};
-
 // One build: the run's diagram spec (with the overrides that need a build),
 // the diagram, and a context whose clones start every run of it.
 struct SweepRunner::Prototype {
   DiagramSpec spec;
   BuiltDiagram built;
   std::unique_ptr<Context> context;
-  Probe probe;
+  std::unique_ptr<CascadeProbe> probe;
 };
 
 // One thread's builds, by the text of the overrides they were built with.
@@ -113,86 +87,6 @@ constexpr size_t kMaxBuildsPerThread = 32;
 
 }  // namespace
 
-SweepRunner::Probe SweepRunner::MakeProbe(const DiagramSpec& d, const Diagram& diagram,
-                                          const Context& context) const {
-  Probe p;
-  auto index_of = [&](const std::string& block, const char* port) {
-    return context.OutputIndex(diagram.GetSubsystem(block).GetOutputPort(port));
-  };
-  // The reference, whatever block gives it: what is wired into the
-  // position controller's p_des_W and the attitude command's yaw_des. Its
-  // value at the end of the run is the goal (for a set point, its p_W).
-  p.attitude_command = BlockOfType(d, {"attitude_command"}, "attitude command").name;
-  const std::string position_controller =
-      BlockOfType(d, {"position_controller"}, "position controller").name;
-  auto source_of = [&](const std::string& input) -> std::string {
-    for (const ConnectionSpec& c : d.connections)
-      if (c.to == input) return c.from;
-    throw InputError(d.file + ": the sweep measures read the reference wired into " + input +
-                     ", which is not connected");
-  };
-  auto output_index = [&](const std::string& block_port) {
-    const size_t dot = block_port.find('.');
-    return index_of(block_port.substr(0, dot), block_port.substr(dot + 1).c_str());
-  };
-  const std::string p_ref = source_of(position_controller + ".p_des_W");
-  p.p_ref_i = output_index(p_ref);
-  // A reference that does not change with time (a set point) is its goal
-  // at every sample: read once, not per sample.
-  const auto* ref_leaf =
-      dynamic_cast<const LeafSystem*>(&diagram.GetSubsystem(p_ref.substr(0, p_ref.find('.'))));
-  p.constant_reference = ref_leaf != nullptr && ref_leaf->time_independent() &&
-                         ref_leaf->num_input_ports() == 0;
-  const int yaw_i = output_index(source_of(p.attitude_command + ".yaw_des"));
-  {
-    const std::unique_ptr<Context> at_end = context.Clone();
-    at_end->SetTime(d.simulation.duration_s);
-    p.goal_W = Eigen::Map<const Eigen::Vector3d>(at_end->EvalGlobalOutput(p.p_ref_i));
-    p.goal_yaw = *at_end->EvalGlobalOutput(yaw_i);
-  }
-  if (!p.goal_W.allFinite() || !std::isfinite(p.goal_yaw))
-    throw InputError(d.file + ": the reference at the end of the run (t = " +
-                     FormatNumber(d.simulation.duration_s) + " s) is not finite");
-  // The plant by what it is (a QuadrotorPlant), not by its type's name,
-  // so a plant of one's own registry is measured as the shipped ones are.
-  const QuadrotorPlant* plant = nullptr;
-  for (const BlockSpec& b : d.blocks) {
-    const auto* q = dynamic_cast<const QuadrotorPlant*>(&diagram.GetSubsystem(b.name));
-    if (q == nullptr) continue;
-    if (plant != nullptr)
-      throw InputError(d.file + ": the sweep measures read one plant, but blocks '" + p.plant +
-                       "' and '" + b.name + "' are both quadrotor plants");
-    plant = q;
-    p.plant = b.name;
-  }
-  if (plant == nullptr)
-    throw InputError(d.file + ": the sweep measures need a quadrotor plant (a block such as "
-                              "rigid_body_quadrotor_plant or simbody_quadrotor_plant); the "
-                              "diagram has none");
-  p.attitude_controller = BlockOfType(d, {"attitude_controller"}, "attitude controller").name;
-  const BlockSpec& mixer = BlockOfType(d, {"mixer"}, "mixer");
-  p.p_i = index_of(p.plant, "position_W");
-  p.R_i = index_of(p.plant, "R_WB");
-  p.Rd_i = index_of(p.attitude_command, "R_WD");
-  p.thrust_i = index_of(p.attitude_command, "thrust_N");
-  p.torque_i = index_of(p.attitude_controller, "torque_Nm_B");
-  // The mixer's rotor commands: thrusts, or speeds (rotor-speed motors).
-  const OutputPort& rotors = diagram.GetSubsystem(mixer.name).get_output_port(0);
-  p.rotors_i = context.OutputIndex(rotors);
-  p.speeds = rotors.name() == "rotor_speed_cmd_radps";
-  const MixerBlockParams& mp = mixer.params.get<MixerBlockParams>();
-  // Rotor commands beyond the rotors' limits are cut: by a saturating
-  // mixer, or by rotor-speed motors, whose speeds stay within the limits.
-  const QuadrotorParams& plant_vehicle = plant->params();
-  p.mixer_saturates = mp.mode == MixerParams::Mode::kSaturated ||
-                      (plant_vehicle.motor_model == MotorModel::kRotorSpeed &&
-                       plant_vehicle.motor_time_constant_s > 0);
-  p.rotor_min_N = std::max(mp.vehicle.rotor_thrust_min_N,
-                           mp.mode == MixerParams::Mode::kSaturated ? -INFINITY : 0.0);
-  p.rotor_max_N = mp.vehicle.RotorThrustMaxN();
-  p.rotor_k = mp.vehicle.rotor_thrust_coefficient;
-  return p;
-}
 
 SweepRunner::SweepRunner(const SweepSpec& spec, bool fresh_builds)
     : spec_(spec), fresh_builds_(fresh_builds) {
@@ -215,7 +109,7 @@ SweepRunner::SweepRunner(const SweepSpec& spec, bool fresh_builds)
       throw InputError(spec.file + ": run " + std::to_string(first) + ": " + e.what());
     }
     const auto context = built.diagram->CreateDefaultContext();
-    (void)MakeProbe(d, *built.diagram, *context);  // the blocks the measures read are there
+    (void)CascadeProbe(d, *built.diagram, *context);  // the blocks the measures read are there
     // Steps per run as the bases' mean (for steps/s; exact with one base).
     steps_per_run_ += std::llround(d.simulation.duration_s / d.simulation.step_s);
     AnalyzePaths(d, built);
@@ -330,7 +224,7 @@ RunMeasures SweepRunner::RunOnClone(Workspace& ws, int64_t index) const {
       throw InputError(spec_.file + ": run " + std::to_string(index) + ": " + e.what());
     }
     proto->context = proto->built.diagram->CreateDefaultContext();
-    proto->probe = MakeProbe(proto->spec, *proto->built.diagram, *proto->context);
+    proto->probe = std::make_unique<CascadeProbe>(proto->spec, *proto->built.diagram, *proto->context);
     found = ws.builds.emplace(key, std::move(proto)).first;
   }
   const Prototype& proto = *found->second;
@@ -366,48 +260,17 @@ RunMeasures SweepRunner::RunOnClone(Workspace& ws, int64_t index) const {
     if (initial) plant->SetInitialState(leaf, params.get<QuadrotorPlantBlockParams>().initial);
   }
   Simulator sim(diagram, std::move(context), proto.spec.simulation.options());
-  return Measure(&sim, proto.probe, proto.spec.simulation.duration_s);
+  return Measure(&sim, *proto.probe, proto.spec.simulation.duration_s);
 }
 
-RunMeasures SweepRunner::Measure(Simulator* simulator, const Probe& probe,
+RunMeasures SweepRunner::Measure(Simulator* simulator, const CascadeProbe& probe,
                                  double duration_s) const {
   Simulator& sim = *simulator;
-  // The limits the measures call saturated, as this run's context holds
-  // them (tunable: a sweep may vary them).
-  const Context& context = sim.context();
-  const Diagram& diagram = static_cast<const Diagram&>(context.system());
-  auto param = [&](const std::string& block, const char* name) {
-    const ParamValue v = context.leaf(diagram.GetSubsystem(block)).GetParam(name);
-    if (const double* d = std::get_if<double>(&v)) return *d;
-    return static_cast<double>(std::get<int>(v));
-  };
-  const double thrust_min_N = param(probe.attitude_command, "thrust_min_N");
-  const double thrust_max_N = param(probe.attitude_command, "thrust_max_N");
-  const double max_torque_Nm = param(probe.attitude_controller, "max_torque_norm_Nm");
-  MeasureAccumulator acc(spec_.measures, probe.goal_W, probe.goal_yaw);
+  const CascadeProbe::Limits limits = probe.LimitsIn(sim.context());
+  MeasureAccumulator acc(spec_.measures, probe.goal_W(), probe.goal_yaw());
   MeasureSample s;
-  s.p_ref_W = probe.goal_W;  // a constant reference's, at every sample
   auto sample = [&](const Simulator& sm) {
-    const Context& c = sm.context();
-    s.t = c.time();
-    s.p_W = Eigen::Map<const Eigen::Vector3d>(c.EvalGlobalOutput(probe.p_i));
-    s.R_WB = Eigen::Map<const Eigen::Matrix3d>(c.EvalGlobalOutput(probe.R_i));
-    s.R_WD = Eigen::Map<const Eigen::Matrix3d>(c.EvalGlobalOutput(probe.Rd_i));
-    if (!probe.constant_reference)
-      s.p_ref_W = Eigen::Map<const Eigen::Vector3d>(c.EvalGlobalOutput(probe.p_ref_i));
-    const double thrust = *c.EvalGlobalOutput(probe.thrust_i);
-    s.thrust_N = thrust;
-    const double torque =
-        Eigen::Map<const Eigen::Vector3d>(c.EvalGlobalOutput(probe.torque_i)).norm();
-    bool saturated = thrust <= thrust_min_N || thrust >= thrust_max_N ||
-                     torque >= max_torque_Nm * (1 - 1e-12);
-    if (probe.mixer_saturates) {
-      Eigen::Vector4d r = Eigen::Map<const Eigen::Vector4d>(c.EvalGlobalOutput(probe.rotors_i));
-      if (probe.speeds) r = probe.rotor_k * r.cwiseProduct(r);
-      saturated = saturated || r.minCoeff() <= probe.rotor_min_N + 1e-9 ||
-                  r.maxCoeff() >= probe.rotor_max_N * (1 - 1e-12) - 1e-9;
-    }
-    s.saturated = saturated;
+    probe.Read(sm.context(), limits, &s);
     if (!acc.Add(s)) throw StopRun{};
   };
   try {
@@ -449,7 +312,7 @@ RunMeasures SweepRunner::RunFresh(int64_t index, const std::string& dir) const {
     throw InputError(spec_.file + ": run " + std::to_string(index) + ": " + e.what());
   }
   auto context = built.diagram->CreateDefaultContext();
-  const Probe probe = MakeProbe(d, *built.diagram, *context);
+  const CascadeProbe probe(d, *built.diagram, *context);
   Simulator sim(*built.diagram, std::move(context), d.simulation.options());
   const RunMeasures m = Measure(&sim, probe, d.simulation.duration_s);
   if (!logged) return m;

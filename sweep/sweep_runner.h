@@ -14,6 +14,7 @@
 #include "roterr/framework/context.h"
 #include "roterr/framework/diagram.h"
 #include "roterr/framework/simulator.h"
+#include "roterr/sweep/cascade_probe.h"
 #include "roterr/sweep/measures.h"
 #include "roterr/sweep/sweep_spec.h"
 
@@ -22,8 +23,8 @@ namespace roterr {
 /// Runs a sweep's runs, each with a step monitor that feeds a
 /// MeasureAccumulator from the cascade's ports: the plant's position_W and
 /// R_WB, the attitude command's R_WD and thrust_N, the attitude
-/// controller's torque_Nm_B and the mixer's rotor_thrust_cmd_N. The goal is
-/// the setpoint reference's p_W and yaw.
+/// controller's torque_Nm_B, the mixer's rotor_thrust_cmd_N and the
+/// position reference (CascadeProbe).
 ///
 /// Each thread builds a diagram once per combination of the values that
 /// need a build (the base diagram with the fixed overrides and those axes'
@@ -69,13 +70,11 @@ class SweepRunner {
   std::string RowLine(int64_t index, const RunMeasures& m) const;
 
  private:
-  struct Probe;
   struct Prototype;
   struct Workspace;
-  Probe MakeProbe(const DiagramSpec& d, const Diagram& diagram, const Context& context) const;
   RunMeasures RunOnClone(Workspace& ws, int64_t index) const;
   RunMeasures RunFresh(int64_t index, const std::string& log_dir) const;
-  RunMeasures Measure(Simulator* sim, const Probe& probe, double duration_s) const;
+  RunMeasures Measure(Simulator* sim, const CascadeProbe& probe, double duration_s) const;
   // Sets on_context_ for one base's built run.
   void AnalyzePaths(const DiagramSpec& d, const BuiltDiagram& built);
 

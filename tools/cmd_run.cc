@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -21,6 +23,7 @@
 #include "roterr/framework/csv_writer.h"
 #include "roterr/framework/dot_export.h"
 #include "roterr/framework/simulator.h"
+#include "roterr/sweep/cascade_probe.h"
 #include "roterr/version.h"
 #include "roterr/tools/cli_common.h"
 #include "roterr/tools/commands.h"
@@ -114,7 +117,32 @@ struct RunOptions {
   std::string t_end;  // "": the file's duration_s
   std::string progress = "auto";
   bool view = false;
+  std::string startup_s = "0", tube_m = "0.02";
 };
+
+// A measure setting given as an option: a finite number, >= 0 or > 0.
+double MeasureOption(const std::string& name, const std::string& text, bool zero_ok) {
+  double v = NAN;
+  size_t used = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+  }
+  if (used != text.size() || !std::isfinite(v) || (zero_ok ? v < 0 : v <= 0))
+    throw InputError(name + " " + EscapeControlCharacters(text) + ": must be a finite number " +
+                     (zero_ok ? ">= 0" : "> 0") + " (seconds for --startup-s, metres for --tube-m)");
+  return v;
+}
+
+// "1.2 um", "3.4 mm", "0.56 m": a length for the summary line.
+std::string Length(double m) {
+  char b[32];
+  if (!std::isfinite(m)) return "-";
+  if (m < 1e-3) std::snprintf(b, sizeof b, "%.3g um", m * 1e6);
+  else if (m < 1) std::snprintf(b, sizeof b, "%.3g mm", m * 1e3);
+  else std::snprintf(b, sizeof b, "%.3g m", m);
+  return b;
+}
 
 void Run(const RunOptions& o) {
   // --t-end is simulation.duration_s, checked (and named in errors) like
@@ -129,6 +157,9 @@ void Run(const RunOptions& o) {
   const bool show = o.progress == "always" ||
                     (o.progress == "auto" && isatty(STDERR_FILENO) &&
                      spdlog::get_level() <= spdlog::level::info);
+  MeasureSettings measure_settings;
+  measure_settings.startup_s = MeasureOption("--startup-s", o.startup_s, true);
+  measure_settings.tube_m = MeasureOption("--tube-m", o.tube_m, false);
   ProgressBar bar(t_end);
   BuiltDiagram built = BuildDiagram(spec);
   CheckRunnable(spec, built, t_end);
@@ -137,11 +168,33 @@ void Run(const RunOptions& o) {
 
   const auto t0 = std::chrono::steady_clock::now();
   Simulator sim(*built.diagram, nullptr, spec.simulation.options());
+  // A cascade (a plant, the controllers, a mixer, a wired reference) is
+  // measured as a sweep's runs are, at every step; other diagrams are not.
+  std::unique_ptr<CascadeProbe> probe;
+  try {
+    probe = std::make_unique<CascadeProbe>(spec, *built.diagram, sim.context());
+  } catch (const InputError& e) {
+    spdlog::debug("no run measures: {}", e.what());
+  }
+  std::unique_ptr<MeasureAccumulator> acc;
+  CascadeProbe::Limits limits;
+  MeasureSample sample;
+  if (probe) {
+    limits = probe->LimitsIn(sim.context());
+    acc = std::make_unique<MeasureAccumulator>(measure_settings, probe->goal_W(),
+                                               probe->goal_yaw());
+  }
   // Progress from the simulator's step monitor, which sees every step (also
   // the steps of an adaptive run that crawls between two events) and does
   // not change the run: a bar on a terminal, else a log line every 10 s.
   auto last_report = t0;
+  int64_t monitored = 0;
   sim.set_monitor([&](const Simulator& s) {
+    if (acc) {
+      probe->Read(s.context(), limits, &sample);
+      acc->Add(sample);  // after a divergence it keeps the measures as they were
+    }
+    if (monitored++ % 256 != 0) return;
     if (show) {
       bar.Update(s.context().time());
       return;
@@ -153,8 +206,14 @@ void Run(const RunOptions& o) {
                  "step {:.3g} s",
                  s.context().time(), t_end, std::chrono::duration<double>(now - t0).count(),
                  s.num_steps(), s.num_rejected_steps(), s.current_step_s());
-  }, 256);
+  }, 1);
   sim.AdvanceTo(t_end);
+  std::optional<RunMeasures> measures;
+  if (acc) {
+    probe->Read(sim.context(), limits, &sample);  // the state at the end
+    acc->Add(sample);
+    measures = acc->Finish();
+  }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bar.Finish();
@@ -195,6 +254,26 @@ void Run(const RunOptions& o) {
   j["wall_time_s"] = wall;
   j["non_finite_values"] = non_finite;
   j["outputs"] = outputs;
+  if (measures) {
+    // The sweep's measures (docs/sweeps.md#measures) of this run.
+    j["measure_settings"] = {{"position_tolerance_m", measure_settings.position_tolerance_m},
+                             {"tilt_tolerance_deg", measure_settings.tilt_tolerance_deg},
+                             {"bound_m", measure_settings.bound_m},
+                             {"startup_s", measure_settings.startup_s},
+                             {"tube_m", measure_settings.tube_m}};
+    nlohmann::ordered_json m = nlohmann::ordered_json::object();
+    for (const RunMeasures::Field& f : RunMeasures::Fields()) {
+      if (f.flag != nullptr) {
+        m[f.name] = (*measures).*f.flag;
+      } else if (f.number != nullptr) {
+        const double v = (*measures).*f.number;
+        m[f.name] = std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json();
+      } else {
+        m[f.name] = (*measures).*f.text;
+      }
+    }
+    j["measures"] = m;
+  }
   // The resolved diagram last, as SaveDiagramJson lays it out.
   std::string text = j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
   std::string diagram = SaveDiagramJson(spec);
@@ -206,6 +285,33 @@ void Run(const RunOptions& o) {
   folder.MarkComplete();
   written.push_back("run.json");
   spdlog::info("simulated {} s in {} steps ({:.3f} s wall)", t_end, sim.num_steps(), wall);
+  if (measures) {
+    const RunMeasures& m = *measures;
+    const std::string from =
+        measure_settings.startup_s > 0 ? " from t = " + FormatNumber(measure_settings.startup_s) + " s" : "";
+    if (m.diverged)
+      spdlog::warn("diverged at t = {} s: {}", FormatNumber(m.diverged_time_s), m.diverged_reason);
+    spdlog::info("against the reference{}: position error RMS {}, largest {}; attitude error "
+                 "mean {:.3g} deg, largest {:.3g} deg (whole run); thrust mean {:.3g} N, "
+                 "saturated {:.1f} % of the time",
+                 from, Length(m.rms_position_error_m), Length(m.max_position_error_m),
+                 m.mean_attitude_error_deg, m.max_attitude_error_deg, m.mean_thrust_N,
+                 100 * m.saturated_fraction);
+    auto seconds = [](double t) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.4g s", t);
+      return std::string(b);
+    };
+    std::string line = "within " + Length(measure_settings.tube_m) + " of the reference " +
+                       (std::isfinite(m.tube_time_s) ? "from t = " + seconds(m.tube_time_s)
+                                                     : std::string("not at the end"));
+    // A set point's goal: when the vehicle settled there.
+    if (probe->constant_reference())
+      line += m.converged ? "; settled at the goal from t = " + seconds(m.settling_time_s)
+                          : "; not settled at the goal (" + Length(m.final_position_error_m) +
+                                " from it at the end)";
+    spdlog::info("{}", line);
+  }
   spdlog::info("wrote {} in {}", JoinNames(written), o.out);
   if (o.view) ReportView(WriteView(o.out), false);
 }
@@ -303,6 +409,14 @@ void AddDiagramCommands(CLI::App& app) {
                 "always, never")
       ->capture_default_str();
   r->add_flag("--view", run.view, "also write the browser replay, OUT/view/index.html");
+  r->add_option("--startup-s", run.startup_s,
+                "the run measures' tracking errors leave out the first S seconds")
+      ->type_name("S")
+      ->capture_default_str();
+  r->add_option("--tube-m", run.tube_m,
+                "the measures give the time from which the position error stays within M")
+      ->type_name("M")
+      ->capture_default_str();
   r->callback([]() { Run(run); });
 
   static DiagramOptions validate;

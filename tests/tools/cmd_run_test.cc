@@ -203,6 +203,57 @@ TEST(CmdRunTest, RotorSpeedsIntoAThrustInputExitsWithTwo) {
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
 }
 
+TEST(CmdRunTest, ACascadeRunIsMeasuredAsASweepRunIs) {
+  // The circle of the tracking suite: run.json's measures are the sweep's
+  // row for the same run, cell for cell; a diagram that is no cascade has
+  // none; bad measure settings exit 2 naming the option.
+  const fs::path dir = WorkDir();
+  const std::string circle = kSource + "/diagrams/tracking/circle.json";
+  Result r = Roterr(dir, "run '" + circle + "' --out c --startup-s 5 --set metric.type=G");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("against the reference from t = 5 s: position error RMS"));
+  EXPECT_THAT(r.err, HasSubstr("within 20 mm of the reference from t = 0.95"));
+  const auto j = nlohmann::json::parse(ReadFile(dir / "c/run.json"));
+  ASSERT_TRUE(j.contains("measures"));
+  EXPECT_EQ(j["measure_settings"]["startup_s"], 5.0);
+  EXPECT_LT(j["measures"]["rms_position_error_m"].get<double>(), 1e-5);
+  EXPECT_GT(j["measures"]["rms_position_error_m"].get<double>(), 0);
+  std::ofstream(dir / "one.json")
+      << R"({"format": "roterr-sweep", "version": 1, "base": ")" + circle +
+             R"(", "axes": [{"path": "metric.type", "values": ["G"]}],
+             "measures": {"startup_s": 5}})";
+  ASSERT_EQ(Roterr(dir, "sweep one.json --out s --no-plot --worst 0 --progress never").exit_code, 0);
+  std::ifstream csv(dir / "s/sweep.csv");
+  std::string header, row;
+  std::getline(csv, header);
+  std::getline(csv, row);
+  auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    return cells;
+  };
+  const auto names = split(header), cells = split(row);
+  int compared = 0;
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (!j["measures"].contains(names[i])) continue;
+    const auto& v = j["measures"][names[i]];
+    if (v.is_number_float() && !cells[i].empty()) {
+      EXPECT_EQ(v.get<double>(), std::stod(cells[i])) << names[i];
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 15);
+  r = Roterr(dir, "run '" + kSource + "/diagrams/examples/mass_spring_damper.json' --out m");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(nlohmann::json::parse(ReadFile(dir / "m/run.json")).contains("measures"));
+  for (const char* bad : {"--startup-s -1", "--startup-s nan", "--tube-m 0", "--tube-m 1x"}) {
+    r = Roterr(dir, "run '" + circle + "' --out b " + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_THAT(r.err, HasSubstr(std::string(bad).substr(0, 10))) << bad;
+  }
+}
+
 TEST(CmdRunTest, GraphWritesDotAndSvg) {
   const fs::path dir = WorkDir();
   Result r = Roterr(dir, "graph '" + kHover + "'");
