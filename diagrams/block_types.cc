@@ -13,6 +13,7 @@
 #include "roterr/blocks/position_controller.h"
 #include "roterr/blocks/reference_sources.h"
 #include "roterr/blocks/trajectories.h"
+#include "roterr/blocks/flip_maneuver.h"
 #include "roterr/blocks/rotation_metrics.h"
 #include "roterr/framework/errors.h"
 #include "roterr/framework/primitives/adder.h"
@@ -621,6 +622,14 @@ void AddReferences(BlockRegistry& r) {
       "then stays; wire it to the attitude command with any position source.",
       [](const YawSpinParams& p) { return std::make_unique<YawSpin>(p); });
   r.AddAlias("yaw_spin", "YawSpin");
+  r.Add<FlipManeuverParams>(
+      "flip_maneuver",
+      "A roll or pitch flip: between the attitude command and the metric, it passes the "
+      "command through, and from t_start_s for duration_s commands the turn (attitude, "
+      "body rate and acceleration, and a thrust profile), then hands back. Refuses a "
+      "turn too fast for the rotors.",
+      [](const FlipManeuverParams& p) { return std::make_unique<FlipManeuver>(p); });
+  r.AddAlias("flip_maneuver", "FlipManeuver");
 }
 
 void AddEnvironment(BlockRegistry& r) {

@@ -11,6 +11,7 @@ at rest at the trajectory's start point at t = 0:
   figure8          the figure-8 (1 m by 0.5 m, 10 s per loop), heading fixed
   min_snap_course  a closed minimum-snap loop through 7 waypoints in 3-D, heading varying
   yaw_spin         the circle with the heading spinning at 1 rev/s
+  roll_flip        hovering at 2 m, a full roll flip in 0.6 s at t = 2 s, then recovery
 
 Every trajectory's time_scale flies it faster (diagrams/sweeps/tracking_speed.json
 sweeps it). Run it again after editing; the files it writes are committed,
@@ -145,6 +146,42 @@ def diagrams():
     yield "yaw_spin", cascade(
         "The 1 m circle (10 s per turn) with the heading spinning at 1 rev/s (reached "
         "after a 1 s ramp).", plain_circle, [1, 0, 1], 0, 20, yaw_source=spin)
+    hover = {"name": "reference", "type": "setpoint_reference",
+             "params": {"p_W": [0, 0, 2], "yaw_rad": 0}}
+    flip = {"name": "flip", "type": "flip_maneuver",
+            "params": {"t_start_s": 2, "duration_s": 0.6, "axis": "roll", "turns": 1,
+                       "inverted_thrust_fraction": 0.1}}
+    yield "roll_flip", with_flip(cascade(
+        "Hovering at 2 m, a full roll flip in 0.6 s from t = 2 s (thrust down to a tenth of "
+        "the weight upside down), then position control recovers.", hover, [0, 0, 2], 0, 6),
+        flip)
+
+
+def with_flip(d, flip):
+    """The cascade with `flip` between the attitude command and the metric,
+    the thrust hold and the attitude controller's feedforward inputs."""
+    d["blocks"].insert(3, flip)
+    rewired = {"metric.R_WD": "flip.R_WD", "thrust_hold.u": "flip.thrust_N",
+               "attitude_controller.w_des_B": "flip.w_des_B",
+               "attitude_controller.alpha_des_B": "flip.alpha_des_B"}
+    connections = []
+    for src, dst in d["connections"]:
+        if dst in rewired:
+            connections.append([rewired[dst], dst])
+        else:
+            connections.append([src, dst])
+    connections += [
+        ["attitude_command.R_WD", "flip.R_WD_in"],
+        ["attitude_command.thrust_N", "flip.thrust_in_N"],
+        ["attitude_command.w_des_B", "flip.w_des_in_B"],
+        ["attitude_command.alpha_des_B", "flip.alpha_des_in_B"],
+        ["plant.R_WB", "flip.R_WB"],
+        ["reference.yaw_des", "flip.yaw_des"],
+    ]
+    d["connections"] = connections
+    d["log"]["signals"] = [s if s != "attitude_command.R_WD" else "flip.R_WD"
+                           for s in d["log"]["signals"]]
+    return d
 
 
 def main():

@@ -314,6 +314,64 @@ def findings(rows):
     return claims
 
 
+FLIP_SWEEP = "diagrams/sweeps/flip.json"
+FLIP_START_S = 2.0  # flip.t_start_s of diagrams/tracking/roll_flip.json, and its hover height
+FLIP_HEIGHT_M = 2.0
+
+
+def flip_table(rows, head):
+    """Per metric, for each duration with and without the rate feedforward:
+    the altitude lost and the time from the end of the turn to settling."""
+    durations = sorted({float(r["flip.duration_s"]) for r in rows})
+    lines = [head]
+    for ff in ("true", "false"):
+        lines += ["", f"**{'With' if ff == 'true' else 'Without'} the turn's rate feedforward** "
+                  "(altitude lost; largest attitude error; time from the end of the turn until "
+                  "settled):", "",
+                  "| metric | " + " | ".join(f"{d:g} s" for d in durations) + " |",
+                  "|---|" + "---:|" * len(durations)]
+        for m in METRICS:
+            cells = []
+            for d in durations:
+                r = next(x for x in rows if x["flip.feedforward"] == ff and
+                         float(x["flip.duration_s"]) == d and x["metric.type"] == m)
+                lost = FLIP_HEIGHT_M - float(r["min_altitude_m"])
+                settled = ("not settled" if r["settling_time_s"] == "" else
+                           f"{float(r['settling_time_s']) - FLIP_START_S - d:.2f} s")
+                cells.append(f"{lost:.2f} m; {float(r['max_attitude_error_deg']):.0f} deg; {settled}")
+            lines.append(f"| {m} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def flip_findings(rows):
+    def pick(ff, d, m):
+        return next(x for x in rows if x["flip.feedforward"] == ff and
+                    float(x["flip.duration_s"]) == d and x["metric.type"] == m)
+    durations = sorted({float(r["flip.duration_s"]) for r in rows})
+    lost = lambda r: FLIP_HEIGHT_M - float(r["min_altitude_m"])  # noqa: E731
+    same = all(max(lost(pick("true", d, m)) for m in METRICS) <
+               1.01 * min(lost(pick("true", d, m)) for m in METRICS) for d in durations)
+    cols = [c for c in rows[0] if c not in ("run", "metric.type")]
+
+    def alike(x, y):  # to round-off: every number within 1e-9 of the other
+        try:
+            return abs(float(x) - float(y)) <= 1e-9 * max(1.0, abs(float(x)))
+        except ValueError:
+            return x == y
+    pairs = all(all(alike(pick("false", d, a)[c], pick("false", d, b)[c]) for c in cols)
+                for d in durations for a, b in (("B", "E"), ("C", "F"), ("C", "G"), ("C", "ZYX")))
+    longest = durations[-1]
+    return [
+        ("with the rate feedforward every metric loses the same altitude in a flip (within 1 %)",
+         same),
+        ("without it, in a pure roll B and E fly alike, and C, F, G and ZYX alike (to round-off)",
+         pairs),
+        (f"without it, metric A does not settle after the {longest:g} s flip while B, C and E do",
+         pick("false", longest, "A")["settling_time_s"] == "" and
+         all(pick("false", longest, m)["settling_time_s"] != "" for m in ("B", "C", "E"))),
+    ]
+
+
 def tables(rows, out, command):
     head = provenance(out, command)
     return {
@@ -339,9 +397,15 @@ def main():
     command = f"roterr sweep {SWEEP} --out DIR"
     rows = read_rows(out)
     new = tables(rows, out, command)
+    flip_out = work / "flip"
+    subprocess.run([a.roterr, "-q", "sweep", FLIP_SWEEP, "--out", str(flip_out), "--no-plot",
+                    "--progress", "never"], check=True, cwd=ROOT)
+    flip_rows = read_rows(flip_out)
+    new["flip"] = block("flip", flip_table(
+        flip_rows, provenance(flip_out, f"roterr sweep {FLIP_SWEEP} --out DIR")))
     text = DOC.read_text()
     found = {m.group(1): m.group(0) for m in BLOCK.finditer(text)}
-    claims = findings(rows)
+    claims = findings(rows) + flip_findings(flip_rows)
     for claim, ok in claims:
         print(f"{'holds' if ok else 'FAILS'}: {claim}")
     if not all(ok for _, ok in claims):

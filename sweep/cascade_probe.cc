@@ -89,8 +89,21 @@ CascadeProbe::CascadeProbe(const DiagramSpec& d, const Diagram& diagram, const C
   const BlockSpec& mixer = BlockOfType(d, {"mixer"}, "mixer");
   p_i_ = index_of(plant_, "position_W");
   R_i_ = index_of(plant_, "R_WB");
-  Rd_i_ = index_of(attitude_command_, "R_WD");
-  thrust_i_ = index_of(attitude_command_, "thrust_N");
+  // The commanded attitude is what the metric compares with: the R_WD
+  // wired into the block whose error feeds the attitude controller (the
+  // attitude command's, or a manoeuvre's between them, such as a flip);
+  // the commanded thrust is that block's thrust_N.
+  std::string R_WD = attitude_command_ + ".R_WD";
+  for (const ConnectionSpec& c : d.connections)
+    if (c.to == attitude_controller_ + ".e_R_B") {
+      const std::string metric = c.from.substr(0, c.from.find('.'));
+      for (const ConnectionSpec& m : d.connections)
+        if (m.to == metric + ".R_WD") R_WD = m.from;
+    }
+  std::string commander = R_WD.substr(0, R_WD.find('.'));
+  if (!diagram.GetSubsystem(commander).HasOutputPort("thrust_N")) commander = attitude_command_;
+  Rd_i_ = output_index(R_WD);
+  thrust_i_ = index_of(commander, "thrust_N");
   torque_i_ = index_of(attitude_controller_, "torque_Nm_B");
   // The mixer's rotor commands: thrusts, or speeds (rotor-speed motors).
   const OutputPort& rotors = diagram.GetSubsystem(mixer.name).get_output_port(0);

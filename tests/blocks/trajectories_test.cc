@@ -4,9 +4,13 @@
 // optimality against perturbations that keep every constraint.
 #include "roterr/blocks/trajectories.h"
 
+#include "roterr/blocks/flip_maneuver.h"
+#include "roterr/blocks/rotation_metrics.h"
+
 #include <cmath>
 #include <functional>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 namespace roterr {
@@ -291,6 +295,68 @@ TEST(TrajectoriesTest, BadParametersNameTheField) {
   YawSpinParams y;
   y.ramp_s = -1;
   EXPECT_EQ(message([&] { YawSpin{y}; }).substr(0, 7), "ramp_s:");
+}
+
+}  // namespace
+}  // namespace roterr
+
+namespace roterr {
+namespace {
+
+TEST(FlipManeuverTest, PassesThroughOutsideAndTurnsInside) {
+  FlipManeuverParams p;
+  p.t_start_s = 1;
+  p.duration_s = 0.8;
+  const FlipManeuver flip(p);
+  auto c = flip.CreateDefaultContext();
+  const Eigen::Matrix3d R_in = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  c->FixInput(flip.get_input_port(0), Eigen::Map<const Eigen::VectorXd>(R_in.data(), 9));
+  c->FixInput(flip.get_input_port(1), Eigen::VectorXd::Constant(1, 5.0));
+  c->FixInput(flip.get_input_port(2), Eigen::Vector3d(0.1, 0.2, 0.3));
+  c->FixInput(flip.get_input_port(3), Eigen::Vector3d(1, 2, 3));
+  c->FixInput(flip.get_input_port(4), Eigen::Map<const Eigen::VectorXd>(R_in.data(), 9));
+  c->FixInput(flip.get_input_port(5), Eigen::Vector3d(0.5, 0, 0));
+  auto R_out = [&](double t) {
+    c->SetTime(t);
+    const Eigen::VectorXd v = flip.get_output_port(0).Eval(*c);
+    return Eigen::Matrix3d(Eigen::Map<const Eigen::Matrix3d>(v.data()));
+  };
+  EXPECT_EQ(R_out(0.5), R_in);
+  EXPECT_EQ(Eigen::VectorXd(flip.get_output_port(1).Eval(*c))[0], 5.0);
+  EXPECT_EQ(Eigen::Vector3d(flip.get_output_port(3).Eval(*c)), Eigen::Vector3d(1, 2, 3));
+  // Half way: upside down about the heading's x axis (yaw 0.5 rad),
+  // thrust a tenth of the weight.
+  const Eigen::Matrix3d half = R_out(1.4);
+  const Eigen::Matrix3d expected =
+      (Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
+  EXPECT_TRUE(half.isApprox(expected, 1e-12));
+  EXPECT_NEAR(Eigen::VectorXd(flip.get_output_port(1).Eval(*c))[0], 0.1 * 0.665 * 9.81, 1e-12);
+  // The body rate: the difference of R_WD, expressed in B (R_WB = R_in).
+  for (double t : {1.1, 1.3, 1.6}) {
+    const double h = 1e-6;
+    const Eigen::Vector3d w_D = LogSO3(R_out(t).transpose() * R_out(t + h)) / (2 * h) -
+                                LogSO3(R_out(t).transpose() * R_out(t - h)) / (2 * h);
+    R_out(t);
+    const Eigen::Vector3d w_B = flip.get_output_port(2).Eval(*c);
+    EXPECT_NEAR((w_B - R_in.transpose() * R_out(t) * w_D).norm(), 0, 1e-5 * w_D.norm()) << t;
+  }
+  EXPECT_EQ(R_out(1.81), R_in);  // handed back
+}
+
+TEST(FlipManeuverTest, ATurnTooFastForTheRotorsIsRefused) {
+  FlipManeuverParams p;
+  p.duration_s = 0.3;
+  try {
+    FlipManeuver flip(p);
+    FAIL() << "a 0.3 s flip was accepted";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.field(), "duration_s");
+    EXPECT_NE(std::string(e.what()).find("is too short for the vehicle"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("at least 0.4"), std::string::npos) << e.what();
+  }
+  p.duration_s = 0.5;  // needs 0.73 N m of 0.865
+  EXPECT_NO_THROW(FlipManeuver{p});
 }
 
 }  // namespace

@@ -254,6 +254,26 @@ TEST(CmdRunTest, ACascadeRunIsMeasuredAsASweepRunIs) {
   }
 }
 
+TEST(CmdRunTest, BadTrajectoriesAndFlipsNameTheBlockAndParameter) {
+  const fs::path dir = WorkDir();
+  const std::string tracking = kSource + "/diagrams/tracking/";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"circle.json' --set reference.period_s=0", "reference.period_s=0: CircleTrajectoryParams: period_s (0) must be finite and > 0"},
+      {"circle.json' --set reference.time_scale=0", "time_scale (0) must be finite and > 0"},
+      {"circle.json' --set reference.time_scale=nan", "reference.time_scale=nan: 'nan' is not a finite number"},
+      {"min_snap_course.json' --set 'reference.times_s=[0,2,2,6,8,11,14]'",
+       "times_s must increase strictly; times_s[2] (2) <= times_s[1] (2)"},
+      {"min_snap_course.json' --set reference.interior=rest", "a closed loop needs interior \"free\""},
+      {"roll_flip.json' --set flip.duration_s=0.3",
+       "flip.duration_s=0.3: FlipManeuverParams: duration_s 0.3 is too short for the vehicle"},
+  };
+  for (const auto& [args, message] : cases) {
+    const Result r = Roterr(dir, "validate '" + tracking + args);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_THAT(r.err, HasSubstr(message)) << args;
+  }
+}
+
 TEST(CmdRunTest, GraphWritesDotAndSvg) {
   const fs::path dir = WorkDir();
   Result r = Roterr(dir, "graph '" + kHover + "'");
@@ -306,7 +326,7 @@ TEST(CmdRunTest, BlocksListsTypesPortsAndParameters) {
   r = Roterr(dir, "blocks --json");
   ASSERT_EQ(r.exit_code, 0);
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j.size(), 36u);
+  EXPECT_EQ(j.size(), 37u);
   EXPECT_EQ(j[0]["name"], "constant");
   const auto plant = nlohmann::json::parse(Roterr(dir, "blocks --json simbody_quadrotor_plant").out);
   EXPECT_EQ(plant[0]["params"][0]["name"], "mass_kg");
