@@ -11,8 +11,13 @@ draws docs/figures/tracking/*.png: the error against speed from the sweep,
 and the flown and reference paths and the errors over time from
 `roterr run`s of the diagrams at one fast time scale.
 
---check: run the sweep only and exit 1 if the doc's tables differ from the
-fresh ones (ctest's tracking_doc test).
+Also runs diagrams/sweeps/flip.json (a flip at four durations, with and
+without its feedforward) and diagrams/sweeps/tracking_checks.json (the
+motor lag, and the Simbody plant against the rigid body) for their tables.
+Every finding the page states in words is checked on the fresh runs.
+
+--check: run the sweeps only and exit 1 if the doc's tables differ from
+the fresh ones or a finding does not hold (ctest's tracking_doc test).
 
 Usage: scripts/update_tracking_doc.py [--roterr PATH] [--work DIR] [--check]
 """
@@ -372,6 +377,53 @@ def flip_findings(rows):
     ]
 
 
+CHECKS_SWEEP = "diagrams/sweeps/tracking_checks.json"
+PLANTS = {"rigid_body_quadrotor_plant": "rigid body", "simbody_quadrotor_plant": "Simbody"}
+
+
+def checks_table(rows, head):
+    """RMS error (metric E) per trajectory and speed: ideal motors and the
+    1/30 s lag, on each plant."""
+    trajectories, _ = order(rows)
+    lags = sorted({r["motor_lag_s"] for r in rows}, key=float)
+    columns = [(plant, lag) for lag in lags for plant in PLANTS]
+    def lag_name(lag):
+        return "ideal motors" if float(lag) == 0 else f"{1000 * float(lag):.1f} ms motor lag"
+    lines = [head, "| trajectory | time scale | " +
+             " | ".join(f"{PLANTS[p]}, {lag_name(l)}" for p, l in columns) + " |",
+             "|---|---:|" + "---:|" * len(columns)]
+    for t in trajectories:
+        for sc in sorted({float(r["time_scale"]) for r in rows}):
+            cells = []
+            for plant, lag in columns:
+                r = next(x for x in rows if trajectory(x["base"]) == t and
+                         float(x["time_scale"]) == sc and x["motor_lag_s"] == lag and
+                         x["plant.type"] == plant and x["metric.type"] == "E")
+                cells.append("diverged" if r["diverged"] == "1" else um(r["rms_position_error_m"]))
+            lines.append(f"| {NAMES.get(t, t)} | {sc:g} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def checks_findings(rows):
+    def key(r):
+        return (r["base"], r["time_scale"], r["motor_lag_s"], r["metric.type"])
+    rigid = {key(r): r for r in rows if r["plant.type"] == "rigid_body_quadrotor_plant"}
+    simbody = {key(r): r for r in rows if r["plant.type"] == "simbody_quadrotor_plant"}
+    rms = lambda r: float(r["rms_position_error_m"])  # noqa: E731
+    agree = all(abs(rms(simbody[k]) / rms(r) - 1) < 0.01 for k, r in rigid.items())
+    lag = [r for r in rows if float(r["motor_lag_s"]) > 0]
+    bounded = all(r["diverged"] != "1" and rms(r) < 0.02 for r in lag)
+    costs = all(rms(r) > rms(next(x for x in rows if x["base"] == r["base"] and
+                                  x["time_scale"] == r["time_scale"] and
+                                  x["plant.type"] == r["plant.type"] and
+                                  x["metric.type"] == r["metric.type"] and
+                                  float(x["motor_lag_s"]) == 0)) for r in lag)
+    return [("the Simbody plant's RMS errors are within 1 % of the rigid body's in every run",
+             agree),
+            ("with the 1/30 s motor lag every run stays bounded, under 2 cm RMS", bounded),
+            ("the motor lag raises the error in every run", costs)]
+
+
 def tables(rows, out, command):
     head = provenance(out, command)
     return {
@@ -405,7 +457,13 @@ def main():
         flip_rows, provenance(flip_out, f"roterr sweep {FLIP_SWEEP} --out DIR")))
     text = DOC.read_text()
     found = {m.group(1): m.group(0) for m in BLOCK.finditer(text)}
-    claims = findings(rows) + flip_findings(flip_rows)
+    checks_out = work / "checks"
+    subprocess.run([a.roterr, "-q", "sweep", CHECKS_SWEEP, "--out", str(checks_out), "--no-plot",
+                    "--progress", "never"], check=True, cwd=ROOT)
+    checks_rows = read_rows(checks_out)
+    new["checks"] = block("checks", checks_table(
+        checks_rows, provenance(checks_out, f"roterr sweep {CHECKS_SWEEP} --out DIR")))
+    claims = findings(rows) + flip_findings(flip_rows) + checks_findings(checks_rows)
     for claim, ok in claims:
         print(f"{'holds' if ok else 'FAILS'}: {claim}")
     if not all(ok for _, ok in claims):

@@ -188,6 +188,8 @@ struct GroupStats {
   std::string name;
   int64_t runs = 0, converged = 0, diverged = 0;
   std::vector<double> settling;
+  // RMS position errors against the reference (runs that did not diverge).
+  std::vector<double> rms_m;
   double worst_path_m = 0, worst_attitude_deg = 0;
   // Worst first: diverged, then not converged (largest final error), then
   // the slowest to settle.
@@ -198,8 +200,9 @@ std::vector<GroupStats> Summarize(const Parsed& p, const std::vector<int>& group
   const int conv = p.Column("converged"), settle = p.Column("settling_time_s"),
             path = p.Column("max_path_error_m"), div = p.Column("diverged"),
             fin = p.Column("final_position_error_m"), att = p.Column("max_attitude_error_deg"),
-            dtime = p.Column("diverged_time_s");
-  if (conv < 0 || settle < 0 || path < 0 || div < 0 || fin < 0 || att < 0 || dtime < 0)
+            dtime = p.Column("diverged_time_s"), rms = p.Column("rms_position_error_m");
+  if (conv < 0 || settle < 0 || path < 0 || div < 0 || fin < 0 || att < 0 || dtime < 0 ||
+      rms < 0)
     throw InputError("the sweep CSV lacks the measure columns");
   std::map<std::string, GroupStats> groups;
   std::vector<std::string> order;
@@ -218,6 +221,7 @@ std::vector<GroupStats> Summarize(const Parsed& p, const std::vector<int>& group
     g.converged += converged;
     g.diverged += diverged;
     if (converged) g.settling.push_back(Num(settle));
+    if (!diverged && !r[rms].empty()) g.rms_m.push_back(Num(rms));
     if (!r[path].empty()) g.worst_path_m = std::max(g.worst_path_m, Num(path));
     if (!r[att].empty()) g.worst_attitude_deg = std::max(g.worst_attitude_deg, Num(att));
     const int64_t index = std::stoll(r[0]);
@@ -241,29 +245,36 @@ void WriteSummary(const std::string& dir, const std::string& group_label,
                   int64_t num_runs) {
   std::string csv = CsvLine({group_label, "runs", "converged", "failure_rate", "diverged",
                              "settling_median_s", "settling_p90_s", "settling_worst_s",
-                             "worst_path_error_m", "worst_attitude_error_deg"});
+                             "worst_path_error_m", "worst_attitude_error_deg",
+                             "rms_error_median_m", "rms_error_worst_m"});
   std::string md = "# Sweep summary\n\n`" + sweep_file + "`: " + std::to_string(num_runs) +
                    " runs; roterr " + ROTERR_VERSION + " (" + ROTERR_GIT_REVISION + ") on " +
                    CpuModelName() +
                    ".\n\nFailure: not converged by the end (diverged runs included). Settling "
-                   "times over the converged runs.\n\n| " + group_label +
+                   "times over the converged runs. RMS error: the position error against the "
+                   "reference (after measures.startup_s), over the runs that did not "
+                   "diverge.\n\n| " + group_label +
                    " | runs | failure rate | diverged | settling median [s] | settling p90 [s] "
-                   "| settling worst [s] | worst path error [m] |\n|---|---:|---:|---:|---:|---:"
-                   "|---:|---:|\n";
+                   "| settling worst [s] | worst path error [m] | RMS error median [m] | RMS "
+                   "error worst [m] |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const GroupStats& g : groups) {
     const double failure = 1.0 - static_cast<double>(g.converged) / static_cast<double>(g.runs);
+    const double rms_med = Percentile(g.rms_m, 0.5),
+                 rms_worst = g.rms_m.empty() ? NAN : *std::max_element(g.rms_m.begin(), g.rms_m.end());
     const double med = Percentile(g.settling, 0.5), p90 = Percentile(g.settling, 0.9),
                  worst = g.settling.empty() ? NAN
                                             : *std::max_element(g.settling.begin(),
                                                                 g.settling.end());
     csv += CsvLine({g.name, std::to_string(g.runs), std::to_string(g.converged), Cell(failure),
                     std::to_string(g.diverged), Cell(med), Cell(p90), Cell(worst),
-                    Cell(g.worst_path_m), Cell(g.worst_attitude_deg)});
+                    Cell(g.worst_path_m), Cell(g.worst_attitude_deg), Cell(rms_med),
+                    Cell(rms_worst)});
     char rate[32];
     std::snprintf(rate, sizeof rate, "%.2f %%", 100 * failure);
     md += "| " + g.name + " | " + std::to_string(g.runs) + " | " + rate + " | " +
           std::to_string(g.diverged) + " | " + Short(med) + " | " + Short(p90) + " | " +
-          Short(worst) + " | " + Short(g.worst_path_m) + " |\n";
+          Short(worst) + " | " + Short(g.worst_path_m) + " | " + Short(rms_med) + " | " +
+          Short(rms_worst) + " |\n";
   }
   WriteFileAtomically(dir + "/summary.csv", csv);
   WriteFileAtomically(dir + "/summary.md", md);
