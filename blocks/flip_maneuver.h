@@ -14,7 +14,7 @@ enum class FlipAxis { kRoll, kPitch };
 struct FlipManeuverParams {
   /// When the turn starts and how long it takes.
   double t_start_s = 0.0;
-  double duration_s = 0.6;
+  double duration_s = 0.7;  // feasible as a roll and as a pitch on the default vehicle
   FlipAxis axis = FlipAxis::kRoll;
   /// Whole turns (1: one full flip; negative: the other way).
   double turns = 1.0;
@@ -33,11 +33,19 @@ struct FlipManeuverParams {
   double gravity_mps2 = 9.81;
   Eigen::Matrix3d inertia_kgm2 = Eigen::Vector3d(0.005, 0.007, 0.006).asDiagonal();
   double arm_length_m = 0.153;
+  double arm_angle_rad = 0.88;
   double rotor_thrust_max_N = 4.0;
 
   /// The turn angle's largest acceleration, 10 / sqrt(3) * 2 pi turns /
-  /// duration^2 (the quintic profile's), in rad/s^2.
+  /// duration^2 (the quintic profile's, at tau = 1/2 -+ 1/(2 sqrt 3)), in
+  /// rad/s^2.
   double PeakAngularAccel() const;
+  /// The largest torque about the turn's axis the rotors can give at that
+  /// moment: the lever (L sin a for roll, L cos a for pitch, a the arm
+  /// angle from body x) times the most two rotors can differ from the
+  /// other two while the four sum to the commanded collective S, which is
+  /// min(S, 4 T_max - S) (each rotor within [0, T_max]).
+  double AvailableTorque() const;
   static const ParamSchema& Schema();
   void Validate() const { Schema().Validate(this); }
 };

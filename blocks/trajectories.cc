@@ -28,8 +28,8 @@ const std::vector<std::pair<std::string, HeadingMode>>& HeadingChoices() {
 }
 
 constexpr const char* kHeadingDoc =
-    "fixed: yaw_rad throughout; tangent: along the horizontal velocity; turning: "
-    "yaw_rad + 2 pi t / heading_period_s";
+    "fixed: yaw_rad throughout; tangent: along the horizontal velocity (yaw_rad where it "
+    "vanishes: a path that stops jumps there); turning: yaw_rad + 2 pi t / heading_period_s";
 
 // d^k/dt^k of sin(w t + phi) for k = 0..4, divided by nothing: the values
 // A w^k sin(w t + phi + k pi / 2).
@@ -175,16 +175,17 @@ FlatReference LissajousTrajectory::Evaluate(double t) const {
 Eigen::Matrix<double, 5, 1> PiecewisePolynomial::Evaluate(double t) const {
   Eigen::Matrix<double, 5, 1> d = Eigen::Matrix<double, 5, 1>::Zero();
   if (periodic) {
+    // A loop has no ends to hold: t wraps into [front, back) and is
+    // evaluated on its segment, the start included.
     const double period = knots.back() - knots.front();
     t = knots.front() + std::fmod(t - knots.front(), period);
     if (t < knots.front()) t += period;
     if (!(t < knots.back())) t = knots.front();
-  }
-  if (!(t > knots.front())) {
+  } else if (!(t > knots.front())) {
     d[0] = coefficients.front()[0];
     return d;
   }
-  if (!(t < knots.back())) {
+  if (!periodic && !(t < knots.back())) {
     d[0] = coefficients.back().sum();  // the value at s = 1
     return d;
   }

@@ -21,7 +21,12 @@ namespace roterr {
 /// How a trajectory's yaw is given.
 enum class HeadingMode {
   kFixed,    ///< yaw_rad throughout
-  kTangent,  ///< along the horizontal velocity (yaw_rad while it is zero)
+  /// Along the horizontal velocity: atan2(vy, vx), its rate and
+  /// acceleration. Where the horizontal velocity vanishes the heading is
+  /// undefined and yaw_rad is used, so a path that stops or turns back
+  /// (a line flown back and forth) jumps there; give such paths a fixed or
+  /// turning heading.
+  kTangent,
   kTurning,  ///< yaw_rad + 2 pi t / heading_period_s (a negative period turns clockwise)
 };
 

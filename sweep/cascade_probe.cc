@@ -59,16 +59,8 @@ CascadeProbe::CascadeProbe(const DiagramSpec& d, const Diagram& diagram, const C
       dynamic_cast<const LeafSystem*>(&diagram.GetSubsystem(p_ref.substr(0, p_ref.find('.'))));
   constant_reference_ = ref_leaf != nullptr && ref_leaf->time_independent() &&
                          ref_leaf->num_input_ports() == 0;
-  const int yaw_i = output_index(source_of(attitude_command_ + ".yaw_des"));
-  {
-    const std::unique_ptr<Context> at_end = context.Clone();
-    at_end->SetTime(d.simulation.duration_s);
-    goal_W_ = Eigen::Map<const Eigen::Vector3d>(at_end->EvalGlobalOutput(p_ref_i_));
-    goal_yaw_ = *at_end->EvalGlobalOutput(yaw_i);
-  }
-  if (!goal_W_.allFinite() || !std::isfinite(goal_yaw_))
-    throw InputError(d.file + ": the reference at the end of the run (t = " +
-                     FormatNumber(d.simulation.duration_s) + " s) is not finite");
+  yaw_i_ = output_index(source_of(attitude_command_ + ".yaw_des"));
+  file_ = d.file;
   // The plant by what it is (a QuadrotorPlant), not by its type's name,
   // so a plant of one's own registry is measured as the shipped ones are.
   const QuadrotorPlant* plant = nullptr;
@@ -122,7 +114,7 @@ CascadeProbe::CascadeProbe(const DiagramSpec& d, const Diagram& diagram, const C
   rotor_k_ = mp.vehicle.rotor_thrust_coefficient;
 }
 
-CascadeProbe::Limits CascadeProbe::LimitsIn(const Context& context) const {
+CascadeProbe::Limits CascadeProbe::LimitsIn(const Context& context, double duration_s) const {
   const Diagram& diagram = static_cast<const Diagram&>(context.system());
   auto param = [&](const std::string& block, const char* name) {
     const ParamValue v = context.leaf(diagram.GetSubsystem(block)).GetParam(name);
@@ -133,6 +125,13 @@ CascadeProbe::Limits CascadeProbe::LimitsIn(const Context& context) const {
   l.thrust_min_N = param(attitude_command_, "thrust_min_N");
   l.thrust_max_N = param(attitude_command_, "thrust_max_N");
   l.max_torque_Nm = param(attitude_controller_, "max_torque_norm_Nm");
+  const std::unique_ptr<Context> at_end = context.Clone();
+  at_end->SetTime(duration_s);
+  l.goal_W = Eigen::Map<const Eigen::Vector3d>(at_end->EvalGlobalOutput(p_ref_i_));
+  l.goal_yaw = *at_end->EvalGlobalOutput(yaw_i_);
+  if (!l.goal_W.allFinite() || !std::isfinite(l.goal_yaw))
+    throw InputError(file_ + ": the reference at the end of the run (t = " +
+                     FormatNumber(duration_s) + " s) is not finite");
   return l;
 }
 
@@ -143,7 +142,7 @@ void CascadeProbe::Read(const Context& c, const Limits& limits, MeasureSample* s
   s->R_WD = Eigen::Map<const Eigen::Matrix3d>(c.EvalGlobalOutput(Rd_i_));
   // A constant reference (a set point) is its goal at every sample.
   s->p_ref_W = constant_reference_
-                   ? goal_W_
+                   ? limits.goal_W
                    : Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(c.EvalGlobalOutput(p_ref_i_)));
   const double thrust = *c.EvalGlobalOutput(thrust_i_);
   s->thrust_N = thrust;

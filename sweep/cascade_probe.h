@@ -26,18 +26,20 @@ class CascadeProbe {
   /// the reference's wiring.
   CascadeProbe(const DiagramSpec& d, const Diagram& diagram, const Context& context);
 
-  /// The limits a sample calls saturated, as a run's context holds them
-  /// (tunable: a sweep may vary them).
+  /// What a run's samples need from the run's own context, read once at
+  /// its start: the limits a sample calls saturated, and the goal (the
+  /// reference's position and yaw at the end of the run), both as this
+  /// run's parameters make them (a sweep may vary a limit, or a tunable
+  /// block upstream of the reference).
   struct Limits {
     double thrust_min_N = 0, thrust_max_N = 0, max_torque_Nm = 0;
+    Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();
+    double goal_yaw = 0;
   };
-  Limits LimitsIn(const Context& context) const;
+  /// Throws InputError when the goal is not finite.
+  Limits LimitsIn(const Context& context, double duration_s) const;
   /// The sample of `context`'s current time and state.
   void Read(const Context& context, const Limits& limits, MeasureSample* s) const;
-
-  /// The reference's position and yaw at the end of the run.
-  const Eigen::Vector3d& goal_W() const { return goal_W_; }
-  double goal_yaw() const { return goal_yaw_; }
   const std::string& plant() const { return plant_; }
   /// The reference does not change with time (a set point).
   bool constant_reference() const { return constant_reference_; }
@@ -48,8 +50,8 @@ class CascadeProbe {
       p_ref_i_ = -1;
   bool speeds_ = false, mixer_saturates_ = false, constant_reference_ = false;
   double rotor_min_N_ = 0, rotor_max_N_ = 0, rotor_k_ = 1;
-  Eigen::Vector3d goal_W_ = Eigen::Vector3d::Zero();
-  double goal_yaw_ = 0;
+  int yaw_i_ = -1;
+  std::string file_;
 };
 
 }  // namespace roterr

@@ -109,7 +109,8 @@ SweepRunner::SweepRunner(const SweepSpec& spec, bool fresh_builds)
       throw InputError(spec.file + ": run " + std::to_string(first) + ": " + e.what());
     }
     const auto context = built.diagram->CreateDefaultContext();
-    (void)CascadeProbe(d, *built.diagram, *context);  // the blocks the measures read are there
+    // The blocks the measures read are there, and the goal is finite.
+    (void)CascadeProbe(d, *built.diagram, *context).LimitsIn(*context, d.simulation.duration_s);
     // Steps per run as the bases' mean (for steps/s; exact with one base).
     steps_per_run_ += std::llround(d.simulation.duration_s / d.simulation.step_s);
     AnalyzePaths(d, built);
@@ -266,8 +267,8 @@ RunMeasures SweepRunner::RunOnClone(Workspace& ws, int64_t index) const {
 RunMeasures SweepRunner::Measure(Simulator* simulator, const CascadeProbe& probe,
                                  double duration_s) const {
   Simulator& sim = *simulator;
-  const CascadeProbe::Limits limits = probe.LimitsIn(sim.context());
-  MeasureAccumulator acc(spec_.measures, probe.goal_W(), probe.goal_yaw());
+  const CascadeProbe::Limits limits = probe.LimitsIn(sim.context(), duration_s);
+  MeasureAccumulator acc(spec_.measures, limits.goal_W, limits.goal_yaw);
   MeasureSample s;
   auto sample = [&](const Simulator& sm) {
     probe.Read(sm.context(), limits, &s);

@@ -73,7 +73,7 @@ class SweepReader {
     // against each.
     for (size_t b = 0; b < spec_.base_files.size(); ++b) bases_.push_back(LoadBase(spec_.fixed, b));
     base_ = bases_[0];
-    if (base.is_array()) {
+    if (base.is_array() && base.size() > 1) {
       // The bases are the first axis: the slowest in a product.
       SweepAxis axis;
       axis.where = "/base";

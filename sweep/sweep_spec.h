@@ -61,8 +61,9 @@ struct SweepSpec {
   std::string text;       ///< the sweep file's text, read once
   std::string base_file;  ///< the (first) base diagram's path (relative to the cwd)
   std::string base_text;  ///< its text, read once
-  /// Every base diagram: one, or the list "base" gives (then axis 0 is the
-  /// base axis: column "base", no override, the bases in the file's order).
+  /// Every base diagram: one, or the list "base" gives (with two or more,
+  /// axis 0 is the base axis: column "base", no override, the bases in the
+  /// file's order; a list of one is that one base).
   std::vector<std::string> base_files, base_texts;
   std::string description;
   /// Fixed overrides ("set", then the command line's --set).

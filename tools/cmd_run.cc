@@ -180,9 +180,8 @@ void Run(const RunOptions& o) {
   CascadeProbe::Limits limits;
   MeasureSample sample;
   if (probe) {
-    limits = probe->LimitsIn(sim.context());
-    acc = std::make_unique<MeasureAccumulator>(measure_settings, probe->goal_W(),
-                                               probe->goal_yaw());
+    limits = probe->LimitsIn(sim.context(), t_end);
+    acc = std::make_unique<MeasureAccumulator>(measure_settings, limits.goal_W, limits.goal_yaw);
   }
   // Progress from the simulator's step monitor, which sees every step (also
   // the steps of an adaptive run that crawls between two events) and does

@@ -10,6 +10,7 @@
 #include <map>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 #include "roterr/tools/sweep_mpi.h"
 #include "roterr/framework/parallel_for.h"
@@ -198,14 +199,19 @@ MpiSweepEnd RunOverRanks(const SweepRunner& runner, const std::vector<int64_t>& 
   int num_active = size - 1;
   bool stopping = false;
   MpiSweepEnd end;
+  // The halts are sent without blocking (a worker may be sending its rows
+  // at the same time) and completed before returning.
+  const char halt = 1;
+  std::vector<MPI_Request> halts;
   auto start_stopping = [&]() {
     stopping = true;
     end.interrupted = true;
     *stop = true;  // rank 0's own threads too
-    const char halt = 1;
     for (int r = 1; r < size; ++r)
-      if (active[static_cast<size_t>(r)])
-        MPI_Send(&halt, 1, MPI_CHAR, r, kTagHalt, MPI_COMM_WORLD);
+      if (active[static_cast<size_t>(r)]) {
+        halts.emplace_back();
+        MPI_Isend(&halt, 1, MPI_CHAR, r, kTagHalt, MPI_COMM_WORLD, &halts.back());
+      }
   };
   std::string buffer;
   while (num_active > 0) {
@@ -242,6 +248,8 @@ MpiSweepEnd RunOverRanks(const SweepRunner& runner, const std::vector<int64_t>& 
     MPI_Send(&c, 1, MPI_INT64_T, source, kTagChunk, MPI_COMM_WORLD);
   }
   local.join();
+  if (!halts.empty())
+    MPI_Waitall(static_cast<int>(halts.size()), halts.data(), MPI_STATUSES_IGNORE);
   // A signal that came while the last rows arrived still counts.
   if (stop->load()) end.interrupted = true;
   return end;

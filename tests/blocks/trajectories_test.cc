@@ -237,6 +237,11 @@ TEST(MinimumSnapTest, AClosedLoopJoinsUpToTheSixthAndRepeats) {
   for (double t : {0.3, 1.7, 4.9})
     EXPECT_NEAR((p.Evaluate(t + 10) - p.Evaluate(t)).norm(), 0, 1e-9) << t;
   EXPECT_NEAR((p.Evaluate(-0.7) - p.Evaluate(4.3)).norm(), 0, 1e-9);
+  // At the start and at every whole lap it is moving, as everywhere else.
+  for (double t : {0.0, 5.0, 10.0}) {
+    EXPECT_NEAR(p.Evaluate(t)[1], p.SegmentDerivative(0, 1, false), 1e-12) << t;
+    EXPECT_NEAR(p.Evaluate(t)[4], p.SegmentDerivative(0, 4, false), 1e-9) << t;
+  }
   PolynomialTrajectoryParams params;
   params.times_s = Eigen::Map<const Eigen::VectorXd>(times.data(), 5);
   params.positions_W = Eigen::VectorXd::Zero(15);
@@ -342,6 +347,24 @@ TEST(FlipManeuverTest, PassesThroughOutsideAndTurnsInside) {
     EXPECT_NEAR((w_B - R_in.transpose() * R_out(t) * w_D).norm(), 0, 1e-5 * w_D.norm()) << t;
   }
   EXPECT_EQ(R_out(1.81), R_in);  // handed back
+  // With the heading turning too (a yaw rate and acceleration on yaw_des),
+  // the rate and acceleration are those of R_WD = Rz(psi(t)) R_x(phi(t)).
+  auto R_turning = [&](double t) {
+    c->FixInput(flip.get_input_port(5), Eigen::Vector3d(0.5 + 2 * t + 1.5 * t * t, 2 + 3 * t, 3));
+    return R_out(t);
+  };
+  for (double t : {1.2, 1.5}) {
+    const double h = 1e-5;
+    const Eigen::Matrix3d R0 = R_turning(t), Rp = R_turning(t + h), Rm = R_turning(t - h);
+    const Eigen::Vector3d phi_p = LogSO3(R0.transpose() * Rp), phi_m = LogSO3(R0.transpose() * Rm);
+    const Eigen::Vector3d w_D = (phi_p - phi_m) / (2 * h), alpha_D = (phi_p + phi_m) / (h * h);
+    R_turning(t);
+    const Eigen::Matrix3d R_BD = R_in.transpose() * R0;
+    EXPECT_NEAR((Eigen::Vector3d(flip.get_output_port(2).Eval(*c)) - R_BD * w_D).norm(), 0,
+                1e-6 * w_D.norm()) << t;
+    EXPECT_NEAR((Eigen::Vector3d(flip.get_output_port(3).Eval(*c)) - R_BD * alpha_D).norm(), 0,
+                1e-4 * alpha_D.norm()) << t;
+  }
 }
 
 TEST(FlipManeuverTest, ATurnTooFastForTheRotorsIsRefused) {
@@ -353,9 +376,21 @@ TEST(FlipManeuverTest, ATurnTooFastForTheRotorsIsRefused) {
   } catch (const ParamError& e) {
     EXPECT_EQ(e.field(), "duration_s");
     EXPECT_NE(std::string(e.what()).find("is too short for the vehicle"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("at least 0.4"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("it needs at least 0.49"), std::string::npos) << e.what();
   }
-  p.duration_s = 0.5;  // needs 0.73 N m of 0.865
+  // By hand: at the peak (tau = 1/2 - 1/(2 sqrt 3), phi = 0.414 rad) the
+  // collective is m g (0.1 + 0.9 (1 + cos phi) / 2) = 6.28 N, under 2 T_max,
+  // so two rotors can give all of it: roll torque L sin(0.88) 6.28 N.
+  const double phi = 2 * M_PI * (10 * std::pow(0.2113248654, 3) - 15 * std::pow(0.2113248654, 4) +
+                                 6 * std::pow(0.2113248654, 5));
+  const double S = 0.665 * 9.81 * (0.1 + 0.9 * 0.5 * (1 + std::cos(phi)));
+  EXPECT_NEAR(p.AvailableTorque(), 0.153 * std::sin(0.88) * S, 1e-6);
+  p.duration_s = 0.5;  // needs 0.726 N m of 0.741
+  EXPECT_NO_THROW(FlipManeuver{p});
+  p.axis = FlipAxis::kPitch;  // the pitch lever is L cos(0.88), and J_yy is larger
+  EXPECT_NEAR(p.AvailableTorque(), 0.153 * std::cos(0.88) * S, 1e-6);
+  EXPECT_THROW(FlipManeuver{p}, ParamError);
+  p.duration_s = 0.65;
   EXPECT_NO_THROW(FlipManeuver{p});
 }
 

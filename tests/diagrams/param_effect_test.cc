@@ -137,7 +137,7 @@ TEST(ParamEffectTest, EveryTunableParameterTakesEffectAndEveryStructuralOneIsRef
   }
   no_visible_effect.insert("metric_mixed_angle.d_yaw");
   // The flip reads these only to check that the rotors can turn it.
-  for (const char* f : {"inertia_kgm2", "arm_length_m", "rotor_thrust_max_N"})
+  for (const char* f : {"inertia_kgm2", "arm_length_m", "arm_angle_rad", "rotor_thrust_max_N"})
     no_visible_effect.insert(std::string("flip_maneuver.") + f);
   no_visible_effect.insert("metric_tilt_prioritized_sin.a_yaw");
   int tunable = 0, structural = 0, blocks = 0;

@@ -2,6 +2,7 @@
 // a result, the same rows on any number of threads, shards that partition.
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -196,6 +197,40 @@ TEST(SweepRunnerTest, EachBaseOfSeveralRunsAsItsOwnSweep) {
   }
   EXPECT_EQ(runner.RowLine(5, runner.Run(5)).substr(0, 2 + dir.size() + 12),
             "5," + dir + "figure8.json");
+}
+
+TEST(SweepRunnerTest, TheGoalIsEachRunsOwnWhenATunableBlockGivesIt) {
+  // Experiment 3 with its set point replaced by constant blocks, whose
+  // value is set on each run's context: each run is measured against its
+  // own goal, not the build's (the goal was once read from the build).
+  nlohmann::json d = nlohmann::json::parse(std::ifstream(kBase));
+  for (auto& b : d["blocks"])
+    if (b["name"] == "reference") b = {{"name", "goal"}, {"type", "constant"}, {"params", {{"value", {3, 3, 0}}}}};
+  d["blocks"].push_back({{"name", "yaw"}, {"type", "constant"}, {"params", {{"value", {0, 0, 0}}}}});
+  nlohmann::json wires = nlohmann::json::array();
+  for (const auto& c : d["connections"]) {
+    const std::string from = c.is_array() ? c[0] : c["from"], to = c.is_array() ? c[1] : c["to"];
+    if (from == "reference.p_des_W") wires.push_back({"goal.y", to});
+    else if (from == "reference.yaw_des") wires.push_back({"yaw.y", to});
+    else if (from.rfind("reference.", 0) != 0) wires.push_back({from, to});
+  }
+  d["connections"] = wires;
+  const std::string base = std::string(TEST_WORK_DIR) + "/constant_goal.json";
+  std::filesystem::create_directories(TEST_WORK_DIR);
+  std::ofstream(base) << d.dump(2);
+  const SweepSpec spec = LoadSweepString(
+      R"({"format": "roterr-sweep", "version": 1, "base": ")" + base +
+          R"(", "set": {"plant.type": "rigid_body_quadrotor_plant", "simulation.duration_s": 4},
+          "axes": [{"path": "goal.value", "values": [[3, 3, 0], [1, -2, 0.5]]}]})",
+      "test.json");
+  const SweepRunner runner(spec);
+  EXPECT_TRUE(runner.rebuild_paths().empty());  // set on the context
+  for (int64_t i = 0; i < 2; ++i) {
+    const RunMeasures m = runner.Run(i);
+    EXPECT_TRUE(m.converged) << i;
+    EXPECT_LT(m.final_position_error_m, 0.05) << i;
+    EXPECT_EQ(m.Cells(), runner.RunLogged(i, std::string(TEST_WORK_DIR) + "/goal" + std::to_string(i)).Cells()) << i;
+  }
 }
 
 TEST(SweepRunnerTest, AnInputErrorOfARunNamesIt) {

@@ -288,10 +288,12 @@ TEST(SweepSpecTest, SeveralBasesAreTheFirstAxis) {
   EXPECT_EQ(s.FirstRunOfBase(1), 6);
   // The base axis sets nothing: the overrides are the other axes'.
   EXPECT_EQ(s.Overrides(7).size(), 2u);
-  // One base as a list is one base, with its column.
-  EXPECT_EQ(Load(sweep("[\"" + dir + "circle.json\"]", R"([{"path": "metric.type", "values": ["A"]}])"))
-                .AxisColumns()[0],
-            "base");
+  // One base as a list is that base, with no axis (so zip works as with a
+  // string).
+  EXPECT_EQ(Load(sweep("[\"" + dir + "circle.json\"]",
+                       R"([{"path": "metric.type", "values": ["A", "B"]}])", R"("combine": "zip",)"))
+                .AxisColumns(),
+            std::vector<std::string>{"metric.type"});
   // Every value is checked on every base; a block missing in one is named.
   const std::string with_exp3 = "[\"" + dir + "circle.json\", \"" + kBase + "\"]";
   auto [where, detail] =

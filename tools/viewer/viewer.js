@@ -382,17 +382,23 @@
   }
 
   // Tick labels with as many digits as the tick spacing needs, so that a
-  // signal of a few micrometres reads 2e-5, 4e-5, not 0, 0, 0 (uPlot's own
-  // labels stop at a few decimals); plain decimals down to a spacing of
-  // 0.001, powers of ten below it.
+  // spacing of 0.025 reads -0.025, not -0.03, and a signal of a few
+  // micrometres reads 2e-5, 4e-5, not 0, 0, 0 (uPlot's own labels stop at a
+  // few decimals). Plain decimals while the values reach 0.001; below,
+  // powers of ten with the mantissa digits the spacing needs.
   function tickLabels(u, splits) {
     if (splits.length < 2) return splits.map((v) => String(v));
     const step = Math.abs(splits[1] - splits[0]);
     if (!(step > 0)) return splits.map((v) => String(v));
-    const decimals = Math.max(0, -Math.floor(Math.log10(step) + 1e-9));
-    if (decimals <= 3) return splits.map((v) => (Math.abs(v) < step / 2 ? 0 : v).toFixed(decimals));
-    const digits = Math.max(0, Math.floor(Math.log10(Math.max(...splits.map(Math.abs)) / step) + 1e-9));
-    return splits.map((v) => (Math.abs(v) < step / 2 ? "0" : v.toExponential(Math.min(digits, 3))));
+    // The decimals that write the step exactly (0.025: 3), at most 12.
+    let decimals = 0;
+    while (decimals < 12 && Math.abs(Math.round(step * 10 ** decimals) - step * 10 ** decimals) >
+           1e-6 * step * 10 ** decimals) decimals++;
+    const largest = Math.max(...splits.map(Math.abs));
+    const zero = (v) => Math.abs(v) < step / 2;
+    if (largest >= 1e-3) return splits.map((v) => (zero(v) ? 0 : v).toFixed(decimals));
+    const mantissa = Math.max(0, Math.min(12, decimals + Math.floor(Math.log10(largest))));
+    return splits.map((v) => (zero(v) ? "0" : v.toExponential(mantissa)));
   }
 
   // uPlot's canvases asked for as CPU-backed (the willReadFrequently hint):
