@@ -320,8 +320,7 @@ def findings(rows):
 
 
 FLIP_SWEEP = "diagrams/sweeps/flip.json"
-FLIP_START_S = 2.0  # flip.t_start_s of diagrams/tracking/roll_flip.json, and its hover height
-FLIP_HEIGHT_M = 2.0
+FLIP_START_S = 2.0  # flip.t_start_s of diagrams/tracking/roll_flip.json
 
 
 def flip_table(rows, head):
@@ -340,7 +339,7 @@ def flip_table(rows, head):
             for d in durations:
                 r = next(x for x in rows if x["flip.feedforward"] == ff and
                          float(x["flip.duration_s"]) == d and x["metric.type"] == m)
-                lost = FLIP_HEIGHT_M - float(r["min_altitude_m"])
+                lost = float(r["altitude_lost_m"])
                 settled = ("not settled" if r["settling_time_s"] == "" else
                            f"{float(r['settling_time_s']) - FLIP_START_S - d:.2f} s")
                 cells.append(f"{lost:.2f} m; {float(r['max_attitude_error_deg']):.0f} deg; {settled}")
@@ -353,7 +352,7 @@ def flip_findings(rows):
         return next(x for x in rows if x["flip.feedforward"] == ff and
                     float(x["flip.duration_s"]) == d and x["metric.type"] == m)
     durations = sorted({float(r["flip.duration_s"]) for r in rows})
-    lost = lambda r: FLIP_HEIGHT_M - float(r["min_altitude_m"])  # noqa: E731
+    lost = lambda r: float(r["altitude_lost_m"])  # noqa: E731
     same = all(max(lost(pick("true", d, m)) for m in METRICS) <
                1.01 * min(lost(pick("true", d, m)) for m in METRICS) for d in durations)
     cols = [c for c in rows[0] if c not in ("run", "metric.type")]

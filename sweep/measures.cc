@@ -55,6 +55,7 @@ const std::vector<RunMeasures::Field>& RunMeasures::Fields() {
       number("max_path_error_m", &M::max_path_error_m),
       number("max_horizontal_path_error_m", &M::max_horizontal_path_error_m),
       number("min_altitude_m", &M::min_altitude_m),
+      number("altitude_lost_m", &M::altitude_lost_m),
       number("final_position_error_m", &M::final_position_error_m),
       number("final_yaw_error_deg", &M::final_yaw_error_deg),
       number("saturated_fraction", &M::saturated_fraction),
@@ -198,6 +199,7 @@ RunMeasures MeasureAccumulator::Finish() const {
   m.tilt_settling_time_s = !m.diverged && tilt_inside_ ? tilt_inside_since_ : NAN;
   m.level_time_s = !m.diverged && level_ ? level_since_ : NAN;
   m.min_altitude_m = min_z_;
+  m.altitude_lost_m = std::max(0.0, start_W_.z() - min_z_);
   m.final_position_error_m = (last_p_W_ - goal_W_).norm();
   m.final_yaw_error_deg =
       YawErrorDeg(std::atan2(last_yaw_[1], last_yaw_[0]), goal_yaw_rad_);  // YawOf(R_WB)

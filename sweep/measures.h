@@ -42,6 +42,9 @@ struct RunMeasures {
   /// horizontal projection, as in a top view; for a step along y it is |x|).
   double max_horizontal_path_error_m = 0;
   double min_altitude_m = NAN;
+  /// How far the vehicle sank below its starting height (0 when it never
+  /// did): for a flip, the altitude it lost.
+  double altitude_lost_m = NAN;
   /// At the last sample: distance to the goal, |yaw - goal yaw| (yaw as
   /// atan2(R_WB(1,0), R_WB(0,0)), the difference wrapped to [0, 180]).
   double final_position_error_m = NAN;

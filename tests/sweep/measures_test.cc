@@ -1,5 +1,6 @@
 // Each sweep measure against values derived by hand from a few samples.
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Geometry>
@@ -95,6 +96,11 @@ TEST(MeasuresTest, PathErrorIsTheDistanceFromTheStartGoalLine) {
   // In the horizontal plane only y counts: 0.5, 0.3, 0.
   EXPECT_NEAR(m.max_horizontal_path_error_m, 0.5, 1e-15);
   EXPECT_EQ(m.min_altitude_m, -0.4);
+  EXPECT_EQ(m.altitude_lost_m, 0.4);  // it started at z = 0
+  MeasureAccumulator up({}, kGoal, 0);
+  up.Add(At(0, {0, 0, 1}));
+  up.Add(At(1, {0, 0, 1.5}));
+  EXPECT_EQ(up.Finish().altitude_lost_m, 0);  // never below the start
 }
 
 TEST(MeasuresTest, PathErrorWhenTheGoalIsTheStartIsTheDistanceFromIt) {
@@ -280,7 +286,10 @@ TEST(MeasuresTest, CellsLeaveUndefinedValuesEmpty) {
   ASSERT_EQ(c.size(), RunMeasures::Columns().size());
   EXPECT_EQ(c[0], "0");  // converged
   EXPECT_EQ(c[1], "");   // settling time
-  EXPECT_EQ(c[9], "3");  // final position error
+  const auto& columns = RunMeasures::Columns();
+  const size_t final_error = std::find(columns.begin(), columns.end(), "final_position_error_m") -
+                             columns.begin();
+  EXPECT_EQ(c[final_error], "3");  // final position error
 }
 
 }  // namespace
