@@ -59,7 +59,12 @@ CascadeProbe::CascadeProbe(const DiagramSpec& d, const Diagram& diagram, const C
       dynamic_cast<const LeafSystem*>(&diagram.GetSubsystem(p_ref.substr(0, p_ref.find('.'))));
   constant_reference_ = ref_leaf != nullptr && ref_leaf->time_independent() &&
                          ref_leaf->num_input_ports() == 0;
-  yaw_i_ = output_index(source_of(attitude_command_ + ".yaw_des"));
+  const std::string yaw_source = source_of(attitude_command_ + ".yaw_des");
+  yaw_i_ = output_index(yaw_source);
+  const auto* yaw_leaf = dynamic_cast<const LeafSystem*>(
+      &diagram.GetSubsystem(yaw_source.substr(0, yaw_source.find('.'))));
+  constant_yaw_ = yaw_leaf != nullptr && yaw_leaf->time_independent() &&
+                  yaw_leaf->num_input_ports() == 0;
   file_ = d.file;
   // The plant by what it is (a QuadrotorPlant), not by its type's name,
   // so a plant of one's own registry is measured as the shipped ones are.
@@ -125,10 +130,17 @@ CascadeProbe::Limits CascadeProbe::LimitsIn(const Context& context, double durat
   l.thrust_min_N = param(attitude_command_, "thrust_min_N");
   l.thrust_max_N = param(attitude_command_, "thrust_max_N");
   l.max_torque_Nm = param(attitude_controller_, "max_torque_norm_Nm");
-  const std::unique_ptr<Context> at_end = context.Clone();
-  at_end->SetTime(duration_s);
-  l.goal_W = Eigen::Map<const Eigen::Vector3d>(at_end->EvalGlobalOutput(p_ref_i_));
-  l.goal_yaw = *at_end->EvalGlobalOutput(yaw_i_);
+  // The reference at the end of the run, from this run's context: read
+  // as it is when the sources do not change with time (a set point: no
+  // copy of the context per run), else from a copy at the end time.
+  std::unique_ptr<Context> at_end;
+  if (!constant_reference_ || !constant_yaw_) {
+    at_end = context.Clone();
+    at_end->SetTime(duration_s);
+  }
+  const Context& end = at_end ? *at_end : context;
+  l.goal_W = Eigen::Map<const Eigen::Vector3d>(end.EvalGlobalOutput(p_ref_i_));
+  l.goal_yaw = *end.EvalGlobalOutput(yaw_i_);
   if (!l.goal_W.allFinite() || !std::isfinite(l.goal_yaw))
     throw InputError(file_ + ": the reference at the end of the run (t = " +
                      FormatNumber(duration_s) + " s) is not finite");

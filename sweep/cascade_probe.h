@@ -48,7 +48,8 @@ class CascadeProbe {
   std::string plant_, attitude_command_, attitude_controller_;
   int p_i_ = -1, R_i_ = -1, Rd_i_ = -1, thrust_i_ = -1, torque_i_ = -1, rotors_i_ = -1,
       p_ref_i_ = -1;
-  bool speeds_ = false, mixer_saturates_ = false, constant_reference_ = false;
+  bool speeds_ = false, mixer_saturates_ = false, constant_reference_ = false,
+       constant_yaw_ = false;
   double rotor_min_N_ = 0, rotor_max_N_ = 0, rotor_k_ = 1;
   int yaw_i_ = -1;
   std::string file_;
