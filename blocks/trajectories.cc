@@ -49,6 +49,13 @@ double Falling(int k, int m) {
   return f;
 }
 
+// The yaw, its rate and acceleration of `yaw` into `r`.
+void SetYaw(const Eigen::Vector3d& yaw, FlatReference* r) {
+  r->yaw_rad = yaw[0];
+  r->yaw_rate_radps = yaw[1];
+  r->yaw_accel_radps2 = yaw[2];
+}
+
 }  // namespace
 
 Eigen::Vector3d HeadingYaw(HeadingMode mode, double yaw_rad, double heading_period_s,
@@ -111,11 +118,9 @@ FlatReference CircleTrajectory::Evaluate(double t) const {
   r.a_W = Eigen::Vector3d(x[2], y[2], 0);
   r.j_W = Eigen::Vector3d(x[3], y[3], 0);
   r.s_W = Eigen::Vector3d(x[4], y[4], 0);
-  const Eigen::Vector3d yaw = HeadingYaw(p_.heading, p_.yaw_rad, p_.heading_period_s,
-                                         p_.time_scale, t, r.v_W, r.a_W, r.j_W);
-  r.yaw_rad = yaw[0];
-  r.yaw_rate_radps = yaw[1];
-  r.yaw_accel_radps2 = yaw[2];
+  SetYaw(HeadingYaw(p_.heading, p_.yaw_rad, p_.heading_period_s, p_.time_scale, t, r.v_W, r.a_W,
+                    r.j_W),
+         &r);
   return r;
 }
 
@@ -162,11 +167,9 @@ FlatReference LissajousTrajectory::Evaluate(double t) const {
   r.a_W = d.row(2).transpose();
   r.j_W = d.row(3).transpose();
   r.s_W = d.row(4).transpose();
-  const Eigen::Vector3d yaw = HeadingYaw(p_.heading, p_.yaw_rad, p_.heading_period_s,
-                                         p_.time_scale, t, r.v_W, r.a_W, r.j_W);
-  r.yaw_rad = yaw[0];
-  r.yaw_rate_radps = yaw[1];
-  r.yaw_accel_radps2 = yaw[2];
+  SetYaw(HeadingYaw(p_.heading, p_.yaw_rad, p_.heading_period_s, p_.time_scale, t, r.v_W, r.a_W,
+                    r.j_W),
+         &r);
   return r;
 }
 
@@ -280,11 +283,15 @@ PiecewisePolynomial MinimumSnap(const std::vector<double>& times,
   return p;
 }
 
-std::vector<Eigen::Vector3d> PolynomialTrajectoryParams::positions() const {
+std::vector<Eigen::Vector3d> WaypointPositions(const Eigen::VectorXd& flat) {
   std::vector<Eigen::Vector3d> out;
-  for (Eigen::Index i = 0; i + 2 < positions_W.size(); i += 3)
-    out.emplace_back(positions_W[i], positions_W[i + 1], positions_W[i + 2]);
+  for (Eigen::Index i = 0; i + 2 < flat.size(); i += 3)
+    out.emplace_back(flat[i], flat[i + 1], flat[i + 2]);
   return out;
+}
+
+std::vector<Eigen::Vector3d> PolynomialTrajectoryParams::positions() const {
+  return WaypointPositions(positions_W);
 }
 
 const ParamSchema& PolynomialTrajectoryParams::Schema() {

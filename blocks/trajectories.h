@@ -70,6 +70,10 @@ enum class InteriorWaypoints {
   kRest,  ///< at rest at each (velocity, acceleration and jerk zero)
 };
 
+/// Waypoint positions given flat (x0, y0, z0, x1, ...), as vectors; a
+/// trailing partial triple is left out (the params' rules refuse it).
+std::vector<Eigen::Vector3d> WaypointPositions(const Eigen::VectorXd& flat);
+
 /// Minimum-snap piecewise polynomials (degree 7 per segment) through
 /// waypoints at given times, at rest at the first and last waypoint; or,
 /// `closed`, a loop flown again and again (the last waypoint is the first,

@@ -315,10 +315,7 @@ const ParamSchema& StepReferenceParams::Schema() {
 }
 
 std::vector<Eigen::Vector3d> MinimumJerkTrajectoryParams::positions() const {
-  std::vector<Eigen::Vector3d> out;
-  for (Eigen::Index i = 0; i + 2 < positions_W.size(); i += 3)
-    out.emplace_back(positions_W[i], positions_W[i + 1], positions_W[i + 2]);
-  return out;
+  return WaypointPositions(positions_W);
 }
 
 const ParamSchema& MinimumJerkTrajectoryParams::Schema() {
