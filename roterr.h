@@ -52,6 +52,7 @@
 #include "roterr/blocks/attitude_controller.h"
 #include "roterr/blocks/environment.h"
 #include "roterr/blocks/metric_block.h"
+#include "roterr/blocks/firmware_controllers.h"
 #include "roterr/blocks/flip_maneuver.h"
 #include "roterr/blocks/mixer.h"
 #include "roterr/blocks/mixer_math.h"

@@ -13,6 +13,7 @@
 #include "roterr/blocks/position_controller.h"
 #include "roterr/blocks/reference_sources.h"
 #include "roterr/blocks/trajectories.h"
+#include "roterr/blocks/firmware_controllers.h"
 #include "roterr/blocks/flip_maneuver.h"
 #include "roterr/blocks/rotation_metrics.h"
 #include "roterr/framework/errors.h"
@@ -556,6 +557,48 @@ void AddControllers(BlockRegistry& r) {
         return std::make_unique<AttitudeController>(p);
       });
   r.AddAlias("attitude_controller", "AttitudeController");
+  r.Add<Px4AttitudeControllerParams>(
+      "px4_attitude_controller",
+      "PX4's attitude stage (mc_att_control): tilt first, yaw_weight of the yaw, "
+      "2 sin(theta/2) quaternion error times per-axis gains, rate limits; puts out the "
+      "body-rate set point w_sp_B for a rate_controller. Default gains: the paper's by the "
+      "tuning rule (docs/controllers.md).",
+      [](const Px4AttitudeControllerParams& p) {
+        return std::make_unique<Px4AttitudeController>(p);
+      });
+  r.AddAlias("px4_attitude_controller", "Px4AttitudeController");
+  r.Add<RateControllerParams>(
+      "rate_controller",
+      "A body-rate PID at its own period (PX4's rate_control): feedforward, derivative on "
+      "the measured rate with a low-pass, integral limit and anti-windup; torque J alpha. "
+      "In a diagram file inertia_kgm2 follows the vehicle section.",
+      [](const RateControllerParams& p) { return std::make_unique<RateController>(p); });
+  r.AddAlias("rate_controller", "RateController");
+  r.Add<MellingerAttitudeControllerParams>(
+      "mellinger_attitude_controller",
+      "The Crazyflie's Mellinger controller: e_R = vee(R_d^T R - R^T R_d) (no 1/2), "
+      "tau = J (-kR e_R - kw (w - w_des) - ki int e_R), no feedforward.",
+      [](const MellingerAttitudeControllerParams& p) {
+        return std::make_unique<MellingerAttitudeController>(p);
+      });
+  r.AddAlias("mellinger_attitude_controller", "MellingerAttitudeController");
+  r.Add<BrescianiniAttitudeControllerParams>(
+      "brescianini_attitude_controller",
+      "Brescianini, Hehn and D'Andrea's quaternion controller (the Crazyflie's): tilt and "
+      "yaw errors apart with their own time constants, then a first-order rate loop; the "
+      "large-rotation heuristic as an option.",
+      [](const BrescianiniAttitudeControllerParams& p) {
+        return std::make_unique<BrescianiniAttitudeController>(p);
+      });
+  r.AddAlias("brescianini_attitude_controller", "BrescianiniAttitudeController");
+  r.Add<LeeAttitudeControllerParams>(
+      "lee_attitude_controller",
+      "Lee, Leok and McClamroch's geometric attitude control: metric A's error with the "
+      "full feedforward, tau = J (-kR e_R - kw e_w - w x w_des + alpha_des) + w x J w.",
+      [](const LeeAttitudeControllerParams& p) {
+        return std::make_unique<LeeAttitudeController>(p);
+      });
+  r.AddAlias("lee_attitude_controller", "LeeAttitudeController");
   BlockType& mixer = r.Add<MixerBlockParams>(
       "mixer",
       "Thrust and body torque to the four rotor thrusts through the vehicle's "

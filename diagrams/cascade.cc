@@ -38,6 +38,12 @@ void CascadeConfig::Validate() const {
 }
 
 Cascade BuildCascade(const CascadeConfig& cfg) {
+  if (cfg.controller != "paper")
+    throw InputError("BuildCascade builds the paper's controller (a metric and "
+                     "attitude_controller), not '" + cfg.controller +
+                     "': load a paper diagram with the override {\"controller\", \"type\", \"" +
+                     cfg.controller + "\"} (--set controller.type=" + cfg.controller +
+                     "; docs/controllers.md)");
   cfg.Validate();
   DiagramBuilder b;
   const ReferenceConfig& r = cfg.reference;

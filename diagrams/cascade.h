@@ -57,6 +57,11 @@ struct CascadeConfig {
   /// several threads each get their own block.
   MetricFactory custom_metric;
   PositionControllerParams position;
+  /// The attitude controller: "paper" (the metric and AttitudeController,
+  /// the only one BuildCascade builds) or, in what CascadeConfigOf reads
+  /// from a diagram, the controller.type it was set to (px4, mellinger,
+  /// brescianini, lee; docs/controllers.md).
+  std::string controller = "paper";
   /// Gains and limits; inertia is taken from `vehicle`.
   AttitudeControllerParams attitude;
   /// Thrust mode and limits; mass and gravity are taken from `vehicle`.

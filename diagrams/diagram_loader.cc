@@ -4,6 +4,9 @@
 // strict_json's; writing is diagram_saver.cc's.
 #include "roterr/diagrams/diagram_loader.h"
 
+#include "roterr/blocks/attitude_controller.h"
+#include "roterr/blocks/firmware_controllers.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -93,8 +96,23 @@ class Loader {
     return spec_.simulation;
   }
 
-  DiagramSpec Load(const json& root) {
+  DiagramSpec Load(const json& file_root) {
     spec_.file = file_;
+    // --set controller.type=NAME rewrites the file's paper controller
+    // (metric -> attitude_controller) before anything is read.
+    json swapped;
+    const json* root_ptr = &file_root;
+    for (const DiagramOverride& o : override_order_) {
+      if (o.block != kControllerName) continue;
+      if (o.key != "type")
+        Fail(o.origin(), "'controller' takes only type (controller.type=" +
+                             JoinNames(ControllerNames()) + "); set the controller's own "
+                             "parameters on its block, e.g. attitude_controller.yaw_weight");
+      if (root_ptr == &file_root) swapped = file_root;
+      root_ptr = &swapped;
+      SwapController(&swapped, OverrideValue(o), o.origin());
+    }
+    const json& root = *root_ptr;
     if (!root.is_object()) Fail("/", "a diagram file holds one JSON object, not " + JsonKind(root));
     const json& format = Required(root, "format", "", "\"" + std::string(kDiagramFormat) + "\"");
     if (!format.is_string() || format.get<std::string>() != kDiagramFormat)
@@ -128,6 +146,7 @@ class Loader {
     if (const json* e = Optional(root, "exports")) ReadExports(*e);
     ReadSimulation(Optional(root, "simulation"));
     ReadLog(Optional(root, "log"));
+    CheckLoopRates();
     return std::move(spec_);
   }
 
@@ -192,6 +211,210 @@ class Loader {
     return j;
   }
 
+  // --- the controller swap (docs/controllers.md)
+
+  // The "from" and "to" of connection `c` as written (either form); empty
+  // when it is neither form (ReadConnections reports it).
+  static std::pair<std::string, std::string> Ends(const json& c) {
+    auto text = [](const json* j) { return j && j->is_string() ? j->get<std::string>() : ""; };
+    if (c.is_array() && c.size() == 2) return {text(&c[0]), text(&c[1])};
+    if (c.is_object())
+      return {text(c.contains("from") ? &c["from"] : nullptr),
+              text(c.contains("to") ? &c["to"] : nullptr)};
+    return {"", ""};
+  }
+
+  // The paper's gains as the file's attitude_controller gives them (its
+  // defaults where it does not), checked like the block would check them.
+  PaperAttitudeGains GainsOf(const json& block, const std::string& path) const {
+    PaperAttitudeGains g;
+    const json* params = Optional(block, "params");
+    if (params == nullptr || !params->is_object()) return g;
+    BlockParams p = BlockParams::Of(AttitudeControllerParams{});
+    std::vector<Entry> entries;
+    for (const char* key : {"kR_per_s2", "kw_per_s"})
+      if (const json* v = Optional(*params, key))
+        entries.push_back({key, *v, Join(path + "/params", key)});
+    std::vector<std::pair<std::string, std::string>> given;
+    ApplyEntries(entries, &p, nullptr, "block 'attitude_controller' (attitude_controller)",
+                 &given);
+    const auto& a = p.get<AttitudeControllerParams>();
+    for (int i = 0; i < 3; ++i)
+      if (!(a.kR_per_s2[i] > 0) || !(a.kw_per_s[i] > 0))
+        Fail(given.empty() ? path : given.front().second,
+             "the tuning rule of controller.type needs positive attitude gains; "
+             "kR_per_s2 and kw_per_s are " + Show(json(std::vector<double>(
+                 a.kR_per_s2.data(), a.kR_per_s2.data() + 3))) + " and " +
+             Show(json(std::vector<double>(a.kw_per_s.data(), a.kw_per_s.data() + 3))));
+    g.kR_per_s2 = a.kR_per_s2;
+    g.kw_per_s = a.kw_per_s;
+    return g;
+  }
+
+  static json Array(const Eigen::Vector3d& v) { return json::array({v[0], v[1], v[2]}); }
+
+  void SwapController(json* root, const json& value, const std::string& where) const {
+    const std::vector<std::string>& names = ControllerNames();
+    if (!value.is_string() ||
+        std::find(names.begin(), names.end(), value.get<std::string>()) == names.end())
+      Fail(where, "unknown controller " + Show(value) + "; controllers are: " +
+                      JoinNames(names) + " (docs/controllers.md)");
+    const std::string name = value.get<std::string>();
+    if (name == "paper") return;
+    if (!root->is_object() || !root->contains("blocks") || !(*root)["blocks"].is_array())
+      return;  // Load reports what is wrong with the file itself
+    json& blocks = (*root)["blocks"];
+    const std::string kAc = "attitude_controller";
+    size_t ac = blocks.size();
+    for (size_t i = 0; i < blocks.size(); ++i) {
+      const json& b = blocks[i];
+      if (b.is_object() && b.contains("name") && b["name"] == kAc) ac = i;
+      if (b.is_object() && b.contains("name") && b["name"] == "rate_controller" &&
+          name == "px4")
+        Fail(where, "controller.type=px4 adds a block 'rate_controller', and " +
+                        Join("/blocks", i) + " already has that name");
+    }
+    if (ac == blocks.size())
+      Fail(where, "controller.type replaces the paper's block 'attitude_controller' "
+                  "(with the metric in front of it); this diagram has no block of that name");
+    const std::string ac_path = Join("/blocks", ac);
+    json& block = blocks[ac];
+    const std::string type = block.contains("type") && block["type"].is_string()
+                                 ? block["type"].get<std::string>()
+                                 : "";
+    const BlockType* t = registry_->Find(type);
+    if (t == nullptr || t->name != "attitude_controller")
+      Fail(where, "controller.type replaces a block 'attitude_controller' of type "
+                  "attitude_controller; " + ac_path + " is of type " + Show(block["type"]));
+    const PaperAttitudeGains gains = GainsOf(block, ac_path);
+    json kept = json::object();  // what the new torque block takes over
+    if (const json* p = Optional(block, "params"); p && p->is_object())
+      for (const char* key : {"max_torque_norm_Nm", "inertia_kgm2"})
+        if (const json* v = Optional(*p, key)) kept[key] = *v;
+
+    if (!root->contains("connections") || !(*root)["connections"].is_array())
+      Fail(where, "controller.type rewires the metric's inputs to the new controller; "
+                  "this diagram has no \"connections\"");
+    json& connections = (*root)["connections"];
+    std::string metric;
+    for (const json& c : connections)
+      if (Ends(c).second == kAc + ".e_R_B") metric = Ends(c).first.substr(0, Ends(c).first.find('.'));
+    if (metric.empty())
+      Fail(where, "controller.type takes the attitudes from the metric wired into "
+                  "attitude_controller.e_R_B; that input is not connected");
+    std::string R_WB, R_WD, w_B;
+    for (const json& c : connections) {
+      const auto [from, to] = Ends(c);
+      if (to == metric + ".R_WB") R_WB = from;
+      if (to == metric + ".R_WD") R_WD = from;
+      if (to == kAc + ".w_B") w_B = from;
+    }
+    if (R_WB.empty() || R_WD.empty() || w_B.empty())
+      Fail(where, "controller.type needs " + metric + ".R_WB, " + metric + ".R_WD and " +
+                      kAc + ".w_B connected; " +
+                      (R_WB.empty() ? metric + ".R_WB" : R_WD.empty() ? metric + ".R_WD"
+                                                                     : kAc + ".w_B") +
+                      " is not");
+    // The metric stays, as an observer: its e_R is logged as before, and
+    // drives nothing.
+    json rewired = json::array();
+    const std::string torque_from = name == "px4" ? "rate_controller.torque_Nm_B"
+                                                  : kAc + ".torque_Nm_B";
+    for (const json& c : connections) {
+      const auto [from, to] = Ends(c);
+      if (to == kAc + ".e_R_B") continue;
+      if (name == "px4" && to == kAc + ".alpha_des_B") continue;  // PX4 has no such input
+      if (from == kAc + ".torque_Nm_B") {
+        rewired.push_back(json::array({torque_from, to}));
+        continue;
+      }
+      rewired.push_back(c);
+    }
+    rewired.push_back(json::array({R_WB, kAc + ".R_WB"}));
+    rewired.push_back(json::array({R_WD, kAc + ".R_WD"}));
+    json params = json::object();
+    json rate_block;
+    std::string new_type;
+    if (name == "px4") {
+      new_type = "px4_attitude_controller";
+      params["gain_per_s"] = Array(TunedPx4(gains).gain_per_s);
+      json rate = kept;
+      rate["kp_per_s"] = Array(TunedRate(gains).kp_per_s);
+      rate_block = json{{"name", "rate_controller"},
+                        {"type", "rate_controller"},
+                        {"description", "added by controller.type=px4: PX4's rate loop, "
+                                        "tuned to the file's attitude gains"},
+                        {"params", rate}};
+      rewired.push_back(json::array({kAc + ".w_sp_B", "rate_controller.w_sp_B"}));
+      rewired.push_back(json::array({w_B, "rate_controller.w_B"}));
+    } else {
+      params = kept;
+      if (name == "mellinger") {
+        new_type = "mellinger_attitude_controller";
+        const auto m = TunedMellinger(gains);
+        params["kR_per_s2"] = Array(m.kR_per_s2);
+        params["kw_per_s"] = Array(m.kw_per_s);
+      } else if (name == "brescianini") {
+        new_type = "brescianini_attitude_controller";
+        const auto b = TunedBrescianini(gains);
+        params["tau_tilt_s"] = b.tau_tilt_s;
+        params["tau_yaw_s"] = b.tau_yaw_s;
+        params["tau_rate_tilt_s"] = b.tau_rate_tilt_s;
+        params["tau_rate_yaw_s"] = b.tau_rate_yaw_s;
+      } else {
+        new_type = "lee_attitude_controller";
+        const auto l = TunedLee(gains);
+        params["kR_per_s2"] = Array(l.kR_per_s2);
+        params["kw_per_s"] = Array(l.kw_per_s);
+      }
+    }
+    block = json{{"name", kAc},
+                 {"type", new_type},
+                 {"description", "set by controller.type=" + name +
+                                     ", tuned to the file's attitude gains by the rule of "
+                                     "docs/controllers.md"},
+                 {"params", params}};
+    // (After the last use of `block`: inserting moves the blocks.)
+    if (!rate_block.is_null())
+      blocks.insert(blocks.begin() + static_cast<long>(ac) + 1, rate_block);
+    connections = rewired;
+    // Logs and exports of the old torque read the new one.
+    if (name == "px4") {
+      auto retarget = [&](json& j) {
+        if (j.is_string() && j.get<std::string>() == kAc + ".torque_Nm_B") j = torque_from;
+      };
+      if (root->contains("log") && (*root)["log"].is_object() &&
+          (*root)["log"].contains("signals") && (*root)["log"]["signals"].is_array())
+        for (json& sig : (*root)["log"]["signals"]) {
+          retarget(sig);
+          if (sig.is_object() && sig.contains("from")) retarget(sig["from"]);
+        }
+      if (root->contains("exports") && (*root)["exports"].is_object() &&
+          (*root)["exports"].contains("outputs") && (*root)["exports"]["outputs"].is_object())
+        for (auto& [k, v] : (*root)["exports"]["outputs"].items()) retarget(v);
+    }
+  }
+
+  // A rate loop fed by an attitude stage must run at least as fast.
+  void CheckLoopRates() const {
+    for (const ConnectionSpec& c : spec_.connections) {
+      const std::string from = c.from.substr(0, c.from.find('.'));
+      const std::string to = c.to.substr(0, c.to.find('.'));
+      const BlockSpec* a = spec_.FindBlock(from);
+      const BlockSpec* r = spec_.FindBlock(to);
+      if (a == nullptr || r == nullptr || a->type->name != "px4_attitude_controller" ||
+          r->type->name != "rate_controller")
+        continue;
+      const double T_att = a->params.get<Px4AttitudeControllerParams>().period_s;
+      const double T_rate = r->params.get<RateControllerParams>().period_s;
+      if (T_att > 0 && T_rate > T_att)
+        Fail(r->WhereIs("period_s"),
+             "block '" + r->name + "' (rate_controller): period_s (" + Show(json(T_rate)) +
+                 " s) is longer than the period_s of its attitude stage '" + a->name + "' (" +
+                 Show(json(T_att)) + " s); the rate loop must run at least as fast");
+    }
+  }
+
   // --- blocks
 
   void ReadBlockNames(const json& blocks) {
@@ -203,10 +426,11 @@ class Loader {
                                       path + "/name");
       if (const std::string problem = NameProblem(name); !problem.empty())
         Fail(path + "/name", "block name '" + Printable(name) + "' " + problem);
-      if (name == kLogBlockName || name == kSimulationName || name == kVehicleName)
+      if (name == kLogBlockName || name == kSimulationName || name == kVehicleName ||
+          name == kControllerName)
         Fail(path + "/name", "block name '" + name +
                                  "' is reserved (the \"log\" section's logger, "
-                                 "--set simulation.<key> and --set vehicle.<key>)");
+                                 "--set simulation.<key>, vehicle.<key> and controller.type)");
       auto [it, fresh] = first.emplace(name, path);
       if (!fresh) Fail(path + "/name", "duplicate block name '" + name + "' (also " +
                                            it->second + ")");
@@ -216,13 +440,14 @@ class Loader {
 
   void CheckOverrideTargets() const {
     for (const DiagramOverride& o : override_order_) {
-      if (o.block == kSimulationName || o.block == kLogBlockName || o.block == kVehicleName)
+      if (o.block == kSimulationName || o.block == kLogBlockName || o.block == kVehicleName ||
+          o.block == kControllerName)
         continue;
       bool found = false;
       for (const auto& n : names_) found = found || n == o.block;
       if (!found)
         Fail(o.origin(), "no block named '" + o.block + "'; blocks are: " +
-                             JoinNames(names_) + " (and vehicle, simulation, log)");
+                             JoinNames(names_) + " (and vehicle, simulation, log, controller)");
     }
   }
 

@@ -143,6 +143,8 @@ struct DiagramSpec {
 inline constexpr const char* kLogBlockName = "log";
 inline constexpr const char* kSimulationName = "simulation";
 inline constexpr const char* kVehicleName = "vehicle";
+/// --set controller.type=NAME swaps the paper controller (docs/controllers.md).
+inline constexpr const char* kControllerName = "controller";
 
 struct BuildOptions {
   /// Called after the file's blocks, connections and logger are added and

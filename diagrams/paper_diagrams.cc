@@ -99,8 +99,16 @@ CascadeConfig CascadeConfigOf(const DiagramSpec& spec) {
                    .params.get<PositionControllerParams>();
   c.command = Block(spec, "attitude_command", {"attitude_command"})
                   .params.get<AttitudeCommandParams>();
-  c.attitude = Block(spec, "attitude_controller", {"attitude_controller"})
-                   .params.get<AttitudeControllerParams>();
+  const BlockSpec& attitude = Block(
+      spec, "attitude_controller",
+      {"attitude_controller", "px4_attitude_controller", "mellinger_attitude_controller",
+       "brescianini_attitude_controller", "lee_attitude_controller"});
+  if (attitude.type->name == "attitude_controller") {
+    c.attitude = attitude.params.get<AttitudeControllerParams>();
+  } else {
+    // px4_attitude_controller -> px4, and so on (controller.type's names).
+    c.controller = attitude.type->name.substr(0, attitude.type->name.find('_'));
+  }
   const BlockSpec& plant =
       Block(spec, "plant", {"simbody_quadrotor_plant", "rigid_body_quadrotor_plant"});
   const auto& pp = plant.params.get<QuadrotorPlantBlockParams>();
@@ -157,7 +165,7 @@ CascadeRun RunCascadeDiagram(const DiagramSpec& spec) {
     // Among many runs in parallel, say which one: the file and the types
     // of its metric and plant (what reproduce and sweeps switch).
     std::string which = spec.file;
-    for (const char* name : {"metric", "plant"})
+    for (const char* name : {"metric", "attitude_controller", "plant"})
       if (const BlockSpec* b = spec.FindBlock(name))
         which += std::string(which == spec.file ? " (" : ", ") + name + " " + b->type->name;
     if (which != spec.file) which += ")";

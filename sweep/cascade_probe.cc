@@ -82,7 +82,14 @@ CascadeProbe::CascadeProbe(const DiagramSpec& d, const Diagram& diagram, const C
     throw InputError(d.file + ": the sweep measures need a quadrotor plant (a block such as "
                               "rigid_body_quadrotor_plant or simbody_quadrotor_plant); the "
                               "diagram has none");
-  attitude_controller_ = BlockOfType(d, {"attitude_controller"}, "attitude controller").name;
+  // The block whose torque goes to the mixer: the paper's attitude
+  // controller, a firmware controller in its place, or PX4's rate loop.
+  attitude_controller_ = BlockOfType(d,
+                                     {"attitude_controller", "mellinger_attitude_controller",
+                                      "brescianini_attitude_controller",
+                                      "lee_attitude_controller", "rate_controller"},
+                                     "attitude controller")
+                             .name;
   const BlockSpec& mixer = BlockOfType(d, {"mixer"}, "mixer");
   p_i_ = index_of(plant_, "position_W");
   R_i_ = index_of(plant_, "R_WB");
@@ -91,6 +98,17 @@ CascadeProbe::CascadeProbe(const DiagramSpec& d, const Diagram& diagram, const C
   // attitude command's, or a manoeuvre's between them, such as a flip);
   // the commanded thrust is that block's thrust_N.
   std::string R_WD = attitude_command_ + ".R_WD";
+  // A controller that compares the attitudes itself (docs/controllers.md)
+  // is wired to R_WD directly.
+  for (const ConnectionSpec& c : d.connections) {
+    const BlockSpec* to = d.FindBlock(c.to.substr(0, c.to.find('.')));
+    if (to != nullptr && c.to.substr(c.to.find('.') + 1) == "R_WD" &&
+        (to->type->name == "px4_attitude_controller" ||
+         to->type->name == "mellinger_attitude_controller" ||
+         to->type->name == "brescianini_attitude_controller" ||
+         to->type->name == "lee_attitude_controller"))
+      R_WD = c.from;
+  }
   for (const ConnectionSpec& c : d.connections)
     if (c.to == attitude_controller_ + ".e_R_B") {
       const std::string metric = c.from.substr(0, c.from.find('.'));

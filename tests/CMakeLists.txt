@@ -32,6 +32,7 @@ roterr_add_test(blocks_test blocks/rotation_metrics_test.cc
   blocks/quadrotor_params_test.cc blocks/mixer_math_test.cc
   blocks/controller_blocks_test.cc
   blocks/trajectories_test.cc
+  blocks/firmware_controllers_test.cc
   blocks/metric_block_test.cc
   blocks/environment_test.cc
   LIBS roterr::blocks)
@@ -58,7 +59,7 @@ roterr_add_test(diagram_files_test framework/block_registry_test.cc
   diagrams/block_types_test.cc diagrams/diagram_loader_test.cc
   diagrams/paper_diagrams_test.cc diagrams/custom_metric_test.cc
   diagrams/vehicle_section_test.cc diagrams/caching_test.cc diagrams/param_effect_test.cc
-  diagrams/exact_tracking_test.cc
+  diagrams/exact_tracking_test.cc diagrams/controller_swap_test.cc
   LIBS roterr::diagrams)
 # custom_metric_test flies the docs' example metric (soft_yaw_metric.h).
 target_include_directories(diagram_files_test PRIVATE ${PROJECT_SOURCE_DIR}/docs/examples)

@@ -27,7 +27,8 @@ std::vector<ParamValue> Candidates(const ParamField& f, const ParamValue& v) {
     case ParamKind::kReal: {
       const double x = std::get<double>(v);
       // Small and large ones too, so that a limit comes into play.
-      for (double c : {x * 1.37 + 0.11, x * 0.61, x + 1, 0.5, x - 0.3, x * 0.01, x * 100 + 10})
+      for (double c : {x * 1.37 + 0.11, x * 0.61, x + 1, 0.5, x - 0.3, x * 0.01, x * 100 + 10,
+                       x * 1e-4})
         out.push_back(c);
       break;
     }
@@ -51,6 +52,7 @@ std::vector<ParamValue> Candidates(const ParamField& f, const ParamValue& v) {
       }
       out.push_back(a);
       out.push_back(b);
+      out.push_back(Eigen::VectorXd(x * 0.01));  // a limit that comes into play
       break;
     }
     case ParamKind::kMatrix: {
@@ -140,6 +142,16 @@ TEST(ParamEffectTest, EveryTunableParameterTakesEffectAndEveryStructuralOneIsRef
   for (const char* f : {"inertia_kgm2", "arm_length_m", "arm_angle_rad", "rotor_thrust_max_N"})
     no_visible_effect.insert(std::string("flip_maneuver.") + f);
   no_visible_effect.insert("metric_tilt_prioritized_sin.a_yaw");
+  // The rate loop's (and Mellinger's) integral and derivative gains are zero by default (the
+  // tuning rule matches the PD part), so their limit and filter show only
+  // with them on; constant inputs give no derivative. The Brescianini
+  // heuristic is off by default and acts only above 12 rad/s.
+  // firmware_controllers_test covers each of them.
+  for (const char* f : {"kd", "d_cutoff_hz", "integrator_limit_radps2"})
+    no_visible_effect.insert(std::string("rate_controller.") + f);
+  no_visible_effect.insert("mellinger_attitude_controller.integral_limit_s");
+  for (const char* f : {"large_rotation_heuristic", "heuristic_rate_radps"})
+    no_visible_effect.insert(std::string("brescianini_attitude_controller.") + f);
   int tunable = 0, structural = 0, blocks = 0;
   std::set<std::string> unchanged;
   for (int t = 0; t < registry.size(); ++t) {
