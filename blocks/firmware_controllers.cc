@@ -1,9 +1,8 @@
 #include "roterr/blocks/firmware_controllers.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Cholesky>
 
 #include "roterr/blocks/rotation_metrics.h"
 
@@ -70,8 +69,8 @@ const ParamSchema& Px4AttitudeControllerParams::Schema() {
                    {"none", Px4YawFeedforward::kNone}},
                   "desired motion added to the set point: the yaw rate about world z "
                   "(PX4), all of w_des_B, or none")
-          .Real("period_s", &P::period_s, "s",
-                "the stage's period (0: every evaluation)", NonNegative())
+          .Real("period_s", &P::period_s, "s", "the stage's period (0: every evaluation)",
+                NonNegative())
           .Structural()
           .Build();
   return s;
@@ -98,8 +97,7 @@ Px4AttitudeController::Px4AttitudeController(const Px4AttitudeControllerParams& 
     SetUnit(DeclareVectorOutputPort("w_sp_B", 3, &Px4AttitudeController::CalcSetpoint,
                                     PortDeps::All(), kXyz),
             units::kRadianPerSecond);
-    DeclareVectorOutputPort("e_R_B", 3, &Px4AttitudeController::CalcError, PortDeps::All(),
-                            kXyz);
+    DeclareVectorOutputPort("e_R_B", 3, &Px4AttitudeController::CalcError, PortDeps::All(), kXyz);
   }
 }
 
@@ -140,8 +138,11 @@ void Px4AttitudeController::Compute(const Px4AttitudeControllerParams& p,
       w_sp += R_WB.transpose().col(2) * yaw_rate;
       break;
     }
-    case Px4YawFeedforward::kBodyRate: w_sp += w_des_B; break;
-    case Px4YawFeedforward::kNone: break;
+    case Px4YawFeedforward::kBodyRate:
+      w_sp += w_des_B;
+      break;
+    case Px4YawFeedforward::kNone:
+      break;
   }
   *w_sp_B = w_sp.cwiseMax(-p.rate_limit_radps).cwiseMin(p.rate_limit_radps);
   *e_B = e;
@@ -149,22 +150,22 @@ void Px4AttitudeController::Compute(const Px4AttitudeControllerParams& p,
 
 void Px4AttitudeController::CalcSetpoint(const LeafContext& c, VectorOut w_sp_B) const {
   Eigen::Vector3d w_sp, e;
-  Compute(c.params<Px4AttitudeControllerParams>(), R_WB_->EvalRotation(c),
-          R_WD_->EvalRotation(c), w_des_->EvalFixed<3>(c), &w_sp, &e);
+  Compute(c.params<Px4AttitudeControllerParams>(), R_WB_->EvalRotation(c), R_WD_->EvalRotation(c),
+          w_des_->EvalFixed<3>(c), &w_sp, &e);
   Eigen::Map<Eigen::Vector3d>(w_sp_B.data()) = w_sp;
 }
 
 void Px4AttitudeController::CalcError(const LeafContext& c, VectorOut e_B) const {
   Eigen::Vector3d w_sp, e;
-  Compute(c.params<Px4AttitudeControllerParams>(), R_WB_->EvalRotation(c),
-          R_WD_->EvalRotation(c), w_des_->EvalFixed<3>(c), &w_sp, &e);
+  Compute(c.params<Px4AttitudeControllerParams>(), R_WB_->EvalRotation(c), R_WD_->EvalRotation(c),
+          w_des_->EvalFixed<3>(c), &w_sp, &e);
   Eigen::Map<Eigen::Vector3d>(e_B.data()) = e;
 }
 
 void Px4AttitudeController::Sample(const LeafContext& c, VectorOut next) const {
   Eigen::Vector3d w_sp, e;
-  Compute(c.params<Px4AttitudeControllerParams>(), R_WB_->EvalRotation(c),
-          R_WD_->EvalRotation(c), w_des_->EvalFixed<3>(c), &w_sp, &e);
+  Compute(c.params<Px4AttitudeControllerParams>(), R_WB_->EvalRotation(c), R_WD_->EvalRotation(c),
+          w_des_->EvalFixed<3>(c), &w_sp, &e);
   Eigen::Map<Eigen::Vector3d>(next.data()) = w_sp;
   Eigen::Map<Eigen::Vector3d>(next.data() + 3) = e;
 }
@@ -173,8 +174,8 @@ const ParamSchema& RateControllerParams::Schema() {
   using P = RateControllerParams;
   static const ParamSchema s =
       ParamSchemaBuilder<P>("RateControllerParams")
-          .Vector("kp_per_s", &P::kp_per_s, "1/s",
-                  "angular acceleration per rad/s of rate error", Positive())
+          .Vector("kp_per_s", &P::kp_per_s, "1/s", "angular acceleration per rad/s of rate error",
+                  Positive())
           .Vector("ki_per_s2", &P::ki_per_s2, "1/s^2", "integral gain", NonNegative())
           .Vector("kd", &P::kd, "-", "gain on the measured rate's derivative", NonNegative())
           .Vector("kff_per_s", &P::kff_per_s, "1/s", "feedforward of the rate set point",
@@ -223,8 +224,7 @@ void RateController::Sample(const LeafContext& c, VectorOut next) const {
   Eigen::Vector3d d = Eigen::Vector3d::Zero();
   if (started) {
     const Eigen::Vector3d raw = (w - w_prev) / T;
-    const double k =
-        p.d_cutoff_hz > 0 ? 1.0 - std::exp(-2.0 * M_PI * p.d_cutoff_hz * T) : 1.0;
+    const double k = p.d_cutoff_hz > 0 ? 1.0 - std::exp(-2.0 * M_PI * p.d_cutoff_hz * T) : 1.0;
     d = d_prev + k * (raw - d_prev);
   }
   Eigen::Vector3d e = w_sp - w;
@@ -257,13 +257,12 @@ const ParamSchema& MellingerAttitudeControllerParams::Schema() {
   using P = MellingerAttitudeControllerParams;
   static const ParamSchema s =
       ParamSchemaBuilder<P>("MellingerAttitudeControllerParams")
-          .Vector("kR_per_s2", &P::kR_per_s2, "1/s^2",
-                  "gain on e_R = vee(R_d^T R - R^T R_d)", NonNegative())
-          .Vector("kw_per_s", &P::kw_per_s, "1/s", "gain on w - w_des", NonNegative())
-          .Vector("ki_per_s3", &P::ki_per_s3, "1/s^3", "gain on the integral of e_R",
+          .Vector("kR_per_s2", &P::kR_per_s2, "1/s^2", "gain on e_R = vee(R_d^T R - R^T R_d)",
                   NonNegative())
-          .Vector("integral_limit_s", &P::integral_limit_s, "s",
-                  "the integral's limit per axis", NonNegative())
+          .Vector("kw_per_s", &P::kw_per_s, "1/s", "gain on w - w_des", NonNegative())
+          .Vector("ki_per_s3", &P::ki_per_s3, "1/s^3", "gain on the integral of e_R", NonNegative())
+          .Vector("integral_limit_s", &P::integral_limit_s, "s", "the integral's limit per axis",
+                  NonNegative())
           .Matrix("inertia_kgm2", &P::inertia_kgm2, "kg m^2", "vehicle inertia J (body frame)")
           .FromVehicle()
           .Real("max_torque_norm_Nm", &P::max_torque_norm_Nm, "N m",
@@ -287,13 +286,13 @@ MellingerAttitudeController::MellingerAttitudeController(
   SetUnit(*w_, units::kRadianPerSecond);
   SetUnit(*w_des_, units::kRadianPerSecond);
   SetUnit(*alpha_des_, units::kRadianPerSecond2);
-  DeclareContinuousState(Eigen::VectorXd::Zero(3), {"integral_e_R_x", "integral_e_R_y",
-                                                    "integral_e_R_z"});
+  DeclareContinuousState(Eigen::VectorXd::Zero(3),
+                         {"integral_e_R_x", "integral_e_R_y", "integral_e_R_z"});
   SetUnit(DeclareVectorOutputPort("torque_Nm_B", 3, &MellingerAttitudeController::CalcTorque,
                                   PortDeps::All(), kXyz),
           units::kNewtonMeter);
-  DeclareVectorOutputPort("e_R_B", 3, &MellingerAttitudeController::CalcError,
-                          PortDeps::All(), kXyz);
+  DeclareVectorOutputPort("e_R_B", 3, &MellingerAttitudeController::CalcError, PortDeps::All(),
+                          kXyz);
 }
 
 Eigen::Vector3d MellingerAttitudeController::Error(const Eigen::Matrix3d& R_WB,
@@ -312,13 +311,12 @@ void MellingerAttitudeController::CalcTorque(const LeafContext& c, VectorOut tau
   const Eigen::Vector3d I = Eigen::Vector3d(c.continuous_state().head<3>())
                                 .cwiseMax(-p.integral_limit_s)
                                 .cwiseMin(p.integral_limit_s);
-  const Eigen::Vector3d alpha = -p.kR_per_s2.cwiseProduct(e_R) -
-                                p.kw_per_s.cwiseProduct(w_->EvalFixed<3>(c) -
-                                                        w_des_->EvalFixed<3>(c)) -
-                                p.ki_per_s3.cwiseProduct(I);
+  const Eigen::Vector3d alpha =
+      -p.kR_per_s2.cwiseProduct(e_R) -
+      p.kw_per_s.cwiseProduct(w_->EvalFixed<3>(c) - w_des_->EvalFixed<3>(c)) -
+      p.ki_per_s3.cwiseProduct(I);
   (void)alpha_des_;  // the firmware has no acceleration feedforward
-  Eigen::Map<Eigen::Vector3d>(tau.data()) =
-      ClipNorm(p.inertia_kgm2 * alpha, p.max_torque_norm_Nm);
+  Eigen::Map<Eigen::Vector3d>(tau.data()) = ClipNorm(p.inertia_kgm2 * alpha, p.max_torque_norm_Nm);
 }
 
 void MellingerAttitudeController::DoCalcTimeDerivatives(const LeafContext& c,
@@ -339,13 +337,12 @@ const ParamSchema& BrescianiniAttitudeControllerParams::Schema() {
   using P = BrescianiniAttitudeControllerParams;
   static const ParamSchema s =
       ParamSchemaBuilder<P>("BrescianiniAttitudeControllerParams")
-          .Real("tau_tilt_s", &P::tau_tilt_s, "s", "time constant of the tilt error",
-                Positive())
+          .Real("tau_tilt_s", &P::tau_tilt_s, "s", "time constant of the tilt error", Positive())
           .Real("tau_yaw_s", &P::tau_yaw_s, "s", "time constant of the yaw error", Positive())
           .Real("tau_rate_tilt_s", &P::tau_rate_tilt_s, "s",
                 "time constant of the roll and pitch rate loop", Positive())
-          .Real("tau_rate_yaw_s", &P::tau_rate_yaw_s, "s",
-                "time constant of the yaw rate loop", Positive())
+          .Real("tau_rate_yaw_s", &P::tau_rate_yaw_s, "s", "time constant of the yaw rate loop",
+                Positive())
           .Vector("rate_max_radps", &P::rate_max_radps, "rad/s",
                   "the commanded rate is scaled to stay within these", Positive())
           .Bool("large_rotation_heuristic", &P::large_rotation_heuristic,
@@ -353,8 +350,7 @@ const ParamSchema& BrescianiniAttitudeControllerParams::Schema() {
                 "(the firmware's heuristic)")
           .Vector("heuristic_rate_radps", &P::heuristic_rate_radps, "rad/s",
                   "the heuristic's rate per axis", Positive())
-          .Bool("feedforward", &P::feedforward,
-                "add the desired body rate and acceleration")
+          .Bool("feedforward", &P::feedforward, "add the desired body rate and acceleration")
           .Matrix("inertia_kgm2", &P::inertia_kgm2, "kg m^2", "vehicle inertia J (body frame)")
           .FromVehicle()
           .Real("max_torque_norm_Nm", &P::max_torque_norm_Nm, "N m",
@@ -381,8 +377,8 @@ BrescianiniAttitudeController::BrescianiniAttitudeController(
   SetUnit(DeclareVectorOutputPort("torque_Nm_B", 3, &BrescianiniAttitudeController::CalcTorque,
                                   PortDeps::All(), kXyz),
           units::kNewtonMeter);
-  DeclareVectorOutputPort("e_R_B", 3, &BrescianiniAttitudeController::CalcError,
-                          PortDeps::All(), kXyz);
+  DeclareVectorOutputPort("e_R_B", 3, &BrescianiniAttitudeController::CalcError, PortDeps::All(),
+                          kXyz);
 }
 
 Eigen::Vector3d BrescianiniAttitudeController::RateCommand(
@@ -424,16 +420,14 @@ void BrescianiniAttitudeController::CalcTorque(const LeafContext& c, VectorOut t
     for (int i = 0; i < 3; ++i)
       if (w_cmd[i] * w[i] < 0 && std::abs(w[i]) > p.heuristic_rate_radps[i])
         w_cmd[i] = std::copysign(p.rate_max_radps[i], w[i]);
-  const double scale =
-      std::max(1.0, w_cmd.cwiseAbs().cwiseQuotient(p.rate_max_radps).maxCoeff());
+  const double scale = std::max(1.0, w_cmd.cwiseAbs().cwiseQuotient(p.rate_max_radps).maxCoeff());
   w_cmd /= scale;
   Eigen::Vector3d alpha;
   alpha.x() = (w_cmd.x() - w.x()) / p.tau_rate_tilt_s;
   alpha.y() = (w_cmd.y() - w.y()) / p.tau_rate_tilt_s;
   alpha.z() = (w_cmd.z() - w.z()) / p.tau_rate_yaw_s;
   if (p.feedforward) alpha += alpha_des_->EvalFixed<3>(c);
-  Eigen::Map<Eigen::Vector3d>(tau.data()) =
-      ClipNorm(p.inertia_kgm2 * alpha, p.max_torque_norm_Nm);
+  Eigen::Map<Eigen::Vector3d>(tau.data()) = ClipNorm(p.inertia_kgm2 * alpha, p.max_torque_norm_Nm);
 }
 
 // ------------------------------------------------------------------ Lee
@@ -469,13 +463,11 @@ LeeAttitudeController::LeeAttitudeController(const LeeAttitudeControllerParams& 
   SetUnit(DeclareVectorOutputPort("torque_Nm_B", 3, &LeeAttitudeController::CalcTorque,
                                   PortDeps::All(), kXyz),
           units::kNewtonMeter);
-  DeclareVectorOutputPort("e_R_B", 3, &LeeAttitudeController::CalcError, PortDeps::All(),
-                          kXyz);
+  DeclareVectorOutputPort("e_R_B", 3, &LeeAttitudeController::CalcError, PortDeps::All(), kXyz);
 }
 
 void LeeAttitudeController::CalcError(const LeafContext& c, VectorOut e) const {
-  Eigen::Map<Eigen::Vector3d>(e.data()) =
-      MetricA(R_WB_->EvalRotation(c), R_WD_->EvalRotation(c));
+  Eigen::Map<Eigen::Vector3d>(e.data()) = MetricA(R_WB_->EvalRotation(c), R_WD_->EvalRotation(c));
 }
 
 void LeeAttitudeController::CalcTorque(const LeafContext& c, VectorOut tau) const {
@@ -494,8 +486,7 @@ void LeeAttitudeController::CalcTorque(const LeafContext& c, VectorOut tau) cons
 // ---------------------------------------------------------- the rule
 
 const std::vector<std::string>& ControllerNames() {
-  static const std::vector<std::string> names = {"paper", "px4", "mellinger", "brescianini",
-                                                 "lee"};
+  static const std::vector<std::string> names = {"paper", "px4", "mellinger", "brescianini", "lee"};
   return names;
 }
 

@@ -26,7 +26,6 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-
 #include <string>
 #include <vector>
 
@@ -234,13 +233,11 @@ struct BrescianiniAttitudeControllerParams {
 /// At c = 0 (a half-turn tilt) the yaw part is taken as zero.
 class BrescianiniAttitudeController final : public LeafSystem {
  public:
-  explicit BrescianiniAttitudeController(
-      const BrescianiniAttitudeControllerParams& params = {});
+  explicit BrescianiniAttitudeController(const BrescianiniAttitudeControllerParams& params = {});
   std::string type_name() const override { return "BrescianiniAttitudeController"; }
   /// The commanded rate before feedforward, scaling and heuristic.
   static Eigen::Vector3d RateCommand(const BrescianiniAttitudeControllerParams& p,
-                                     const Eigen::Matrix3d& R_WB,
-                                     const Eigen::Matrix3d& R_WD);
+                                     const Eigen::Matrix3d& R_WB, const Eigen::Matrix3d& R_WD);
 
  private:
   void CalcTorque(const LeafContext& c, VectorOut tau) const;

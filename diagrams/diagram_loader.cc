@@ -298,7 +298,8 @@ class Loader {
     json& connections = (*root)["connections"];
     std::string metric;
     for (const json& c : connections)
-      if (Ends(c).second == kAc + ".e_R_B") metric = Ends(c).first.substr(0, Ends(c).first.find('.'));
+      if (const auto [from, to] = Ends(c); to == kAc + ".e_R_B")
+        metric = from.substr(0, from.find('.'));
     if (metric.empty())
       Fail(where, "controller.type takes the attitudes from the metric wired into "
                   "attitude_controller.e_R_B; that input is not connected");

@@ -61,7 +61,7 @@ std::string PaperDiagramPath(const std::string& dir, const ExperimentSpec& e) {
 
 DiagramSpec LoadPaperDiagram(const std::string& dir, const ExperimentSpec& e,
                              MetricId metric, const MetricParams& metric_params,
-                             PlantType plant) {
+                             PlantType plant, const std::string& controller) {
   char a_yaw[40];
   std::snprintf(a_yaw, sizeof(a_yaw), "%.17g", metric_params.a_yaw);
   LoadOptions options;
@@ -70,6 +70,7 @@ DiagramSpec LoadPaperDiagram(const std::string& dir, const ExperimentSpec& e,
       {"metric", "a_yaw", a_yaw},
       {"metric", "d_yaw", metric_params.d_yaw == DYawTerm::kSin ? "sin" : "none"},
       PlantOverride(plant)};
+  if (controller != "paper") options.overrides.push_back({"controller", "type", controller});
   return LoadDiagramFile(PaperDiagramPath(dir, e), options);
 }
 

@@ -18,9 +18,11 @@ std::string PaperDiagramPath(const std::string& dir, const ExperimentSpec& e);
 /// "metric" gets the type of `metric` and `metric_params`, the block
 /// "plant" the type of `plant` (both through load overrides, exactly like
 /// `--set metric.type=... --set plant.type=...`).
+/// With `controller` other than "paper", also --set controller.type=
+/// `controller` (docs/controllers.md): the metric then only observes.
 DiagramSpec LoadPaperDiagram(const std::string& dir, const ExperimentSpec& e,
                              MetricId metric, const MetricParams& metric_params,
-                             PlantType plant);
+                             PlantType plant, const std::string& controller = "paper");
 
 /// The library's built-in copy of the experiment file `<key>.json` (built
 /// from diagrams/paper/ with the library), as it is; with `metric` and

@@ -146,6 +146,12 @@ void SweepRunner::AnalyzePaths(const DiagramSpec& d, const BuiltDiagram& built) 
     for (const std::string& path : a.paths)
       if (path.size() > 5 && path.compare(path.size() - 5, 5, ".type") == 0)
         typed.insert(path.substr(0, path.size() - 5));
+  // controller.type replaces the attitude controller's block (and adds
+  // PX4's rate loop): their parameters vary with it.
+  if (typed.count(kControllerName)) {
+    typed.insert("attitude_controller");
+    typed.insert("rate_controller");
+  }
   for (const SweepAxis& a : spec.axes)
     for (const std::string& path : a.paths) {
       const size_t dot = path.find('.');

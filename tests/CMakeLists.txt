@@ -215,6 +215,12 @@ add_test(NAME tracking_doc
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/update_tracking_doc.py
           --roterr $<TARGET_FILE:roterr> --check)
 set_tests_properties(tracking_doc PROPERTIES TIMEOUT 600)
+# docs/controllers.md's tables and findings against fresh runs of
+# reproduce --controllers and the two controller sweeps (about 40 s).
+add_test(NAME controllers_doc
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/update_controllers_doc.py
+          --roterr $<TARGET_FILE:roterr> --check)
+set_tests_properties(controllers_doc PROPERTIES TIMEOUT 600)
 # docs/sweeps.md's yaw-step and gain tables against a fresh run of those
 # sweeps (a few seconds; so3_recovery is too long for ctest).
 add_test(NAME sweeps_doc

@@ -24,7 +24,8 @@ target_link_libraries(roterr PRIVATE roterr::diagrams roterr::sweep CLI11::CLI11
 add_dependencies(roterr roterr_version)
 install(TARGETS roterr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# The plot scripts (plot_metrics.py, plot_paper.py, plot_sweep.py) and the
+# The plot scripts (plot_metrics.py, plot_paper.py, plot_sweep.py,
+# plot_controllers.py) and the
 # metrics' colours and line styles they import (metric_style.py) are
 # installed to <prefix>/share/roterr and found relative to the installed
 # tool, or in this source folder when run from the build tree
@@ -34,7 +35,7 @@ file(RELATIVE_PATH ROTERR_BIN_TO_DATA_DIR "/${CMAKE_INSTALL_BINDIR}"
 install(PROGRAMS plot_metrics.py DESTINATION ${CMAKE_INSTALL_DATADIR}/roterr)
 set_source_files_properties(plot_runner.cc PROPERTIES COMPILE_DEFINITIONS
   "ROTERR_SOURCE_TOOLS_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}\";ROTERR_BIN_TO_DATA_DIR=\"${ROTERR_BIN_TO_DATA_DIR}\"")
-install(PROGRAMS plot_paper.py plot_sweep.py DESTINATION ${CMAKE_INSTALL_DATADIR}/roterr)
+install(PROGRAMS plot_paper.py plot_sweep.py plot_controllers.py DESTINATION ${CMAKE_INSTALL_DATADIR}/roterr)
 install(FILES metric_style.py DESTINATION ${CMAKE_INSTALL_DATADIR}/roterr)
 # roterr view's page and the npm libraries it copies (vendor/ when installed).
 install(FILES viewer/index.html viewer/viewer.js viewer/viewer.css

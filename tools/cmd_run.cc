@@ -43,7 +43,8 @@ void AddDiagramOptions(CLI::App* cmd, DiagramOptions* o) {
   cmd->add_option("--set", o->sets,
                   "override before checking: block.param=value (value in JSON; "
                   "bare text is a string), block.type=TYPE, vehicle.KEY=value, simulation.KEY=value, "
-                  "log.period_s=value; repeatable")
+                  "log.period_s=value, controller.type=px4|mellinger|brescianini|lee "
+                  "(docs/controllers.md); repeatable")
       ->type_name("BLOCK.PARAM=VALUE");
 }
 

@@ -1,4 +1,5 @@
-"""One colour and one line style per metric, for every figure roterr draws.
+"""One colour and one line style per metric (and per controller), for every figure
+roterr draws.
 
 Imported by plot_paper.py, plot_sweep.py and plot_metrics.py (they find it
 next to themselves, in tools/ or in the installed share/roterr/). The
@@ -19,15 +20,21 @@ import math
 # Table I's letters in the order the figures draw and list them.
 METRICS = ["A", "B", "C", "D", "E", "F", "G", "ZYX"]
 
+# The controllers beside the paper's law (docs/controllers.md), in the
+# order the figures list them.
+CONTROLLERS = ["px4", "mellinger", "brescianini", "lee"]
+
 COLORS = {"A": "#d62728", "B": "#1f77b4", "C": "#2ca02c", "D": "#8c564b",
-          "E": "#ff7f0e", "F": "#9467bd", "G": "#17becf", "ZYX": "#7f7f7f"}
+          "E": "#ff7f0e", "F": "#9467bd", "G": "#17becf", "ZYX": "#7f7f7f",
+          "px4": "#2f4f4f", "mellinger": "#b8860b", "brescianini": "#9acd32",
+          "lee": "#ff1493"}
 # For anything else (a metric of one's own, a group that is not a metric),
 # in turn.
 EXTRA_COLORS = ["#e377c2", "#bcbd22", "#393b79", "#637939",
                 "#8c6d31", "#843c39", "#7b4173", "#3182bd"]
 # Every metric is a solid line; dashes are kept for coincident curves
 # (plot_lines), so that a dash always means "drawn over another curve".
-LINESTYLES = {m: "-" for m in METRICS}
+LINESTYLES = {m: "-" for m in METRICS + CONTROLLERS}
 
 # Coincident curves, found on a grid of GRID x GRID cells over the axes'
 # data extent (about 2 pixels a cell on these figures): a curve lies under

@@ -41,7 +41,9 @@ namespace fs = std::filesystem;
 // script imports; tests/tools/plot_figures_test.py keeps the two equal).
 const std::map<std::string, std::string> kColors = {
     {"A", "#d62728"}, {"B", "#1f77b4"}, {"C", "#2ca02c"}, {"D", "#8c564b"},
-    {"E", "#ff7f0e"}, {"F", "#9467bd"}, {"G", "#17becf"}, {"ZYX", "#7f7f7f"}};
+    {"E", "#ff7f0e"}, {"F", "#9467bd"}, {"G", "#17becf"}, {"ZYX", "#7f7f7f"},
+    {"px4", "#2f4f4f"}, {"mellinger", "#b8860b"}, {"brescianini", "#9acd32"},
+    {"lee", "#ff1493"}};
 const std::vector<std::string> kExtraColors = {"#e377c2", "#bcbd22", "#393b79", "#637939",
                                                "#8c6d31", "#843c39", "#7b4173", "#3182bd"};
 

@@ -1,17 +1,17 @@
 // Tests of the firmware and literature attitude controllers
 // (blocks/firmware_controllers.h) against values derived by hand in the
 // comments, and of the tuning rule on the linear closed loop.
-#include <cmath>
-#include <cstdio>
-#include <memory>
+#include "roterr/blocks/firmware_controllers.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
+#include <memory>
 
 #include "roterr/blocks/attitude_controller.h"
-#include "roterr/blocks/firmware_controllers.h"
 #include "roterr/blocks/metric_block.h"
 #include "roterr/blocks/rotation_metrics.h"
 #include "roterr/framework/diagram_builder.h"
@@ -123,8 +123,7 @@ TEST(Px4AttitudeTest, RateLimitsClipEachAxis) {
   Px4AttitudeControllerParams p;
   p.gain_per_s = Eigen::Vector3d::Constant(100);
   p.rate_limit_radps = Eigen::Vector3d(1, 2, 3);
-  const Eigen::Vector3d w_sp =
-      Px4Rate(p, kR_WB, kR_WB * Rot(Eigen::Vector3d(1, -1, 0.5), 0.6));
+  const Eigen::Vector3d w_sp = Px4Rate(p, kR_WB, kR_WB * Rot(Eigen::Vector3d(1, -1, 0.5), 0.6));
   EXPECT_EQ(w_sp, Eigen::Vector3d(1, -2, 3));
 }
 
@@ -306,8 +305,8 @@ TEST(RateControllerTest, RateStepFollowsTheLinearizedSecondOrderLoop) {
   p.d_cutoff_hz = 0;
   const double step = 0.2;  // rad/s, small beside 400 deg/s (i_factor 0.9992)
   DiagramBuilder b;
-  auto* body = b.AddSystem("body", std::make_unique<RotatingBody>(p.inertia_kgm2,
-                                                                   Eigen::Matrix3d::Identity()));
+  auto* body = b.AddSystem(
+      "body", std::make_unique<RotatingBody>(p.inertia_kgm2, Eigen::Matrix3d::Identity()));
   auto* rate = b.AddSystem("rate", std::make_unique<RateController>(p));
   auto* sp = b.AddSystem("sp", std::make_unique<Constant>(Eigen::Vector3d(step, 0, 0)));
   b.Connect(sp->get_output_port(0), rate->GetInputPort("w_sp_B"));
@@ -336,8 +335,8 @@ TEST(RateControllerTest, RateStepFollowsTheLinearizedSecondOrderLoop) {
 
 TEST(MellingerTest, ErrorIsTwiceMetricAAndTheLawHasNoFeedforward) {
   const Eigen::Matrix3d R_WD = Rot(Eigen::Vector3d(-0.2, 0.9, 0.1), 1.3);
-  EXPECT_TRUE(MellingerAttitudeController::Error(kR_WB, R_WD)
-                  .isApprox(2 * MetricA(kR_WB, R_WD), 1e-14));
+  EXPECT_TRUE(
+      MellingerAttitudeController::Error(kR_WB, R_WD).isApprox(2 * MetricA(kR_WB, R_WD), 1e-14));
   MellingerAttitudeController block;
   auto c = block.CreateDefaultContext();
   c->FixInput(block.GetInputPort("R_WB"), Vec(kR_WB));
@@ -349,11 +348,12 @@ TEST(MellingerTest, ErrorIsTwiceMetricAAndTheLawHasNoFeedforward) {
   c->FixInput(block.GetInputPort("w_des_B"), Eigen::Vector3d(0.1, 0.2, 0.3));
   c->FixInput(block.GetInputPort("alpha_des_B"), Eigen::Vector3d(7, 8, 9));  // not used
   const Eigen::Vector3d e = MellingerAttitudeController::Error(kR_WB, R_WD);
-  const Eigen::Vector3d alpha = -Eigen::Vector3d(60, 60, 15).cwiseProduct(e) -
-                                Eigen::Vector3d(16, 16, 10).cwiseProduct(
-                                    Eigen::Vector3d(0.4, -1.2, 1.7));
+  const Eigen::Vector3d alpha =
+      -Eigen::Vector3d(60, 60, 15).cwiseProduct(e) -
+      Eigen::Vector3d(16, 16, 10).cwiseProduct(Eigen::Vector3d(0.4, -1.2, 1.7));
   const Eigen::Vector3d expected = Eigen::Vector3d(0.005, 0.007, 0.006).cwiseProduct(alpha);
-  EXPECT_TRUE(Eigen::Vector3d(block.GetOutputPort("torque_Nm_B").Eval(*c)).isApprox(expected, 1e-13));
+  EXPECT_TRUE(
+      Eigen::Vector3d(block.GetOutputPort("torque_Nm_B").Eval(*c)).isApprox(expected, 1e-13));
 }
 
 TEST(MellingerTest, TheIntegralStopsAtItsLimitAndUnwinds) {
@@ -389,8 +389,8 @@ TEST(BrescianiniTest, TiltAndYawEachWithTheirTimeConstant) {
   const double theta = 0.5, psi = 0.8;
   // Pure tilt about body x: q_e = (cos, sin, 0, 0) (theta/2): c = cos, the
   // command 2/tau_tilt sin(theta/2) e1.
-  Eigen::Vector3d cmd =
-      BrescianiniAttitudeController::RateCommand(p, kR_WB, kR_WB * Rot(Eigen::Vector3d::UnitX(), theta));
+  Eigen::Vector3d cmd = BrescianiniAttitudeController::RateCommand(
+      p, kR_WB, kR_WB * Rot(Eigen::Vector3d::UnitX(), theta));
   EXPECT_TRUE(cmd.isApprox(Eigen::Vector3d(2 / p.tau_tilt_s * std::sin(theta / 2), 0, 0), 1e-13));
   // Pure yaw: q_e = (cos, 0, 0, sin): c = 1, 2/tau_yaw sin(psi/2) e3.
   cmd = BrescianiniAttitudeController::RateCommand(p, kR_WB,
@@ -399,8 +399,7 @@ TEST(BrescianiniTest, TiltAndYawEachWithTheirTimeConstant) {
   // Tilt then yaw, R_WD = R_WB Rx(theta) Rz(psi): q_e = q_tilt q_yaw, so
   // each part comes back whole.
   cmd = BrescianiniAttitudeController::RateCommand(
-      p, kR_WB,
-      kR_WB * Rot(Eigen::Vector3d::UnitX(), theta) * Rot(Eigen::Vector3d::UnitZ(), psi));
+      p, kR_WB, kR_WB * Rot(Eigen::Vector3d::UnitX(), theta) * Rot(Eigen::Vector3d::UnitZ(), psi));
   EXPECT_TRUE(cmd.isApprox(Eigen::Vector3d(2 / p.tau_tilt_s * std::sin(theta / 2), 0,
                                            2 / p.tau_yaw_s * std::sin(psi / 2)),
                            1e-13))
@@ -568,9 +567,8 @@ TEST(TuningRuleTest, EveryControllerHasThePapersSmallAngleResponse) {
   // w_n = sqrt(120), zeta = 16 / (2 sqrt 120) = 0.73; yaw sqrt(30), 0.91.
   // theta(t) = theta0 e^(-zeta w_n t) (cos w_d t + zeta w_n / w_d sin w_d t).
   const double angle0 = 0.01;  // rad
-  for (const auto& [axis, kR, kw] :
-       {std::tuple{Eigen::Vector3d(1, 0, 0), 120.0, 16.0},
-        std::tuple{Eigen::Vector3d(0, 0, 1), 30.0, 10.0}}) {
+  for (const auto& [axis, kR, kw] : {std::tuple{Eigen::Vector3d(1, 0, 0), 120.0, 16.0},
+                                     std::tuple{Eigen::Vector3d(0, 0, 1), 30.0, 10.0}}) {
     const double wn = std::sqrt(kR), zeta = kw / (2 * wn), wd = wn * std::sqrt(1 - zeta * zeta);
     for (const std::string& c : ControllerNames()) {
       const std::vector<double> theta = SmallAngleResponse(c, axis, angle0);
@@ -581,9 +579,10 @@ TEST(TuningRuleTest, EveryControllerHasThePapersSmallAngleResponse) {
                                 (std::cos(wd * t) + zeta * wn / wd * std::sin(wd * t));
         worst = std::max(worst, std::abs(theta[k] - analytic));
       }
-      std::printf("%-12s about %s: largest difference from the paper's linear response %.3g of "
-                  "the initial error\n",
-                  c.c_str(), axis.x() == 1 ? "x" : "z", worst / angle0);
+      std::printf(
+          "%-12s about %s: largest difference from the paper's linear response %.3g of "
+          "the initial error\n",
+          c.c_str(), axis.x() == 1 ? "x" : "z", worst / angle0);
       // Continuous controllers: the small-angle terms left (sin vs angle,
       // 1e-5 at 0.01 rad) and RK4 at 1 ms; measured 1.4e-6 to 5.7e-6. PX4:
       // its stages sample at 5 and 1 ms, which delays the loop; measured

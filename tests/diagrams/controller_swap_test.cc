@@ -1,12 +1,12 @@
 // --set controller.type=NAME: the paper's diagrams with a firmware or
 // literature controller in place of the metric + attitude_controller pair
 // (docs/controllers.md), and the errors of every way to get it wrong.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "roterr/blocks/firmware_controllers.h"
 #include "roterr/diagrams/diagram_loader.h"
@@ -93,15 +93,15 @@ TEST(ControllerSwapTest, TheRuleTunesToTheFilesGains) {
   const std::string text = SaveDiagramJson(LoadExp("exp1_direction_change", {}));
   LoadOptions plain;
   for (const std::string& s : gains) plain.overrides.push_back(DiagramOverride::Parse(s));
-  const std::string tuned_text =
-      SaveDiagramJson(LoadDiagramString(text, "exp1.json", plain));
+  const std::string tuned_text = SaveDiagramJson(LoadDiagramString(text, "exp1.json", plain));
   auto swap = [&](const std::string& name) {
     LoadOptions o;
     o.overrides = {{"controller", "type", name}};
     return LoadDiagramString(tuned_text, "tuned.json", o);
   };
   const DiagramSpec px4 = swap("px4");
-  EXPECT_TRUE(px4.GetBlock("attitude_controller").params.get<Px4AttitudeControllerParams>()
+  EXPECT_TRUE(px4.GetBlock("attitude_controller")
+                  .params.get<Px4AttitudeControllerParams>()
                   .gain_per_s.isApprox(Eigen::Vector3d(5, 5, 2.5)));
   EXPECT_EQ(px4.GetBlock("rate_controller").params.get<RateControllerParams>().kp_per_s,
             Eigen::Vector3d(20, 16, 8));
@@ -117,9 +117,11 @@ TEST(ControllerSwapTest, TheRuleTunesToTheFilesGains) {
   EXPECT_DOUBLE_EQ(b.tau_yaw_s, 0.4);
   EXPECT_DOUBLE_EQ(b.tau_rate_tilt_s, 0.05);
   EXPECT_DOUBLE_EQ(b.tau_rate_yaw_s, 0.125);
-  EXPECT_EQ(
-      swap("lee").GetBlock("attitude_controller").params.get<LeeAttitudeControllerParams>().kw_per_s,
-      Eigen::Vector3d(20, 16, 8));
+  EXPECT_EQ(swap("lee")
+                .GetBlock("attitude_controller")
+                .params.get<LeeAttitudeControllerParams>()
+                .kw_per_s,
+            Eigen::Vector3d(20, 16, 8));
   // The new block's own parameters are set on its name, after the swap.
   LoadOptions o;
   o.overrides = {{"controller", "type", "px4"}, {"attitude_controller", "yaw_weight", "0.7"}};
@@ -178,8 +180,9 @@ TEST(ControllerSwapTest, BadControllerSettingsNameWhatAndWhere) {
       HasSubstr("rate_limit_radps ([0, 1, 1]) must be finite and > 0"));
   EXPECT_THAT(ErrorOf(exp1, {"controller.type=px4", "rate_controller.kp_per_s=[16, 16, -1]"}),
               HasSubstr("RateControllerParams: kp_per_s ([16, 16, -1])"));
-  EXPECT_THAT(ErrorOf(exp1, {"controller.type=mellinger", "attitude_controller.kR_per_s2=[-60, 60, 15]"}),
-              HasSubstr("MellingerAttitudeControllerParams: kR_per_s2 ([-60, 60, 15])"));
+  EXPECT_THAT(
+      ErrorOf(exp1, {"controller.type=mellinger", "attitude_controller.kR_per_s2=[-60, 60, 15]"}),
+      HasSubstr("MellingerAttitudeControllerParams: kR_per_s2 ([-60, 60, 15])"));
   EXPECT_THAT(ErrorOf(exp1, {"controller.type=brescianini", "attitude_controller.tau_yaw_s=0"}),
               HasSubstr("BrescianiniAttitudeControllerParams: tau_yaw_s (0) must be"));
   // A rate loop slower than its attitude stage.

@@ -140,6 +140,30 @@ def test_two_threads_simulate_at_once_and_agree():
     np.testing.assert_array_equal(results[0]["state.px"], results[1]["state.px"])
 
 
+def test_controllers_swap_in_and_their_blocks_build():
+    # Lee's law is the paper's with metric A: the same run, bit for bit.
+    lee = roterr.simulate(roterr.load_diagram(EXP2, set=dict(RIGID, **{"controller.type": "lee"})),
+                          t_end=1.0)
+    a = roterr.simulate(roterr.load_diagram(EXP2, set=dict(RIGID, **{"metric.type": "A"})),
+                        t_end=1.0)
+    np.testing.assert_array_equal(lee["state.px"], a["state.px"])
+    px4 = roterr.simulate(roterr.load_diagram(EXP2, set=dict(RIGID, **{"controller.type": "px4"})),
+                          t_end=1.0)
+    assert np.all(np.isfinite(px4["state.px"])) and px4["state.px"][-1] != a["state.px"][-1]
+    with pytest.raises(roterr.InputError) as e:
+        roterr.load_diagram(EXP2, set={"controller.type": "px4",
+                                       "attitude_controller.yaw_weight": 2})
+    assert e.value.where == "--set attitude_controller.yaw_weight=2"
+    assert "yaw_weight (2) must be in [0, 1]" in str(e.value)
+    # The blocks themselves, from the builder: a rate loop on a constant.
+    b = roterr.DiagramBuilder("rate loop")
+    b.add("constant", "sp", value=[1.0, 0.0, 0.0]).add("constant", "w", value=[0.0, 0.0, 0.0])
+    b.add("rate_controller", "rate").connect("sp.y", "rate.w_sp_B").connect("w.y", "rate.w_B")
+    log = roterr.simulate(b.log("rate.torque_Nm_B").build(duration_s=0.01))
+    # tau = J kp e = 0.005 * 16 * 1 about x, from the first sample on.
+    assert log[list(log)[1]][-1] == pytest.approx(0.08, abs=1e-15)
+
+
 def test_builder_builds_and_checks_like_a_file():
     b = roterr.DiagramBuilder("a ramp")
     b.add("constant", "c", value=[2.0]).add("integrator", "x").connect("c.y", "x.u").log("x.y")

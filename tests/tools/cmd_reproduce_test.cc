@@ -218,6 +218,52 @@ TEST(ReproduceErrorTest, AFailedRunIsNamed) {
   EXPECT_FALSE(fs::exists(dir / "out/run.json"));
 }
 
+TEST(ReproduceControllersTest, FliesEachControllerBesideThePapersLaw) {
+  const fs::path dir = WorkDir();
+  const Result r = Roterr(dir, "reproduce --plant rigid_body --jobs 2 --out out "
+                               "--controllers paper,px4,lee");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rows = ReadCsv(ReadFile(dir / "out/controllers.csv"));
+  // The paper's law with 8 metrics and two other controllers, 3 experiments.
+  ASSERT_EQ(rows.size(), 30u);
+  std::map<std::pair<int, std::string>, std::map<std::string, std::string>> by;
+  for (const auto& row : rows)
+    by[{std::stoi(row.at("experiment")),
+        row.at("controller") == "paper" ? row.at("metric") : row.at("controller")}] = row;
+  for (int n = 1; n <= 3; ++n) {
+    // Lee's law is metric A's: every cell the same.
+    auto lee = by.at({n, "lee"}), a = by.at({n, "A"});
+    for (const char* k : {"roll_settling_s", "max_abs_x_m", "max_line_deviation_m",
+                          "time_to_0p1m_s", "final_position_error_m"})
+      EXPECT_EQ(lee.at(k), a.at(k)) << n << " " << k;
+    EXPECT_NE(by.at({n, "px4"}).at("time_to_0p1m_s"), a.at("time_to_0p1m_s")) << n;
+    EXPECT_TRUE(fs::exists(dir / "out/runs" / (PaperExperiments()[n - 1].key + "_px4.csv")));
+  }
+  EXPECT_THAT(ReadFile(dir / "out/controllers.md"), ::testing::HasSubstr("| px4 | "));
+  for (const char* f : {"controllers_exp1_direction_change.png", "controllers_exp2_yaw_step.png",
+                        "controllers_exp3_diagonal.png"})
+    EXPECT_GT(fs::file_size(dir / "out/figures" / f), 10000u) << f;
+  // The paper's own outputs are those of a run without --controllers.
+  const fs::path plain = WorkDir();
+  ASSERT_EQ(Roterr(plain, "reproduce --plant rigid_body --no-plot --out out").exit_code, 0);
+  EXPECT_EQ(ReadFile(dir / "out/summary.md"), ReadFile(plain / "out/summary.md"));
+}
+
+TEST(ReproduceControllersTest, BadListsAreRefusedBeforeAnyRun) {
+  const fs::path dir = WorkDir();
+  for (const auto& [list, message] :
+       {std::pair<std::string, std::string>{
+            "paper,betaflight", "--controllers: 'betaflight' is not a controller; they are: "
+                                "paper, px4, mellinger, brescianini, lee"},
+        {"px4,px4", "--controllers: 'px4' is listed twice"},
+        {"px4,", "--controllers: '' is not a controller"}}) {
+    const Result r = Roterr(dir, "reproduce --no-plot --out out --controllers '" + list + "'");
+    EXPECT_EQ(r.exit_code, 2) << list;
+    EXPECT_THAT(r.err, ::testing::HasSubstr(message)) << list;
+    EXPECT_FALSE(fs::exists(dir / "out")) << list;
+  }
+}
+
 TEST(ReproduceFiguresTest, DrawsEveryFigure) {
   const fs::path dir = WorkDir();
   const Result r = Roterr(dir, "reproduce --plant rigid_body --jobs 2 --out out");

@@ -107,6 +107,31 @@ TEST(CmdRunTest, BadInputExitsWithTwo) {
   EXPECT_THAT(r.err, HasSubstr("steps; a run may take at most 1e+08"));
 }
 
+
+TEST(CmdRunTest, ControllerSettingsAreCheckedBeforeTheRun) {
+  const fs::path dir = WorkDir();
+  const std::string exp1 = "'" + kSource + "/diagrams/paper/exp1_direction_change.json'";
+  Result r = Roterr(dir, "run " + exp1 + " --out out --set controller.type=betaflight");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--set controller.type=betaflight: unknown controller "
+                               "\"betaflight\"; controllers are: paper, px4, mellinger, "
+                               "brescianini, lee"));
+  r = Roterr(dir, "run " + exp1 + " --out out --set controller.type=px4 "
+                  "--set rate_controller.period_s=0.01");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("period_s (0.01 s) is longer than the period_s of its attitude "
+                               "stage 'attitude_controller' (0.005 s)"));
+  r = Roterr(dir, "run '" + kHover + "' --out out --set controller.type=mellinger "
+                  "--set attitude_controller.kw_per_s=[16,-1,10]");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("MellingerAttitudeControllerParams: kw_per_s ([16, -1, 10])"));
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  // A good one runs, and is measured like the paper's controller.
+  r = Roterr(dir, "run " + exp1 + " --out out --set controller.type=brescianini "
+                  "--set plant.type=rigid_body_quadrotor_plant");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err + r.out, HasSubstr("settled at the goal from t = "));
+}
 TEST(CmdRunTest, ASimulationThatBlowsUpExitsWithOne) {
   const fs::path dir = WorkDir();
   WriteFile(dir / "blowup.json", R"({

@@ -38,7 +38,8 @@ function readCsv(file) {
 // The figures' colours (tools/metric_style.py; tests/tools/plot_figures_test.py
 // checks that these are the same).
 const COLORS = { A: "#d62728", B: "#1f77b4", C: "#2ca02c", D: "#8c564b", E: "#ff7f0e",
-                 F: "#9467bd", G: "#17becf", ZYX: "#7f7f7f" };
+                 F: "#9467bd", G: "#17becf", ZYX: "#7f7f7f", px4: "#2f4f4f",
+                 mellinger: "#b8860b", brescianini: "#9acd32", lee: "#ff1493" };
 
 const browser = await chromium.launch({
   executablePath: process.env.ROTERR_CHROMIUM || "/usr/bin/chromium",
