@@ -49,9 +49,11 @@ DiagramSpec LoadBuiltIn(const std::string& key, const LoadOptions& options) {
 
 DiagramSpec LoadBuiltInPaperDiagram(const std::string& key) { return LoadBuiltIn(key, {}); }
 
-DiagramSpec LoadBuiltInPaperDiagram(const std::string& key, MetricId metric, PlantType plant) {
+DiagramSpec LoadBuiltInPaperDiagram(const std::string& key, MetricId metric, PlantType plant,
+                                    const std::string& controller) {
   LoadOptions options;
   options.overrides = {{"metric", "type", MetricBlockTypeName(metric)}, PlantOverride(plant)};
+  if (controller != "paper") options.overrides.push_back({"controller", "type", controller});
   return LoadBuiltIn(key, options);
 }
 

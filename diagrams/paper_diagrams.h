@@ -32,7 +32,7 @@ DiagramSpec LoadPaperDiagram(const std::string& dir, const ExperimentSpec& e,
 /// InputError for a key that is not one of PaperExperiments()'.
 DiagramSpec LoadBuiltInPaperDiagram(const std::string& key);
 DiagramSpec LoadBuiltInPaperDiagram(const std::string& key, MetricId metric,
-                                    PlantType plant);
+                                    PlantType plant, const std::string& controller = "paper");
 
 /// What a diagram wired like BuildCascade's says, in CascadeConfig's terms:
 /// it reads the blocks reference, position_controller, attitude_command,

@@ -293,7 +293,8 @@ std::string SweepCsv(const std::string& path, const std::vector<std::string>& se
   return text;
 }
 
-py::list Reproduce(const std::string& plant_name, int jobs) {
+py::list Reproduce(const std::string& plant_name, int jobs,
+                   const std::vector<std::string>& controllers) {
   CheckJobs(jobs);
   PlantType plant;
   if (plant_name == "rigid_body") {
@@ -311,17 +312,39 @@ py::list Reproduce(const std::string& plant_name, int jobs) {
       configs.push_back(PaperConfig(e, m, plant));
       which.push_back({&e, m});
     }
-  std::vector<CascadeRun> runs;
+  // Other controllers (docs/controllers.md): the built-in files with
+  // controller.type set, the file's metric E observing.
+  std::vector<DiagramSpec> specs;
+  std::vector<std::pair<const ExperimentSpec*, std::string>> others;
+  for (const std::string& c : controllers) {
+    const auto& names = ControllerNames();
+    if (std::find(names.begin(), names.end(), c) == names.end())
+      throw InputError("controllers: '" + c + "' is not a controller; they are: " +
+                       JoinNames(names));
+    if (c == "paper") continue;
+    for (const ExperimentSpec& e : experiments) {
+      specs.push_back(LoadBuiltInPaperDiagram(e.key, MetricId::kE, plant, c));
+      others.push_back({&e, c});
+    }
+  }
+  std::vector<CascadeRun> runs, other_runs;
   {
     py::gil_scoped_release release;
     runs = RunAll(configs, jobs > 0 ? jobs : 2);
+    other_runs = RunAllCascadeDiagrams(specs, jobs > 0 ? jobs : 2);
+  }
+  for (size_t i = 0; i < other_runs.size(); ++i) {
+    runs.push_back(std::move(other_runs[i]));
+    which.push_back({others[i].first, MetricId::kE});
   }
   py::list rows;
   for (size_t i = 0; i < runs.size(); ++i) {
     const RunSummary s = Summarize(*which[i].first, runs[i]);
+    const bool paper = i < configs.size();
     py::dict r;
     r["experiment"] = s.experiment;
-    r["metric"] = s.metric_label;
+    r["controller"] = paper ? std::string("paper") : others[i - configs.size()].second;
+    r["metric"] = paper ? s.metric_label : std::string();
     r["roll_settling_s"] = s.roll_settling_s;
     r["max_tilt_error_deg"] = s.max_tilt_error_deg;
     r["max_abs_x_m"] = s.max_abs_x_m;
@@ -409,5 +432,5 @@ PYBIND11_MODULE(_core, m) {
   m.def("simulate", &Simulate, py::arg("diagram"), py::arg("t_end") = py::none());
   m.def("sweep_csv", &SweepCsv, py::arg("path"), py::arg("sets"), py::arg("jobs"),
         py::arg("limit"));
-  m.def("reproduce", &Reproduce, py::arg("plant"), py::arg("jobs"));
+  m.def("reproduce", &Reproduce, py::arg("plant"), py::arg("jobs"), py::arg("controllers"));
 }

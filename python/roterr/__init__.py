@@ -182,12 +182,16 @@ def sweep(sweep, jobs=0, set=None, limit=0):
                                   _number("limit", limit, integer=True)))
 
 
-def reproduce(out=None, plant="rigid_body", jobs=0):
+def reproduce(out=None, plant="rigid_body", jobs=0, controllers=()):
     """Runs the paper's 24 runs (3 experiments x 8 metrics) and returns the
     summary rows (the numbers of `roterr reproduce`'s summary.csv) as a list
-    of dicts. plant: "rigid_body" (fast) or "simbody". out: a folder to
-    also write the rows to, as summary.csv."""
-    rows = _core.reproduce(plant, _number("jobs", jobs, integer=True))
+    of dicts. plant: "rigid_body" (fast) or "simbody". controllers: also
+    fly the experiments with these (px4, mellinger, brescianini, lee;
+    docs/controllers.md), one row each per experiment, its "metric" empty.
+    out: a folder to also write the rows to, as summary.csv."""
+    if isinstance(controllers, str):
+        controllers = [c for c in controllers.split(",") if c]
+    rows = _core.reproduce(plant, _number("jobs", jobs, integer=True), list(controllers))
     if out is not None:
         _os.makedirs(out, exist_ok=True)
         with open(_os.path.join(out, "summary.csv"), "w", newline="") as f:

@@ -197,6 +197,16 @@ def test_reproduce_gives_the_summary_rows(tmp_path):
     exp2 = {r["metric"]: r for r in rows if r["experiment"] == 2}
     # The paper's finding: E keeps x near 0, several times better than C.
     assert exp2["E"]["max_abs_x_m"] < 0.5 * exp2["C"]["max_abs_x_m"]
+    # With other controllers: a row each per experiment; Lee's are metric A's.
+    rows = roterr.reproduce(controllers="px4,lee")
+    assert len(rows) == 30
+    lee = {r["experiment"]: r for r in rows if r["controller"] == "lee"}
+    a = {r["experiment"]: r for r in rows if r["metric"] == "A"}
+    for n in (1, 2, 3):
+        assert lee[n]["max_line_deviation_m"] == a[n]["max_line_deviation_m"]
+        assert lee[n]["metric"] == ""
+    with pytest.raises(roterr.InputError, match="'pz4' is not a controller"):
+        roterr.reproduce(controllers=["pz4"])
 
 
 def test_no_reference_leak_in_10000_calls():
