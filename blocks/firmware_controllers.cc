@@ -159,7 +159,8 @@ void Px4AttitudeController::CalcError(const LeafContext& c, VectorOut e_B) const
   Eigen::Vector3d w_sp, e;
   Compute(c.params<Px4AttitudeControllerParams>(), R_WB_->EvalRotation(c), R_WD_->EvalRotation(c),
           w_des_->EvalFixed<3>(c), &w_sp, &e);
-  Eigen::Map<Eigen::Vector3d>(e_B.data()) = e;
+  // In the paper's sign (current against desired), as every block's e_R_B.
+  Eigen::Map<Eigen::Vector3d>(e_B.data()) = -e;
 }
 
 void Px4AttitudeController::Sample(const LeafContext& c, VectorOut next) const {
@@ -167,7 +168,7 @@ void Px4AttitudeController::Sample(const LeafContext& c, VectorOut next) const {
   Compute(c.params<Px4AttitudeControllerParams>(), R_WB_->EvalRotation(c), R_WD_->EvalRotation(c),
           w_des_->EvalFixed<3>(c), &w_sp, &e);
   Eigen::Map<Eigen::Vector3d>(next.data()) = w_sp;
-  Eigen::Map<Eigen::Vector3d>(next.data() + 3) = e;
+  Eigen::Map<Eigen::Vector3d>(next.data() + 3) = -e;  // the paper's sign
 }
 
 const ParamSchema& RateControllerParams::Schema() {
@@ -401,14 +402,15 @@ Eigen::Vector3d BrescianiniAttitudeController::RateCommand(
 }
 
 void BrescianiniAttitudeController::CalcError(const LeafContext& c, VectorOut e) const {
-  // The error the law acts on, as an angle-like vector: 2 q_tilt.xy and
-  // 2 q_yaw.z (the rate command times the time constants).
+  // The error the law acts on in the paper's sign: minus the rate command
+  // times the time constants, -(2 q_tilt.x, 2 q_tilt.y, 2 q_yaw.z), which
+  // is metric E's e_R.
   const auto& p = c.params<BrescianiniAttitudeControllerParams>();
   Eigen::Vector3d cmd = RateCommand(p, R_WB_->EvalRotation(c), R_WD_->EvalRotation(c));
   cmd.x() *= p.tau_tilt_s;
   cmd.y() *= p.tau_tilt_s;
   cmd.z() *= p.tau_yaw_s;
-  Eigen::Map<Eigen::Vector3d>(e.data()) = cmd;
+  Eigen::Map<Eigen::Vector3d>(e.data()) = -cmd;
 }
 
 void BrescianiniAttitudeController::CalcTorque(const LeafContext& c, VectorOut tau) const {

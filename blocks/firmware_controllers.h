@@ -10,9 +10,11 @@
 ///   lib/rate_control), the attitude stage putting out a body-rate set point.
 /// - MellingerAttitudeController: the Crazyflie's controller_mellinger
 ///   (Mellinger & Kumar 2011 with the firmware's integral and without the 1/2).
-/// - BrescianiniAttitudeController: the Crazyflie's controller_brescianini
-///   (Brescianini, Hehn & D'Andrea 2013): tilt and yaw errors apart, each with
-///   its time constant, then a first-order rate loop.
+/// - BrescianiniAttitudeController: Brescianini, Hehn & D'Andrea 2013's
+///   split of the quaternion error into tilt and yaw, each with its time
+///   constant, then a first-order rate loop, with the rate limits and the
+///   large-rotation heuristic of the Crazyflie's controller_brescianini
+///   (which mixes the two errors with one time constant instead).
 /// - LeeAttitudeController: Lee, Leok & McClamroch 2010's geometric control.
 ///
 /// Every torque-level block takes the paper attitude controller's inputs
@@ -81,8 +83,10 @@ struct Px4AttitudeControllerParams {
 ///
 ///     R_WB, R_WD, w_B, w_des_B -> [Px4AttitudeController] -> w_sp_B, e_R_B
 ///
-/// e_R_B is e (for logs). w_B is not used (it is there so that the block
-/// takes the paper controller's inputs).
+/// e_R_B is -e, the error in the paper's sign (current against desired;
+/// every block's e_R_B has it), for logs. w_B is not used (it is there so
+/// that the block takes the paper controller's inputs); there is no
+/// alpha_des_B input (PX4 feeds no acceleration forward).
 class Px4AttitudeController final : public LeafSystem {
  public:
   explicit Px4AttitudeController(const Px4AttitudeControllerParams& params = {});
@@ -210,9 +214,11 @@ struct BrescianiniAttitudeControllerParams {
   /// The commanded rate is scaled down (all axes by one factor) so that no
   /// axis exceeds these (rad/s; the Crazyflie's 30, 30, 10).
   Eigen::Vector3d rate_max_radps = Eigen::Vector3d(30, 30, 10);
-  /// The firmware's large-rotation heuristic: on an axis already turning
+  /// The Crazyflie's large-rotation heuristic: on an axis already turning
   /// faster than heuristic_rate_radps against the command, keep turning
-  /// that way at rate_max (go round the long way instead of braking).
+  /// that way at rate_max (go round the long way instead of braking). The
+  /// firmware uses the roll-pitch limit on the yaw axis too; this block
+  /// uses each axis' own rate_max.
   bool large_rotation_heuristic = false;
   Eigen::Vector3d heuristic_rate_radps = Eigen::Vector3d(12, 12, 5);
   /// Add w_des_B to the commanded rate and alpha_des_B to the acceleration.
@@ -230,7 +236,9 @@ struct BrescianiniAttitudeControllerParams {
 ///   w_c = (2/tau_tilt (q_tilt.x, q_tilt.y), 2/tau_yaw q_yaw.z) [+ w_des],
 /// scaled to rate_max (and the heuristic), then
 ///   alpha = (w_c - w) / tau_rate [+ alpha_des],  tau = clip_norm(J alpha).
-/// At c = 0 (a half-turn tilt) the yaw part is taken as zero.
+/// At c = 0 (a half-turn tilt) the yaw part is taken as zero. e_R_B is the
+/// error in the paper's sign, -(2 q_tilt.x, 2 q_tilt.y, 2 q_yaw.z): metric
+/// E's e_R.
 class BrescianiniAttitudeController final : public LeafSystem {
  public:
   explicit BrescianiniAttitudeController(const BrescianiniAttitudeControllerParams& params = {});

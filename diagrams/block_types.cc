@@ -584,9 +584,9 @@ void AddControllers(BlockRegistry& r) {
   r.AddAlias("mellinger_attitude_controller", "MellingerAttitudeController");
   r.Add<BrescianiniAttitudeControllerParams>(
       "brescianini_attitude_controller",
-      "Brescianini, Hehn and D'Andrea's quaternion controller (the Crazyflie's): tilt and "
-      "yaw errors apart with their own time constants, then a first-order rate loop; the "
-      "large-rotation heuristic as an option.",
+      "Brescianini, Hehn and D'Andrea's quaternion controller: tilt and yaw errors apart "
+      "with their own time constants, then a first-order rate loop; the Crazyflie's rate "
+      "limits and its large-rotation heuristic (an option).",
       [](const BrescianiniAttitudeControllerParams& p) {
         return std::make_unique<BrescianiniAttitudeController>(p);
       });

@@ -100,17 +100,22 @@ class Loader {
     spec_.file = file_;
     // --set controller.type=NAME rewrites the file's paper controller
     // (metric -> attitude_controller) before anything is read.
+    // Given more than once, the last one counts (as for any --set).
     json swapped;
     const json* root_ptr = &file_root;
+    const DiagramOverride* controller = nullptr;
     for (const DiagramOverride& o : override_order_) {
       if (o.block != kControllerName) continue;
       if (o.key != "type")
         Fail(o.origin(), "'controller' takes only type (controller.type=" +
                              JoinNames(ControllerNames()) + "); set the controller's own "
                              "parameters on its block, e.g. attitude_controller.yaw_weight");
-      if (root_ptr == &file_root) swapped = file_root;
+      controller = &o;
+    }
+    if (controller != nullptr) {
+      swapped = file_root;
       root_ptr = &swapped;
-      SwapController(&swapped, OverrideValue(o), o.origin());
+      SwapController(&swapped, OverrideValue(*controller), controller->origin());
     }
     const json& root = *root_ptr;
     if (!root.is_object()) Fail("/", "a diagram file holds one JSON object, not " + JsonKind(root));
@@ -224,28 +229,57 @@ class Loader {
     return {"", ""};
   }
 
-  // The paper's gains as the file's attitude_controller gives them (its
-  // defaults where it does not), checked like the block would check them.
-  PaperAttitudeGains GainsOf(const json& block, const std::string& path) const {
-    PaperAttitudeGains g;
-    const json* params = Optional(block, "params");
-    if (params == nullptr || !params->is_object()) return g;
-    BlockParams p = BlockParams::Of(AttitudeControllerParams{});
+  // The paper's gains as the file's attitude_controller gives them, with
+  // --set attitude_controller.kR_per_s2 / kw_per_s on top (the paper's
+  // gains too: the rule converts them, and they are taken out of the
+  // overrides of the new block). Every parameter the file gives the block
+  // is checked as the paper controller checks it, so a typo is an error
+  // under a swap as without one.
+  PaperAttitudeGains GainsOf(const json& block, const std::string& path,
+                             const std::string& name) {
+    const BlockType& type = *registry_->Find("attitude_controller");
+    BlockParams p = type.defaults;
     std::vector<Entry> entries;
-    for (const char* key : {"kR_per_s2", "kw_per_s"})
-      if (const json* v = Optional(*params, key))
-        entries.push_back({key, *v, Join(path + "/params", key)});
+    if (const json* params = Optional(block, "params")) {
+      Object(*params, path + "/params", "\"params\"");
+      for (auto it = params->begin(); it != params->end(); ++it)
+        entries.push_back({it.key(), it.value(), Join(path + "/params", it.key())});
+    }
+    auto o = overrides_.find("attitude_controller");
+    if (o != overrides_.end()) {
+      std::vector<Entry> rest;
+      for (Entry& e : o->second)
+        (e.key == "kR_per_s2" || e.key == "kw_per_s" ? entries : rest).push_back(e);
+      o->second = std::move(rest);
+    }
     std::vector<std::pair<std::string, std::string>> given;
-    ApplyEntries(entries, &p, nullptr, "block 'attitude_controller' (attitude_controller)",
+    ApplyEntries(entries, &p, &type, "block 'attitude_controller' (attitude_controller)",
                  &given);
     const auto& a = p.get<AttitudeControllerParams>();
-    for (int i = 0; i < 3; ++i)
-      if (!(a.kR_per_s2[i] > 0) || !(a.kw_per_s[i] > 0))
-        Fail(given.empty() ? path : given.front().second,
-             "the tuning rule of controller.type needs positive attitude gains; "
-             "kR_per_s2 and kw_per_s are " + Show(json(std::vector<double>(
-                 a.kR_per_s2.data(), a.kR_per_s2.data() + 3))) + " and " +
-             Show(json(std::vector<double>(a.kw_per_s.data(), a.kw_per_s.data() + 3))));
+    auto where = [&](const char* field) {  // the last to set it
+      for (auto g = given.rbegin(); g != given.rend(); ++g)
+        if (g->first == field) return g->second;
+      return path;
+    };
+    auto show = [](const Eigen::Vector3d& v) {
+      return FormatParamValue(ParamValue(Eigen::VectorXd(v)));
+    };
+    for (int i = 0; i < 3; ++i) {
+      if (!(a.kR_per_s2[i] > 0))
+        Fail(where("kR_per_s2"), "the tuning rule of controller.type needs positive attitude "
+                                 "gains; kR_per_s2 is " + show(a.kR_per_s2));
+      if (!(a.kw_per_s[i] > 0))
+        Fail(where("kw_per_s"), "the tuning rule of controller.type needs positive attitude "
+                                "gains; kw_per_s is " + show(a.kw_per_s));
+    }
+    // Brescianini has one pair of time constants for roll and pitch.
+    if (name == "brescianini" &&
+        (a.kR_per_s2.x() != a.kR_per_s2.y() || a.kw_per_s.x() != a.kw_per_s.y()))
+      Fail(where(a.kR_per_s2.x() != a.kR_per_s2.y() ? "kR_per_s2" : "kw_per_s"),
+           "controller.type=brescianini has one time constant for roll and pitch, so the "
+           "rule needs equal x and y gains; kR_per_s2 is " + show(a.kR_per_s2) +
+               " and kw_per_s " + show(a.kw_per_s));
+    PaperAttitudeGains g;
     g.kR_per_s2 = a.kR_per_s2;
     g.kw_per_s = a.kw_per_s;
     return g;
@@ -253,7 +287,7 @@ class Loader {
 
   static json Array(const Eigen::Vector3d& v) { return json::array({v[0], v[1], v[2]}); }
 
-  void SwapController(json* root, const json& value, const std::string& where) const {
+  void SwapController(json* root, const json& value, const std::string& where) {
     const std::vector<std::string>& names = ControllerNames();
     if (!value.is_string() ||
         std::find(names.begin(), names.end(), value.get<std::string>()) == names.end())
@@ -286,7 +320,7 @@ class Loader {
     if (t == nullptr || t->name != "attitude_controller")
       Fail(where, "controller.type replaces a block 'attitude_controller' of type "
                   "attitude_controller; " + ac_path + " is of type " + Show(block["type"]));
-    const PaperAttitudeGains gains = GainsOf(block, ac_path);
+    const PaperAttitudeGains gains = GainsOf(block, ac_path, name);
     json kept = json::object();  // what the new torque block takes over
     if (const json* p = Optional(block, "params"); p && p->is_object())
       for (const char* key : {"max_torque_norm_Nm", "inertia_kgm2"})
@@ -297,9 +331,12 @@ class Loader {
                   "this diagram has no \"connections\"");
     json& connections = (*root)["connections"];
     std::string metric;
-    for (const json& c : connections)
-      if (const auto [from, to] = Ends(c); to == kAc + ".e_R_B")
+    for (size_t i = 0; i < connections.size(); ++i)
+      if (const auto [from, to] = Ends(connections[i]); to == kAc + ".e_R_B") {
+        if (!metric.empty())
+          Fail(Join("/connections", i), "attitude_controller.e_R_B is connected twice");
         metric = from.substr(0, from.find('.'));
+      }
     if (metric.empty())
       Fail(where, "controller.type takes the attitudes from the metric wired into "
                   "attitude_controller.e_R_B; that input is not connected");
@@ -317,22 +354,43 @@ class Loader {
                                                                      : kAc + ".w_B") +
                       " is not");
     // The metric stays, as an observer: its e_R is logged as before, and
-    // drives nothing.
-    json rewired = json::array();
+    // drives nothing. The file's connections keep their places (errors
+    // name /connections/N as in the file): e_R_B's becomes the new R_WB
+    // input, PX4's unused alpha_des_B the R_WD input; the rest is appended.
     const std::string torque_from = name == "px4" ? "rate_controller.torque_Nm_B"
                                                   : kAc + ".torque_Nm_B";
+    // PX4's rate loop holds its own torque: a zero-order hold behind it
+    // would sample the previous one (a period of delay the paper's chain
+    // does not have), so what read the hold reads the rate loop.
+    std::string hold;
     for (const json& c : connections) {
       const auto [from, to] = Ends(c);
-      if (to == kAc + ".e_R_B") continue;
-      if (name == "px4" && to == kAc + ".alpha_des_B") continue;  // PX4 has no such input
-      if (from == kAc + ".torque_Nm_B") {
-        rewired.push_back(json::array({torque_from, to}));
-        continue;
-      }
-      rewired.push_back(c);
+      if (name != "px4" || from != kAc + ".torque_Nm_B") continue;
+      const std::string b = to.substr(0, to.find('.'));
+      for (const json& x : blocks)
+        if (x.is_object() && x.contains("name") && x["name"] == b && x.contains("type") &&
+            x["type"].is_string()) {
+          const BlockType* ht = registry_->Find(x["type"].get<std::string>());
+          if (ht != nullptr && ht->name == "zero_order_hold") hold = b;
+        }
     }
-    rewired.push_back(json::array({R_WB, kAc + ".R_WB"}));
-    rewired.push_back(json::array({R_WD, kAc + ".R_WD"}));
+    json rewired = json::array();
+    bool R_WD_placed = false;
+    for (size_t i = 0; i < connections.size(); ++i) {
+      const json& c = connections[i];
+      const auto [from, to] = Ends(c);
+      if (to == kAc + ".e_R_B") {  // once: checked above
+        rewired.push_back(json::array({R_WB, kAc + ".R_WB"}));
+      } else if (name == "px4" && to == kAc + ".alpha_des_B") {
+        rewired.push_back(json::array({R_WD, kAc + ".R_WD"}));
+        R_WD_placed = true;
+      } else if (from == kAc + ".torque_Nm_B" || (!hold.empty() && from == hold + ".y")) {
+        rewired.push_back(json::array({torque_from, to}));
+      } else {
+        rewired.push_back(c);
+      }
+    }
+    if (!R_WD_placed) rewired.push_back(json::array({R_WD, kAc + ".R_WD"}));
     json params = json::object();
     json rate_block;
     std::string new_type;
@@ -375,14 +433,16 @@ class Loader {
                                      ", tuned to the file's attitude gains by the rule of "
                                      "docs/controllers.md"},
                  {"params", params}};
-    // (After the last use of `block`: inserting moves the blocks.)
-    if (!rate_block.is_null())
-      blocks.insert(blocks.begin() + static_cast<long>(ac) + 1, rate_block);
+    // Appended after the file's blocks, which keep their /blocks/N. (After
+    // the last use of `block`: appending moves the blocks.)
+    if (!rate_block.is_null()) blocks.push_back(rate_block);
     connections = rewired;
-    // Logs and exports of the old torque read the new one.
+    // Logs and exports of the old torque (or of its hold) read the new one.
     if (name == "px4") {
       auto retarget = [&](json& j) {
-        if (j.is_string() && j.get<std::string>() == kAc + ".torque_Nm_B") j = torque_from;
+        if (j.is_string() && (j.get<std::string>() == kAc + ".torque_Nm_B" ||
+                              (!hold.empty() && j.get<std::string>() == hold + ".y")))
+          j = torque_from;
       };
       if (root->contains("log") && (*root)["log"].is_object() &&
           (*root)["log"].contains("signals") && (*root)["log"]["signals"].is_array())

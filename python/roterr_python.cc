@@ -316,11 +316,14 @@ py::list Reproduce(const std::string& plant_name, int jobs,
   // controller.type set, the file's metric E observing.
   std::vector<DiagramSpec> specs;
   std::vector<std::pair<const ExperimentSpec*, std::string>> others;
-  for (const std::string& c : controllers) {
+  for (size_t k = 0; k < controllers.size(); ++k) {
+    const std::string& c = controllers[k];
     const auto& names = ControllerNames();
     if (std::find(names.begin(), names.end(), c) == names.end())
       throw InputError("controllers: '" + c + "' is not a controller; they are: " +
                        JoinNames(names));
+    if (std::find(controllers.begin(), controllers.begin() + k, c) != controllers.begin() + k)
+      throw InputError("controllers: '" + c + "' is listed twice");
     if (c == "paper") continue;
     for (const ExperimentSpec& e : experiments) {
       specs.push_back(LoadBuiltInPaperDiagram(e.key, MetricId::kE, plant, c));

@@ -190,7 +190,7 @@ def reproduce(out=None, plant="rigid_body", jobs=0, controllers=()):
     docs/controllers.md), one row each per experiment, its "metric" empty.
     out: a folder to also write the rows to, as summary.csv."""
     if isinstance(controllers, str):
-        controllers = [c for c in controllers.split(",") if c]
+        controllers = controllers.split(",") if controllers else []
     rows = _core.reproduce(plant, _number("jobs", jobs, integer=True), list(controllers))
     if out is not None:
         _os.makedirs(out, exist_ok=True)

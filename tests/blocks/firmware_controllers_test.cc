@@ -108,12 +108,14 @@ TEST(Px4AttitudeTest, NearTheAntipodeTheErrorTakesTheShortWay) {
   Px4Rate(p, kR_WB, kR_WB * Rot(Eigen::Vector3d::UnitX(), M_PI + 0.01), &e);
   EXPECT_NEAR(e.x(), -2 * std::cos(0.005), 1e-9);
   EXPECT_NEAR(e.tail<2>().norm(), 0, 1e-9);
-  // Exactly upside down the tilt has no axis: the full error, with its
-  // canonical sign (w = 0, first non-zero component positive): e = 2 e1.
+  // Exactly upside down the tilt has no axis: the full error, whose w is
+  // zero up to rounding, so either sign: |e| = 2 about x, finite.
   Px4Rate(p, kR_WB, kR_WB * Rot(Eigen::Vector3d::UnitX(), M_PI), &e);
   EXPECT_TRUE(e.allFinite());
   EXPECT_NEAR(std::abs(e.x()), 2.0, 1e-9);
-  EXPECT_GT(e.x(), 0);
+  EXPECT_NEAR(e.tail<2>().norm(), 0, 1e-9);
+  // The canonical sign itself, at w = 0 exactly: the first non-zero of
+  // x, y, z positive.
   const Eigen::Quaterniond c = Canonical(Eigen::Quaterniond(0, 0, -1, 0));
   EXPECT_EQ(c.y(), 1.0);
   EXPECT_EQ(Canonical(Eigen::Quaterniond(-0.5, 0.5, 0.5, 0.5)).w(), 0.5);
@@ -152,6 +154,10 @@ TEST(Px4AttitudeTest, TheBlockHoldsItsSetPointBetweenSamples) {
   sim.AdvanceTo(0.001);
   const Eigen::Vector3d at_0 = block.GetOutputPort("w_sp_B").Eval(sim.context());
   EXPECT_NEAR(at_0.x(), 7.5 * 2 * std::sin(0.1), 1e-12);
+  // Its e_R_B has the paper's sign (current against desired): metric B's
+  // 2 sin(theta/2) n of R_DB = Rx(-0.2).
+  EXPECT_TRUE(Eigen::Vector3d(block.GetOutputPort("e_R_B").Eval(sim.context()))
+                  .isApprox(MetricB(kR_WB, R_WD), 1e-12));
   // A new desired attitude is seen at the next sample, 5 ms.
   sim.context().FixInput(block.GetInputPort("R_WD"), Vec(kR_WB));
   sim.AdvanceTo(0.0049);
@@ -420,6 +426,19 @@ TEST(BrescianiniTest, TheErrorIsMetricEs) {
     EXPECT_TRUE(cmd.isApprox(-MetricE(kR_WB, R_WD), 1e-12))
         << k << ": " << cmd.transpose() << " vs " << -MetricE(kR_WB, R_WD).transpose();
   }
+}
+
+TEST(BrescianiniTest, NoErrorNoTorqueAndTheErrorOutputIsMetricE) {
+  BrescianiniAttitudeController block;
+  auto c = block.CreateDefaultContext();
+  c->FixInput(block.GetInputPort("R_WB"), Vec(kR_WB));
+  c->FixInput(block.GetInputPort("R_WD"), Vec(kR_WB));
+  c->FixInput(block.GetInputPort("w_B"), Eigen::Vector3d::Zero());
+  EXPECT_LT(Eigen::Vector3d(block.GetOutputPort("torque_Nm_B").Eval(*c)).norm(), 1e-15);
+  const Eigen::Matrix3d R_WD = Rot(Eigen::Vector3d(0.2, -0.4, 1), 0.9);
+  c->FixInput(block.GetInputPort("R_WD"), Vec(R_WD));
+  EXPECT_TRUE(Eigen::Vector3d(block.GetOutputPort("e_R_B").Eval(*c))
+                  .isApprox(MetricE(kR_WB, R_WD), 1e-12));
 }
 
 TEST(BrescianiniTest, RateScalingAndTheLargeRotationHeuristic) {

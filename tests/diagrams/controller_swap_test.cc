@@ -60,6 +60,22 @@ TEST(ControllerSwapTest, EachControllerTakesThePaperControllersPlace) {
     const std::string torque =
         name == "px4" ? "rate_controller.torque_Nm_B" : "attitude_controller.torque_Nm_B";
     EXPECT_TRUE(Connected(d, torque, "torque_hold.u"));
+    // PX4's rate loop holds its torque itself: the mixer reads it, not the
+    // hold behind it (which would add a sample of delay).
+    EXPECT_TRUE(Connected(d, name == "px4" ? torque : "torque_hold.y", "mixer.torque_Nm_B"));
+    // The file's blocks and connections keep their places (errors name
+    // them as in the file): the new ones come after.
+    const DiagramSpec file = LoadExp("exp1_direction_change", {});
+    for (size_t i = 0; i < file.blocks.size(); ++i)
+      EXPECT_EQ(d.blocks[i].name, file.blocks[i].name);
+    EXPECT_EQ(d.connections.size(),
+              file.connections.size() + (name == "paper" ? 0 : name == "px4" ? 2 : 1));
+    for (size_t i = 0; i < file.connections.size(); ++i) {
+      if (file.connections[i].to.rfind("attitude_controller.", 0) != 0 &&
+          file.connections[i].to != "mixer.torque_Nm_B") {
+        EXPECT_EQ(d.connections[i].to, file.connections[i].to) << i;
+      }
+    }
     EXPECT_EQ(d.FindBlock("rate_controller") != nullptr, name == "px4");
     if (name == "px4") {
       EXPECT_TRUE(Connected(d, "attitude_controller.w_sp_B", "rate_controller.w_sp_B"));
@@ -84,52 +100,70 @@ TEST(ControllerSwapTest, PaperChangesNothing) {
 
 TEST(ControllerSwapTest, TheRuleTunesToTheFilesGains) {
   // kR = (100, 80, 20), kw = (20, 16, 8): PX4 gain kR / kw = (5, 5, 2.5)
-  // and rate kp = kw; Mellinger kR / 2; Brescianini tau = kw / kR (x, z),
-  // tau_rate = 1 / kw; Lee the same.
-  const std::vector<std::string> gains = {"attitude_controller.kR_per_s2=[100, 80, 20]",
-                                          "attitude_controller.kw_per_s=[20, 16, 8]"};
-  // The file's gains: set them in the file (--set would reach the new
-  // block), so write a copy.
-  const std::string text = SaveDiagramJson(LoadExp("exp1_direction_change", {}));
-  LoadOptions plain;
-  for (const std::string& s : gains) plain.overrides.push_back(DiagramOverride::Parse(s));
-  const std::string tuned_text = SaveDiagramJson(LoadDiagramString(text, "exp1.json", plain));
-  auto swap = [&](const std::string& name) {
+  // and rate kp = kw; Mellinger kR / 2; Lee the same. Written into the
+  // file (a copy), as a file of one's own gives them.
+  auto file_with = [](const std::string& kR, const std::string& kw) {
     LoadOptions o;
-    o.overrides = {{"controller", "type", name}};
-    return LoadDiagramString(tuned_text, "tuned.json", o);
+    o.overrides = {DiagramOverride::Parse("attitude_controller.kR_per_s2=" + kR),
+                   DiagramOverride::Parse("attitude_controller.kw_per_s=" + kw)};
+    return SaveDiagramJson(LoadDiagramString(
+        SaveDiagramJson(LoadExp("exp1_direction_change", {})), "exp1.json", o));
   };
-  const DiagramSpec px4 = swap("px4");
-  EXPECT_TRUE(px4.GetBlock("attitude_controller")
-                  .params.get<Px4AttitudeControllerParams>()
+  const std::string tuned_text = file_with("[100, 80, 20]", "[20, 16, 8]");
+  auto swap = [&](const std::string& text, const std::vector<std::string>& sets) {
+    LoadOptions o;
+    for (const std::string& x : sets) o.overrides.push_back(DiagramOverride::Parse(x));
+    return LoadDiagramString(text, "tuned.json", o);
+  };
+  const DiagramSpec px4 = swap(tuned_text, {"controller.type=px4"});
+  EXPECT_TRUE(px4.GetBlock("attitude_controller").params.get<Px4AttitudeControllerParams>()
                   .gain_per_s.isApprox(Eigen::Vector3d(5, 5, 2.5)));
   EXPECT_EQ(px4.GetBlock("rate_controller").params.get<RateControllerParams>().kp_per_s,
             Eigen::Vector3d(20, 16, 8));
-  EXPECT_EQ(swap("mellinger")
+  EXPECT_EQ(swap(tuned_text, {"controller.type=mellinger"})
                 .GetBlock("attitude_controller")
                 .params.get<MellingerAttitudeControllerParams>()
                 .kR_per_s2,
             Eigen::Vector3d(50, 40, 10));
-  const auto b = swap("brescianini")
+  EXPECT_EQ(swap(tuned_text, {"controller.type=lee"})
+                .GetBlock("attitude_controller")
+                .params.get<LeeAttitudeControllerParams>()
+                .kw_per_s,
+            Eigen::Vector3d(20, 16, 8));
+  // Brescianini: tau = kw / kR and tau_rate = 1 / kw, one pair for roll and
+  // pitch, so the file's x and y gains must be equal.
+  const auto b = swap(file_with("[100, 100, 20]", "[20, 20, 8]"), {"controller.type=brescianini"})
                      .GetBlock("attitude_controller")
                      .params.get<BrescianiniAttitudeControllerParams>();
   EXPECT_DOUBLE_EQ(b.tau_tilt_s, 0.2);
   EXPECT_DOUBLE_EQ(b.tau_yaw_s, 0.4);
   EXPECT_DOUBLE_EQ(b.tau_rate_tilt_s, 0.05);
   EXPECT_DOUBLE_EQ(b.tau_rate_yaw_s, 0.125);
-  EXPECT_EQ(swap("lee")
+  try {
+    swap(tuned_text, {"controller.type=brescianini"});
+    ADD_FAILURE() << "unequal roll and pitch gains were tuned for Brescianini";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/params/kR_per_s2: controller.type=brescianini has one "
+                                    "time constant for roll and pitch"));
+  }
+  // The paper's gains given with --set are the paper's too: the rule
+  // converts them (a gain sweep compares equal tunings).
+  EXPECT_EQ(swap(tuned_text, {"controller.type=mellinger", "attitude_controller.kR_per_s2=[8, 6, 4]"})
                 .GetBlock("attitude_controller")
-                .params.get<LeeAttitudeControllerParams>()
-                .kw_per_s,
-            Eigen::Vector3d(20, 16, 8));
+                .params.get<MellingerAttitudeControllerParams>()
+                .kR_per_s2,
+            Eigen::Vector3d(4, 3, 2));
   // The new block's own parameters are set on its name, after the swap.
-  LoadOptions o;
-  o.overrides = {{"controller", "type", "px4"}, {"attitude_controller", "yaw_weight", "0.7"}};
-  EXPECT_EQ(LoadDiagramString(tuned_text, "tuned.json", o)
+  EXPECT_EQ(swap(tuned_text, {"controller.type=px4", "attitude_controller.yaw_weight=0.7"})
                 .GetBlock("attitude_controller")
                 .params.get<Px4AttitudeControllerParams>()
                 .yaw_weight,
             0.7);
+  // Given twice, the last one counts.
+  EXPECT_EQ(swap(tuned_text, {"controller.type=px4", "controller.type=paper"})
+                .GetBlock("attitude_controller").type->name, "attitude_controller");
+  EXPECT_EQ(swap(tuned_text, {"controller.type=lee", "controller.type=lee"})
+                .GetBlock("attitude_controller").type->name, "lee_attitude_controller");
 }
 
 double LargestPositionDifference(const CascadeRun& a, const CascadeRun& b) {
@@ -181,18 +215,24 @@ TEST(ControllerSwapTest, BadControllerSettingsNameWhatAndWhere) {
   EXPECT_THAT(ErrorOf(exp1, {"controller.type=px4", "rate_controller.kp_per_s=[16, 16, -1]"}),
               HasSubstr("RateControllerParams: kp_per_s ([16, 16, -1])"));
   EXPECT_THAT(
+      ErrorOf(exp1, {"controller.type=mellinger", "attitude_controller.ki_per_s3=[0, -1, 0]"}),
+      HasSubstr("--set attitude_controller.ki_per_s3=[0, -1, 0]: "
+                "MellingerAttitudeControllerParams: ki_per_s3 ([0, -1, 0])"));
+  // The paper's gains with --set are checked as the paper's.
+  EXPECT_THAT(
       ErrorOf(exp1, {"controller.type=mellinger", "attitude_controller.kR_per_s2=[-60, 60, 15]"}),
-      HasSubstr("MellingerAttitudeControllerParams: kR_per_s2 ([-60, 60, 15])"));
+      HasSubstr("--set attitude_controller.kR_per_s2=[-60, 60, 15]: AttitudeControllerParams: "
+                "kR_per_s2 ([-60, 60, 15]) must be finite and >= 0"));
   EXPECT_THAT(ErrorOf(exp1, {"controller.type=brescianini", "attitude_controller.tau_yaw_s=0"}),
               HasSubstr("BrescianiniAttitudeControllerParams: tau_yaw_s (0) must be"));
   // A rate loop slower than its attitude stage.
   EXPECT_THAT(ErrorOf(exp1, {"controller.type=px4", "rate_controller.period_s=0.01"}),
               HasSubstr("block 'rate_controller' (rate_controller): period_s (0.01 s) is longer "
                         "than the period_s of its attitude stage 'attitude_controller' (0.005 s)"));
-  // The paper's gains set on the swapped block: it has its own.
-  EXPECT_THAT(ErrorOf(exp1, {"controller.type=px4", "attitude_controller.kR_per_s2=[1, 1, 1]"}),
-              HasSubstr("unknown parameter 'kR_per_s2' of block 'attitude_controller' "
-                        "(px4_attitude_controller)"));
+  // The paper's gains the rule cannot use, named where they were given.
+  EXPECT_THAT(ErrorOf(exp1, {"controller.type=px4", "attitude_controller.kw_per_s=[0, 16, 10]"}),
+              HasSubstr("--set attitude_controller.kw_per_s=[0, 16, 10]: the tuning rule of "
+                        "controller.type needs positive attitude gains; kw_per_s is [0, 16, 10]"));
 }
 
 TEST(ControllerSwapTest, DiagramsTheSwapDoesNotFit) {
@@ -221,6 +261,17 @@ TEST(ControllerSwapTest, DiagramsTheSwapDoesNotFit) {
                                "params": {"kR_per_s2": [0, 120, 30]}}], "connections": []})"),
               HasSubstr("/blocks/0/params/kR_per_s2: the tuning rule of controller.type needs "
                         "positive attitude gains"));
+  // The paper block's parameters are checked as without a swap: a typo is
+  // an error, not dropped with the block.
+  EXPECT_THAT(error(head + R"({"name": "attitude_controller", "type": "attitude_controller",
+                               "params": {"kr_per_s2": [1, 1, 1]}}], "connections": []})"),
+              HasSubstr("/blocks/0/params/kr_per_s2: unknown parameter 'kr_per_s2' of block "
+                        "'attitude_controller' (attitude_controller)"));
+  EXPECT_THAT(error(head + R"({"name": "attitude_controller", "type": "attitude_controller"},
+                               {"name": "m", "type": "metric_A"}],
+                     "connections": [["m.e_R_B", "attitude_controller.e_R_B"],
+                                     ["m.e_R_B", "attitude_controller.e_R_B"]]})"),
+              HasSubstr("/connections/1: attitude_controller.e_R_B is connected twice"));
   try {
     LoadDiagramString(head + R"({"name": "controller", "type": "gain", "params": {"k": [1]}}]})",
                       "mine.json");

@@ -207,6 +207,10 @@ def test_reproduce_gives_the_summary_rows(tmp_path):
         assert lee[n]["metric"] == ""
     with pytest.raises(roterr.InputError, match="'pz4' is not a controller"):
         roterr.reproduce(controllers=["pz4"])
+    with pytest.raises(roterr.InputError, match="'' is not a controller"):
+        roterr.reproduce(controllers="px4,,")
+    with pytest.raises(roterr.InputError, match="'px4' is listed twice"):
+        roterr.reproduce(controllers="px4,px4")
 
 
 def test_no_reference_leak_in_10000_calls():

@@ -246,7 +246,12 @@ TEST(ReproduceControllersTest, FliesEachControllerBesideThePapersLaw) {
   // The paper's own outputs are those of a run without --controllers.
   const fs::path plain = WorkDir();
   ASSERT_EQ(Roterr(plain, "reproduce --plant rigid_body --no-plot --out out").exit_code, 0);
-  EXPECT_EQ(ReadFile(dir / "out/summary.md"), ReadFile(plain / "out/summary.md"));
+  auto without_wall = [](std::vector<std::map<std::string, std::string>> rows) {
+    for (auto& row : rows) row.erase("wall_time_s");  // the one cell that varies
+    return rows;
+  };
+  EXPECT_EQ(without_wall(ReadCsv(ReadFile(dir / "out/summary.csv"))),
+            without_wall(ReadCsv(ReadFile(plain / "out/summary.csv"))));
 }
 
 TEST(ReproduceControllersTest, BadListsAreRefusedBeforeAnyRun) {

@@ -122,9 +122,15 @@ TEST(CmdRunTest, ControllerSettingsAreCheckedBeforeTheRun) {
   EXPECT_THAT(r.err, HasSubstr("period_s (0.01 s) is longer than the period_s of its attitude "
                                "stage 'attitude_controller' (0.005 s)"));
   r = Roterr(dir, "run '" + kHover + "' --out out --set controller.type=mellinger "
-                  "--set attitude_controller.kw_per_s=[16,-1,10]");
+                  "--set attitude_controller.ki_per_s3=[0,-1,0]");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("MellingerAttitudeControllerParams: kw_per_s ([16, -1, 10])"));
+  EXPECT_THAT(r.err, HasSubstr("--set attitude_controller.ki_per_s3=[0,-1,0]: "
+                               "MellingerAttitudeControllerParams: ki_per_s3 ([0, -1, 0])"));
+  r = Roterr(dir, "run '" + kHover + "' --out out --set controller.type=lee "
+                  "--set attitude_controller.kw_per_s=[16,0,10]");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--set attitude_controller.kw_per_s=[16,0,10]: the tuning rule "
+                               "of controller.type needs positive attitude gains"));
   EXPECT_FALSE(fs::exists(dir / "out"));
   // A good one runs, and is measured like the paper's controller.
   r = Roterr(dir, "run " + exp1 + " --out out --set controller.type=brescianini "
