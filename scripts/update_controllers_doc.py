@@ -205,9 +205,22 @@ def conversion_table(roterr):
 
 # ------------------------------------------------------------ findings
 
-def findings(ix, so3, tix):
+def run_measures(roterr, out, sets):
+    """roterr run of experiment 1 with `sets`: its run.json measures."""
+    cmd = [roterr, "-q", "run", "diagrams/paper/exp1_direction_change.json", "--out", str(out)]
+    for x in sets:
+        cmd += ["--set", x]
+    subprocess.run(cmd, check=True, cwd=ROOT, stdout=subprocess.DEVNULL)
+    return json.loads((pathlib.Path(out) / "run.json").read_text())["measures"]
+
+
+def findings(ix, so3, tix, limits):
     """(sentence, holds) for every claim the page makes in words."""
     claims = []
+    e, px4, px4_free = (limits[k]["settling_time_s"] for k in ("E", "px4", "px4_free"))
+    claims.append(("what slows PX4 in experiment 1 is its rate limits: with them raised to "
+                   "20 rad/s it settles within 5 % of metric E's time, and without, more than "
+                   "20 % later", abs(px4_free - e) <= 0.05 * e and px4 > 1.2 * e))
     same = lambda a, b: all(a[k] == b[k] for k in a if k not in ("controller", "metric"))  # noqa
     claims.append(("Lee's runs of the three experiments are metric A's, every cell equal",
                    all(same(ix[(n, "lee", "")], ix[(n, "paper", "A")]) for n in (1, 2, 3))))
@@ -295,7 +308,12 @@ def main():
         "tracking": block("tracking", tr_body),
         "conversion": block("conversion", conversion_table(a.roterr)[0]),
     }
-    claims = findings(ix, so3, tix)
+    limits = {"E": run_measures(a.roterr, work / "run_E", ["metric.type=E"]),
+              "px4": run_measures(a.roterr, work / "run_px4", ["controller.type=px4"]),
+              "px4_free": run_measures(a.roterr, work / "run_px4_free",
+                                       ["controller.type=px4",
+                                        "attitude_controller.rate_limit_radps=[20,20,20]"])}
+    claims = findings(ix, so3, tix, limits)
     for claim, ok in claims:
         print(f"{'holds' if ok else 'FAILS'}: {claim}")
     if not all(ok for _, ok in claims):
