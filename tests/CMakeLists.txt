@@ -201,7 +201,10 @@ if(ROTERR_HAVE_MPI)
     # Open MPI's libraries keep no frame pointers: the fast unwinder stops
     # at their first frame, and LeakSanitizer's reports of what MPI_Init
     # keeps would name no library for tests/sanitizers/lsan.supp to match.
-    set_tests_properties(sweep_mpi PROPERTIES ENVIRONMENT "ASAN_OPTIONS=fast_unwind_on_malloc=0")
+    # Runs are some 20 times slower here: 3,000 of them still take long
+    # enough to be interrupted midway.
+    set_tests_properties(sweep_mpi PROPERTIES ENVIRONMENT
+                         "ASAN_OPTIONS=fast_unwind_on_malloc=0;ROTERR_MPI_LONG_RUNS=3000")
   endif()
 else()
   message(STATUS "roterr: MPI not found; the sweep_mpi test is skipped")
@@ -221,6 +224,10 @@ add_test(NAME controllers_doc
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/update_controllers_doc.py
           --roterr $<TARGET_FILE:roterr> --check)
 set_tests_properties(controllers_doc PROPERTIES TIMEOUT 600)
+if(ROTERR_SANITIZE)
+  # Its 20,000-run sweep takes some 20 times longer in the sanitizer build.
+  set_tests_properties(controllers_doc PROPERTIES TIMEOUT 1800)
+endif()
 # docs/sweeps.md's yaw-step and gain tables against a fresh run of those
 # sweeps (a few seconds; so3_recovery is too long for ctest).
 add_test(NAME sweeps_doc

@@ -36,7 +36,8 @@ void ExpectDerivativesMatch(const ReferenceSource& r, const std::vector<double>&
   for (const auto& [below, above] : pairs) {
     double worst = 0, scale = 1e-12;
     for (double t : times) {
-      const auto fd = (Flat(r, t + h) - Flat(r, t - h)) / (2 * h);
+      // (A matrix, not auto: the expression would keep the temporaries.)
+      const Eigen::Matrix<double, 18, 1> fd = (Flat(r, t + h) - Flat(r, t - h)) / (2 * h);
       worst = std::max(worst, (fd.segment<3>(below) - Flat(r, t).segment<3>(above)).norm());
       scale = std::max(scale, Flat(r, t).segment<3>(above).norm());
     }

@@ -32,8 +32,10 @@ echo "sweep_mpi: a bad --out on 2 ranks exits 2 naming it"
 
 # A signal stops every rank after its current runs: rank 0 says what was
 # kept and --resume under mpirun finishes the sweep with the threaded run's
-# bytes. The sweep is long enough (20,000 short runs) to be caught midway.
-long=(sweep "$sweep" --set simulation.duration_s=2 --limit 20000 --no-plot --worst 0
+# bytes. The sweep is long enough (20,000 short runs; ROTERR_MPI_LONG_RUNS,
+# fewer in the slower sanitizer builds) to be caught midway.
+long_runs=${ROTERR_MPI_LONG_RUNS:-20000}
+long=(sweep "$sweep" --set simulation.duration_s=2 --limit "$long_runs" --no-plot --worst 0
       --progress never)
 "$roterr" "${long[@]}" --jobs 2 --out "$work/long_threads"
 
@@ -98,6 +100,6 @@ check_stopped "$work/int" 1 "SIGINT to mpirun"
 
 mpirun --oversubscribe --allow-run-as-root -np 2 "$roterr" "${long[@]}" --jobs 1 \
   --out "$work/term1" --resume > "$work/resume.log" 2>&1
-grep -q "resuming: .* of 20000 runs done" "$work/resume.log"
+grep -q "resuming: .* of $long_runs runs done" "$work/resume.log"
 cmp "$work/long_threads/sweep.csv" "$work/term1/sweep.csv"
 echo "sweep_mpi: --resume under mpirun finished the interrupted sweep with the threaded run's bytes"
