@@ -35,23 +35,6 @@ Eigen::Quaterniond QuatOf(const Eigen::Matrix3d& R) {
 
 }  // namespace
 
-namespace internal {
-void AttitudeInputs::DeclareAttitudeInputs(bool alpha_des) {
-  R_WB_ = &DeclareRotationInputPort("R_WB");
-  R_WD_ = &DeclareRotationInputPort("R_WD");
-  w_ = &DeclareVectorInputPort("w_B", 3, kXyz);
-  w_des_ = &DeclareVectorInputPort("w_des_B", 3, kXyz);
-  SetInputDefault(*w_des_, Eigen::Vector3d::Zero());
-  SetUnit(*w_, units::kRadianPerSecond);
-  SetUnit(*w_des_, units::kRadianPerSecond);
-  if (alpha_des) {
-    alpha_des_ = &DeclareVectorInputPort("alpha_des_B", 3, kXyz);
-    SetInputDefault(*alpha_des_, Eigen::Vector3d::Zero());
-    SetUnit(*alpha_des_, units::kRadianPerSecond2);
-  }
-}
-}  // namespace internal
-
 Eigen::Quaterniond Canonical(const Eigen::Quaterniond& q) {
   double sign = 1.0;
   if (q.w() < 0) {
@@ -96,8 +79,14 @@ const ParamSchema& Px4AttitudeControllerParams::Schema() {
 Px4AttitudeController::Px4AttitudeController(const Px4AttitudeControllerParams& params) {
   DeclareTimeIndependent();
   DeclareParameters(params);
-  DeclareAttitudeInputs(false);
-  SetInputDefault(*w_, Eigen::Vector3d::Zero());  // not read: optional here
+  R_WB_ = &DeclareRotationInputPort("R_WB");
+  R_WD_ = &DeclareRotationInputPort("R_WD");
+  w_ = &DeclareVectorInputPort("w_B", 3, kXyz);
+  w_des_ = &DeclareVectorInputPort("w_des_B", 3, kXyz);
+  SetInputDefault(*w_, Eigen::Vector3d::Zero());
+  SetInputDefault(*w_des_, Eigen::Vector3d::Zero());
+  SetUnit(*w_, units::kRadianPerSecond);
+  SetUnit(*w_des_, units::kRadianPerSecond);
   if (params.period_s > 0) {
     // The set point and error held between samples, read in place.
     SetUnit(DeclareDiscreteStateOutputPort("w_sp_B", 0, 3, kXyz), units::kRadianPerSecond);
@@ -288,7 +277,16 @@ MellingerAttitudeController::MellingerAttitudeController(
     const MellingerAttitudeControllerParams& params) {
   DeclareTimeIndependent();
   DeclareParameters(params);
-  DeclareAttitudeInputs(true);
+  R_WB_ = &DeclareRotationInputPort("R_WB");
+  R_WD_ = &DeclareRotationInputPort("R_WD");
+  w_ = &DeclareVectorInputPort("w_B", 3, kXyz);
+  w_des_ = &DeclareVectorInputPort("w_des_B", 3, kXyz);
+  alpha_des_ = &DeclareVectorInputPort("alpha_des_B", 3, kXyz);
+  SetInputDefault(*w_des_, Eigen::Vector3d::Zero());
+  SetInputDefault(*alpha_des_, Eigen::Vector3d::Zero());
+  SetUnit(*w_, units::kRadianPerSecond);
+  SetUnit(*w_des_, units::kRadianPerSecond);
+  SetUnit(*alpha_des_, units::kRadianPerSecond2);
   DeclareContinuousState(Eigen::VectorXd::Zero(3),
                          {"integral_e_R_x", "integral_e_R_y", "integral_e_R_z"});
   SetUnit(DeclareVectorOutputPort("torque_Nm_B", 3, &MellingerAttitudeController::CalcTorque,
@@ -367,7 +365,16 @@ BrescianiniAttitudeController::BrescianiniAttitudeController(
     const BrescianiniAttitudeControllerParams& params) {
   DeclareTimeIndependent();
   DeclareParameters(params);
-  DeclareAttitudeInputs(true);
+  R_WB_ = &DeclareRotationInputPort("R_WB");
+  R_WD_ = &DeclareRotationInputPort("R_WD");
+  w_ = &DeclareVectorInputPort("w_B", 3, kXyz);
+  w_des_ = &DeclareVectorInputPort("w_des_B", 3, kXyz);
+  alpha_des_ = &DeclareVectorInputPort("alpha_des_B", 3, kXyz);
+  SetInputDefault(*w_des_, Eigen::Vector3d::Zero());
+  SetInputDefault(*alpha_des_, Eigen::Vector3d::Zero());
+  SetUnit(*w_, units::kRadianPerSecond);
+  SetUnit(*w_des_, units::kRadianPerSecond);
+  SetUnit(*alpha_des_, units::kRadianPerSecond2);
   SetUnit(DeclareVectorOutputPort("torque_Nm_B", 3, &BrescianiniAttitudeController::CalcTorque,
                                   PortDeps::All(), kXyz),
           units::kNewtonMeter);
@@ -445,7 +452,16 @@ const ParamSchema& LeeAttitudeControllerParams::Schema() {
 LeeAttitudeController::LeeAttitudeController(const LeeAttitudeControllerParams& params) {
   DeclareTimeIndependent();
   DeclareParameters(params);
-  DeclareAttitudeInputs(true);
+  R_WB_ = &DeclareRotationInputPort("R_WB");
+  R_WD_ = &DeclareRotationInputPort("R_WD");
+  w_ = &DeclareVectorInputPort("w_B", 3, kXyz);
+  w_des_ = &DeclareVectorInputPort("w_des_B", 3, kXyz);
+  alpha_des_ = &DeclareVectorInputPort("alpha_des_B", 3, kXyz);
+  SetInputDefault(*w_des_, Eigen::Vector3d::Zero());
+  SetInputDefault(*alpha_des_, Eigen::Vector3d::Zero());
+  SetUnit(*w_, units::kRadianPerSecond);
+  SetUnit(*w_des_, units::kRadianPerSecond);
+  SetUnit(*alpha_des_, units::kRadianPerSecond2);
   SetUnit(DeclareVectorOutputPort("torque_Nm_B", 3, &LeeAttitudeController::CalcTorque,
                                   PortDeps::All(), kXyz),
           units::kNewtonMeter);

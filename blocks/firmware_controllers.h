@@ -43,19 +43,6 @@ struct PaperAttitudeGains {
   Eigen::Vector3d kw_per_s = Eigen::Vector3d(16, 16, 10);
 };
 
-namespace internal {
-/// What the controllers here have in common: the paper attitude
-/// controller's inputs with the two attitudes in place of e_R_B. R_WB,
-/// R_WD and w_B (rad/s), then the optional (zero) w_des_B (rad/s) and,
-/// with `alpha_des`, alpha_des_B (rad/s^2).
-class AttitudeInputs : public LeafSystem {
- protected:
-  void DeclareAttitudeInputs(bool alpha_des);
-  const InputPort *R_WB_ = nullptr, *R_WD_ = nullptr, *w_ = nullptr, *w_des_ = nullptr,
-                  *alpha_des_ = nullptr;
-};
-}  // namespace internal
-
 // ------------------------------------------------------------------ PX4
 
 enum class Px4YawFeedforward { kYaw, kBodyRate, kNone };
@@ -100,7 +87,7 @@ struct Px4AttitudeControllerParams {
 /// every block's e_R_B has it), for logs. w_B is not used (it is there so
 /// that the block takes the paper controller's inputs); there is no
 /// alpha_des_B input (PX4 feeds no acceleration forward).
-class Px4AttitudeController final : public internal::AttitudeInputs {
+class Px4AttitudeController final : public LeafSystem {
  public:
   explicit Px4AttitudeController(const Px4AttitudeControllerParams& params = {});
   std::string type_name() const override { return "Px4AttitudeController"; }
@@ -114,6 +101,7 @@ class Px4AttitudeController final : public internal::AttitudeInputs {
   void CalcSetpoint(const LeafContext& c, VectorOut w_sp_B) const;
   void CalcError(const LeafContext& c, VectorOut e_B) const;
   void Sample(const LeafContext& c, VectorOut next) const;
+  const InputPort *R_WB_, *R_WD_, *w_, *w_des_;
 };
 
 struct RateControllerParams {
@@ -199,7 +187,7 @@ struct MellingerAttitudeControllerParams {
 /// acceleration feedforward, as in the firmware.
 ///
 ///     R_WB, R_WD, w_B, w_des_B, alpha_des_B -> [Mellinger...] -> torque_Nm_B, e_R_B
-class MellingerAttitudeController final : public internal::AttitudeInputs {
+class MellingerAttitudeController final : public LeafSystem {
  public:
   explicit MellingerAttitudeController(const MellingerAttitudeControllerParams& params = {});
   std::string type_name() const override { return "MellingerAttitudeController"; }
@@ -210,6 +198,7 @@ class MellingerAttitudeController final : public internal::AttitudeInputs {
   void CalcTorque(const LeafContext& c, VectorOut tau) const;
   void CalcError(const LeafContext& c, VectorOut e) const;
   void DoCalcTimeDerivatives(const LeafContext& c, VectorOut xdot) const override;
+  const InputPort *R_WB_, *R_WD_, *w_, *w_des_, *alpha_des_;
 };
 
 // ---------------------------------------------------------- Brescianini
@@ -250,7 +239,7 @@ struct BrescianiniAttitudeControllerParams {
 /// At c = 0 (a half-turn tilt) the yaw part is taken as zero. e_R_B is the
 /// error in the paper's sign, -(2 q_tilt.x, 2 q_tilt.y, 2 q_yaw.z): metric
 /// E's e_R.
-class BrescianiniAttitudeController final : public internal::AttitudeInputs {
+class BrescianiniAttitudeController final : public LeafSystem {
  public:
   explicit BrescianiniAttitudeController(const BrescianiniAttitudeControllerParams& params = {});
   std::string type_name() const override { return "BrescianiniAttitudeController"; }
@@ -261,6 +250,7 @@ class BrescianiniAttitudeController final : public internal::AttitudeInputs {
  private:
   void CalcTorque(const LeafContext& c, VectorOut tau) const;
   void CalcError(const LeafContext& c, VectorOut e) const;
+  const InputPort *R_WB_, *R_WD_, *w_, *w_des_, *alpha_des_;
 };
 
 // ------------------------------------------------------------------ Lee
@@ -281,7 +271,7 @@ struct LeeAttitudeControllerParams {
 /// e_R = 1/2 vee(R_d^T R - R^T R_d), e_w = w - R^T R_d w_d,
 /// tau = J (-kR o e_R - kw o e_w - w x w_des + alpha_des) + w x J w
 /// (Lee et al.'s eq. with -J(w^ R^T R_d w_d - R^T R_d w_d') written out).
-class LeeAttitudeController final : public internal::AttitudeInputs {
+class LeeAttitudeController final : public LeafSystem {
  public:
   explicit LeeAttitudeController(const LeeAttitudeControllerParams& params = {});
   std::string type_name() const override { return "LeeAttitudeController"; }
@@ -289,6 +279,7 @@ class LeeAttitudeController final : public internal::AttitudeInputs {
  private:
   void CalcTorque(const LeafContext& c, VectorOut tau) const;
   void CalcError(const LeafContext& c, VectorOut e) const;
+  const InputPort *R_WB_, *R_WD_, *w_, *w_des_, *alpha_des_;
 };
 
 // ---------------------------------------------------------- the rule
