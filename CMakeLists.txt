@@ -86,7 +86,14 @@ add_custom_target(roterr_version ALL
   BYPRODUCTS ${ROTERR_INCLUDE_DIR}/roterr/version.h
   COMMENT "roterr version.h (git revision)")
 
+# The installed tool and libraries find the layers' shared libraries
+# relative to themselves, wherever the prefix is; the build tree's
+# programs find them through CMake's build RPATH.
+file(RELATIVE_PATH ROTERR_BIN_TO_LIB_DIR "/${CMAKE_INSTALL_BINDIR}" "/${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_INSTALL_RPATH "$ORIGIN/${ROTERR_BIN_TO_LIB_DIR}")
+
 include(cmake/RoterrLibrary.cmake)
+include(cmake/RoterrPlugin.cmake)
 
 add_subdirectory(framework)
 add_subdirectory(blocks)
@@ -119,6 +126,7 @@ write_basic_package_version_file(
   COMPATIBILITY SameMinorVersion)
 install(FILES "${PROJECT_BINARY_DIR}/roterrConfig.cmake"
               "${PROJECT_BINARY_DIR}/roterrConfigVersion.cmake"
+              cmake/RoterrPlugin.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/roterr)
 install(FILES "${ROTERR_INCLUDE_DIR}/roterr/version.h" roterr.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/roterr)

@@ -19,6 +19,7 @@
 // The systems framework.
 #include "roterr/framework/abstract_value.h"
 #include "roterr/framework/block_registry.h"
+#include "roterr/framework/plugin_api.h"
 #include "roterr/framework/context.h"
 #include "roterr/framework/csv_writer.h"
 #include "roterr/framework/diagram.h"
@@ -77,6 +78,7 @@
 #include "roterr/diagrams/mass_spring_damper.h"
 #include "roterr/diagrams/paper_diagrams.h"
 #include "roterr/diagrams/paper_experiments.h"
+#include "roterr/diagrams/plugins.h"
 
 // Sweeps: sweep files, per-run measures, running many runs.
 #include "roterr/sweep/cascade_probe.h"

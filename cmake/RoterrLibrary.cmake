@@ -1,12 +1,15 @@
 # roterr_add_library(<name> SOURCES ... HEADERS ... [PUBLIC_DEPS ...]
 #                    [PRIVATE_DEPS ...])
-# A static library of one layer, with its headers installed under
-# include/roterr/<layer>/ (included as "roterr/<layer>/<file>.h") and the
-# target exported as roterr::<name>.
+# A shared library of one layer (libroterr_<name>.so), with its headers
+# installed under include/roterr/<layer>/ (included as
+# "roterr/<layer>/<file>.h") and the target exported as roterr::<name>.
+# Shared, so that the tool, the Python module, a program of one's own and
+# the plugins they load (docs/plugins.md) all use one copy of each layer:
+# one block registry, one set of types, whatever loads it.
 function(roterr_add_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;HEADERS;PUBLIC_DEPS;PRIVATE_DEPS"
                         ${ARGN})
-  add_library(roterr_${name} STATIC ${ARG_SOURCES})
+  add_library(roterr_${name} SHARED ${ARG_SOURCES})
   add_library(roterr::${name} ALIAS roterr_${name})
   set_target_properties(roterr_${name} PROPERTIES EXPORT_NAME ${name})
   target_include_directories(roterr_${name} PUBLIC
@@ -32,6 +35,7 @@ function(roterr_add_library name)
     install(FILES ${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/roterr/${rel}/${sub})
   endforeach()
   install(TARGETS roterr_${name} EXPORT roterrTargets
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 

@@ -729,13 +729,17 @@ void AddProjectBlocks(BlockRegistry* registry) {
   AddPlants(*registry);
 }
 
-const BlockRegistry& ProjectBlocks() {
-  static const BlockRegistry* registry = [] {
+namespace internal {
+BlockRegistry& MutableProjectBlocks() {
+  static BlockRegistry* registry = [] {
     auto* r = new BlockRegistry();
     AddProjectBlocks(r);
     return r;
   }();
   return *registry;
 }
+}  // namespace internal
+
+const BlockRegistry& ProjectBlocks() { return internal::MutableProjectBlocks(); }
 
 }  // namespace roterr

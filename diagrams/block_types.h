@@ -14,7 +14,8 @@
 namespace roterr {
 
 /// Every block type of the project (framework primitives, quadrotor blocks,
-/// environment blocks, plants), registered once. The type names are what
+/// environment blocks, plants), registered once, followed by the types of
+/// the plugins loaded so far (LoadPlugin, diagrams/plugins.h). The type names are what
 /// diagram files use; `roterr blocks` lists them all, with their ports and
 /// parameters (metric types: one per metric of Table I, with the aliases
 /// metric_<letter> and <letter>).
@@ -23,7 +24,12 @@ namespace roterr {
 /// `...Params`), with the same names, units and defaults.
 const BlockRegistry& ProjectBlocks();
 
-/// Registers every type of ProjectBlocks() in `registry`, so that a
+namespace internal {
+/// ProjectBlocks() for LoadPlugin to add to; nothing else changes it.
+BlockRegistry& MutableProjectBlocks();
+}  // namespace internal
+
+/// Registers every built-in type of ProjectBlocks() in `registry`, so that a
 /// program can add block types of its own beside them and load diagram
 /// files that use both (LoadOptions::registry; docs/own_metric.md). Throws
 /// std::logic_error if `registry` already has one of the names.

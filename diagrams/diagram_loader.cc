@@ -707,6 +707,7 @@ class Loader {
       for (auto it = p->begin(); it != p->end(); ++it)
         entries.push_back({it.key(), it.value(), Join(path + "/params", it.key())});
     }
+    const size_t n_file_entries = entries.size();
     auto o = overrides_.find(block.name);
     if (o != overrides_.end()) {
       for (const Entry& e : o->second) {
@@ -728,9 +729,13 @@ class Loader {
       // a metric): those are listed, with their aliases, when the file's own
       // type is known; else every type.
       const BlockType* file_type = registry_->Find(file_type_name);
+      // A plugin's type is known once the plugin is loaded.
+      const std::string plugin_hint =
+          "; a plugin's type is known once the plugin is loaded (roterr --plugin PATH, "
+          "ROTERR_PLUGIN_PATH, roterr.load_plugin; docs/plugins.md)";
       if (file_type == nullptr || type_where == path + "/type")
         Fail(type_where, "unknown block type '" + type_name + "'; valid types are: " +
-                             JoinNames(registry_->type_names()));
+                             JoinNames(registry_->type_names()) + plugin_hint);
       std::vector<std::string> kin;
       for (const std::string& n : registry_->type_names()) {
         const BlockType* t = registry_->Find(n);
@@ -739,7 +744,25 @@ class Loader {
       }
       Fail(type_where, "unknown block type '" + type_name + "'; the types like the file's " +
                            file_type->name + " (taking its parameters) are: " + JoinNames(kin) +
-                           "; `roterr blocks` lists every type");
+                           "; `roterr blocks` lists every type" + plugin_hint);
+    }
+    if (type_where != path + "/type") {
+      // The type was changed by an override. When the new type takes
+      // another parameter struct (a plugin's metric with parameters of its
+      // own in place of a catalogue metric's a_yaw and d_yaw), the file's
+      // parameters it does not have were written for the file's type and
+      // are left out; an override naming one is still an error.
+      const BlockType* file_type = registry_->Find(file_type_name);
+      if (file_type != nullptr && file_type->defaults.type() != block.type->defaults.type()) {
+        std::vector<Entry> kept;
+        for (size_t i = 0; i < entries.size(); ++i) {
+          if (i < n_file_entries && !block.type->schema().has_field(entries[i].key))
+            block.left_out.push_back(entries[i].key);
+          else
+            kept.push_back(entries[i]);
+        }
+        entries = std::move(kept);
+      }
     }
     block.params = block.type->defaults;
     ApplyVehicle(entries, &block);

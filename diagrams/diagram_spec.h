@@ -68,6 +68,10 @@ struct BlockSpec {
   /// Where each of them was given: the vehicle section's key, its --set,
   /// or "/vehicle" for a default (parallel to from_vehicle).
   std::vector<std::string> from_vehicle_where;
+  /// The file's parameters left out because an override (--set
+  /// NAME.type=...) gave the block a type with another parameter struct
+  /// that does not have them: they were written for the file's type.
+  std::vector<std::string> left_out;
   /// Where parameter `param` was given: the block's own key or --set, the
   /// vehicle's for a parameter taken from there, else the block's
   /// "/params" path (a default).

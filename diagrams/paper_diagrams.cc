@@ -76,6 +76,13 @@ DiagramSpec LoadPaperDiagram(const std::string& dir, const ExperimentSpec& e,
   return LoadDiagramFile(PaperDiagramPath(dir, e), options);
 }
 
+DiagramSpec LoadPaperDiagram(const std::string& dir, const ExperimentSpec& e,
+                             const std::string& metric_type, PlantType plant) {
+  LoadOptions options;
+  options.overrides = {{"metric", "type", metric_type}, PlantOverride(plant)};
+  return LoadDiagramFile(PaperDiagramPath(dir, e), options);
+}
+
 CascadeConfig CascadeConfigOf(const DiagramSpec& spec) {
   CascadeConfig c;
   const BlockSpec& metric = spec.GetBlock("metric");

@@ -24,6 +24,12 @@ DiagramSpec LoadPaperDiagram(const std::string& dir, const ExperimentSpec& e,
                              MetricId metric, const MetricParams& metric_params,
                              PlantType plant, const std::string& controller = "paper");
 
+/// The same with the block "metric" of type `metric_type`, any registered
+/// type (a plugin's, docs/plugins.md): the file's metric parameters that
+/// the type does not have are left out (BlockSpec::left_out).
+DiagramSpec LoadPaperDiagram(const std::string& dir, const ExperimentSpec& e,
+                             const std::string& metric_type, PlantType plant);
+
 /// The library's built-in copy of the experiment file `<key>.json` (built
 /// from diagrams/paper/ with the library), as it is; with `metric` and
 /// `plant`, switched like LoadPaperDiagram does, the metric keeping the

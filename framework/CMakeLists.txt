@@ -11,6 +11,7 @@ roterr_add_library(framework
   HEADERS
     abstract_value.h context.h csv_writer.h diagram.h diagram_builder.h
     dot_export.h errors.h flat_system.h leaf_system.h output_calc.h parallel_for.h parameters.h
+    plugin_api.h
     port.h type_name.h
     simulator.h system.h
     primitives/adder.h primitives/constant.h primitives/gain.h

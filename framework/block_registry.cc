@@ -88,6 +88,18 @@ void BlockRegistry::AddAlias(const std::string& type, const std::string& alias) 
   throw std::logic_error("BlockRegistry: no type '" + type + "' to alias");
 }
 
+void BlockRegistry::Adopt(BlockRegistry&& other) {
+  std::vector<std::string> incoming;
+  for (const auto& t : other.types_) {
+    incoming.push_back(t->name);
+    for (const auto& a : t->aliases) incoming.push_back(a);
+  }
+  for (const std::string& n : incoming)
+    if (Taken(n)) throw std::logic_error("BlockRegistry: '" + n + "' is already registered");
+  for (auto& t : other.types_) types_.push_back(std::move(t));
+  other.types_.clear();
+}
+
 const BlockType* BlockRegistry::Find(std::string_view name) const {
   for (const auto& t : types_)
     if (t->name == name) return t.get();

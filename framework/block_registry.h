@@ -118,6 +118,12 @@ class BlockRegistry {
   /// Adds an alias of a registered type; throws std::logic_error if taken.
   void AddAlias(const std::string& type, const std::string& alias);
 
+  /// Moves every type (with its aliases) out of `other` into this registry,
+  /// in order, after checking them all: throws std::logic_error naming the
+  /// first name or alias that is taken here, and then moves nothing.
+  /// LoadPlugin uses it to add a plugin's types to ProjectBlocks().
+  void Adopt(BlockRegistry&& other);
+
   /// The type called `name` or with alias `name`; nullptr if none.
   const BlockType* Find(std::string_view name) const;
   /// The same; throws InputError listing the valid type names.

@@ -30,6 +30,8 @@ endforeach()
 file(WRITE ${package_dir}/py.typed "")
 set(ROTERR_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
     "where cmake --install puts the Python package, relative to the prefix")
+file(RELATIVE_PATH module_to_lib "/${ROTERR_PYTHON_INSTALL_DIR}/roterr" "/${CMAKE_INSTALL_LIBDIR}")
+set_target_properties(roterr_python PROPERTIES INSTALL_RPATH "$ORIGIN/${module_to_lib}")
 install(TARGETS roterr_python LIBRARY DESTINATION ${ROTERR_PYTHON_INSTALL_DIR}/roterr)
 install(FILES roterr/__init__.py roterr/metrics.py roterr/_core.pyi ${package_dir}/py.typed
         DESTINATION ${ROTERR_PYTHON_INSTALL_DIR}/roterr)

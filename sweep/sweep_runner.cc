@@ -31,6 +31,7 @@ std::string FirstLine(const std::string& s) { return s.substr(0, s.find('\n')); 
 DiagramSpec LoadRun(const SweepSpec& spec, int64_t index) {
   LoadOptions options;
   options.overrides = spec.Overrides(index);
+  options.registry = spec.registry;
   try {
     const size_t b = spec.BaseIndex(index);
     return LoadDiagramString(spec.base_texts[b], spec.base_files[b], options);
@@ -222,6 +223,7 @@ RunMeasures SweepRunner::RunOnClone(Workspace& ws, int64_t index) const {
     auto proto = std::make_unique<Prototype>();
     LoadOptions options;
     options.overrides = rebuild;
+    options.registry = spec_.registry;
     try {
       proto->spec = LoadDiagramString(spec_.base_texts[base], spec_.base_files[base], options);
       proto->spec.log_signals.clear();

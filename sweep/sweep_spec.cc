@@ -38,8 +38,11 @@ double Uniform01(std::mt19937_64& rng) {
 
 class SweepReader {
  public:
-  SweepReader(std::string file, const std::vector<DiagramOverride>& extra)
-      : file_(std::move(file)), extra_(extra) {}
+  SweepReader(std::string file, const std::vector<DiagramOverride>& extra,
+              const BlockRegistry* registry)
+      : file_(std::move(file)), extra_(extra) {
+    spec_.registry = registry;
+  }
 
   SweepSpec Read(const std::string& text) {
     spec_.text = text;
@@ -197,6 +200,7 @@ class SweepReader {
   DiagramSpec LoadBase(const std::vector<DiagramOverride>& overrides, size_t b = 0) const {
     LoadOptions options;
     options.overrides = overrides;
+    options.registry = spec_.registry;
     return LoadDiagramString(spec_.base_texts[b], spec_.base_files[b], options);
   }
 
@@ -591,17 +595,19 @@ int SweepSpec::FindAxis(const std::string& path) const {
 }
 
 SweepSpec LoadSweepString(const std::string& text, const std::string& file,
-                          const std::vector<DiagramOverride>& extra) {
-  return SweepReader(file, extra).Read(text);
+                          const std::vector<DiagramOverride>& extra,
+                          const BlockRegistry* registry) {
+  return SweepReader(file, extra, registry).Read(text);
 }
 
-SweepSpec LoadSweepFile(const std::string& path, const std::vector<DiagramOverride>& extra) {
+SweepSpec LoadSweepFile(const std::string& path, const std::vector<DiagramOverride>& extra,
+                        const BlockRegistry* registry) {
   std::string text;
   if (std::string problem = ReadFileBounded(path, kMaxSweepFileBytes, &text); !problem.empty()) {
     if (problem == "is a folder") problem = "is a folder, not a sweep file";
     throw DiagramError(path, "", problem);
   }
-  return LoadSweepString(text, path, extra);
+  return LoadSweepString(text, path, extra, registry);
 }
 
 std::vector<double> UniformNumbers(int64_t count, double low, double high, uint64_t seed) {

@@ -66,6 +66,10 @@ struct SweepSpec {
   /// file's order; a list of one is that one base).
   std::vector<std::string> base_files, base_texts;
   std::string description;
+  /// The block types the base diagrams are loaded with: nullptr for
+  /// ProjectBlocks() (which holds the loaded plugins' types too), or a
+  /// registry of one's own (docs/own_metric.md) that outlives the spec.
+  const BlockRegistry* registry = nullptr;
   /// Fixed overrides ("set", then the command line's --set).
   std::vector<DiagramOverride> fixed;
   std::vector<SweepAxis> axes;
@@ -94,10 +98,13 @@ struct SweepSpec {
 /// references are DiagramErrors naming the file and JSON path), loads the
 /// base diagram with the fixed overrides, and checks every axis value on
 /// it. `extra` are command-line --set overrides, applied after the file's.
+/// `registry`: SweepSpec::registry.
 SweepSpec LoadSweepFile(const std::string& path,
-                        const std::vector<DiagramOverride>& extra = {});
+                        const std::vector<DiagramOverride>& extra = {},
+                        const BlockRegistry* registry = nullptr);
 SweepSpec LoadSweepString(const std::string& text, const std::string& file,
-                          const std::vector<DiagramOverride>& extra = {});
+                          const std::vector<DiagramOverride>& extra = {},
+                          const BlockRegistry* registry = nullptr);
 
 /// Rotations uniform over SO(3) (Shoemake's method: a unit quaternion from
 /// three uniform numbers), each as (w, x, y, z) with w >= 0; deterministic

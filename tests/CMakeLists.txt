@@ -67,12 +67,49 @@ target_compile_definitions(diagram_files_test PRIVATE
   ROTERR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/diagram_files")
 
+# Plugins (docs/plugins.md): the docs' example, built as users build it
+# (roterr_add_plugin), and one plugin for each way a plugin can be wrong.
+set(ROTERR_TEST_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+set(ROTERR_TEST_BAD_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/bad_plugins)
+roterr_add_plugin(soft_yaw_plugin ${PROJECT_SOURCE_DIR}/docs/examples/soft_yaw_plugin.cc)
+target_include_directories(soft_yaw_plugin PRIVATE ${PROJECT_SOURCE_DIR}/docs/examples)
+set_target_properties(soft_yaw_plugin PROPERTIES OUTPUT_NAME soft_yaw
+                      LIBRARY_OUTPUT_DIRECTORY ${ROTERR_TEST_PLUGIN_DIR})
+set(ROTERR_BAD_PLUGINS no_entry api_mismatch build_mismatch builtin_name twice_type same_name
+    throws empty)
+foreach(kind ${ROTERR_BAD_PLUGINS})
+  roterr_add_plugin(bad_plugin_${kind} plugins/bad_plugin.cc)
+  target_compile_definitions(bad_plugin_${kind} PRIVATE BAD_${kind})
+  set_target_properties(bad_plugin_${kind} PROPERTIES OUTPUT_NAME ${kind}
+                        LIBRARY_OUTPUT_DIRECTORY ${ROTERR_TEST_BAD_PLUGIN_DIR})
+  list(APPEND ROTERR_BAD_PLUGIN_TARGETS bad_plugin_${kind})
+endforeach()
+roterr_add_test(plugins_test diagrams/plugins_test.cc LIBS roterr::sweep)
+target_include_directories(plugins_test PRIVATE ${PROJECT_SOURCE_DIR}/docs/examples)
+target_compile_definitions(plugins_test PRIVATE
+  ROTERR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PLUGIN_DIR="${ROTERR_TEST_PLUGIN_DIR}"
+  BAD_PLUGIN_DIR="${ROTERR_TEST_BAD_PLUGIN_DIR}")
+add_dependencies(plugins_test soft_yaw_plugin ${ROTERR_BAD_PLUGIN_TARGETS})
+# The same through the tool: every command, run.json and sweep.json, shards
+# and MPI ranks, and the errors as a user meets them.
+add_test(NAME plugin_cli
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/plugin_cli_test.py
+          $<TARGET_FILE:roterr> ${ROTERR_TEST_PLUGIN_DIR} ${ROTERR_TEST_BAD_PLUGIN_DIR}
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/plugin_cli "$<BOOL:${ROTERR_HAVE_MPI}>")
+set_tests_properties(plugin_cli PROPERTIES TIMEOUT 600)
+
 # The installed package works from an outside project.
 add_test(NAME install_consumer
   COMMAND ${CMAKE_COMMAND}
     -DROTERR_BUILD_DIR=${PROJECT_BINARY_DIR}
     -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
     -DREADME_FILE=${PROJECT_SOURCE_DIR}/README.md
+    -DPLUGINS_DOC=${PROJECT_SOURCE_DIR}/docs/plugins.md
+    -DEXAMPLES_DIR=${PROJECT_SOURCE_DIR}/docs/examples
+    -DROTERR_EXE=$<TARGET_FILE:roterr>
+    -DTREE_PLUGIN=${ROTERR_TEST_PLUGIN_DIR}/soft_yaw.so
+    -DSWEEP_FILE=${CMAKE_CURRENT_SOURCE_DIR}/plugins/soft_yaw_sweep.json
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
     -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)

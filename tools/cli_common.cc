@@ -16,10 +16,57 @@
 #include <system_error>
 #include <thread>
 
+#include <cstdlib>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "roterr/diagrams/diagram_spec.h"
+#include "roterr/diagrams/plugins.h"
 #include "roterr/framework/csv_writer.h"
 #include "roterr/framework/errors.h"
 
 namespace roterr::cli {
+
+void LoadCommandLinePlugins(const std::vector<std::string>& paths) {
+  if (const char* env = std::getenv("ROTERR_PLUGIN_PATH"))
+    LoadPluginPath(env, "ROTERR_PLUGIN_PATH");
+  for (const std::string& p : paths) {
+    try {
+      LoadPlugin(p);
+    } catch (const InputError& e) {
+      throw InputError(std::string("--plugin: ") + e.what());
+    }
+  }
+  for (const PluginInfo& p : LoadedPlugins()) {
+    std::string types;
+    for (const std::string& t : p.types) types += (types.empty() ? "" : ", ") + t;
+    spdlog::debug("plugin {} {} from {} ({}): {}", p.name, p.version, p.path, p.content_hash,
+                  types);
+  }
+}
+
+std::string PluginsJsonText() {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (const PluginInfo& p : LoadedPlugins())
+    a.push_back({{"name", p.name},
+                 {"version", p.version},
+                 {"path", p.path},
+                 {"content_hash", p.content_hash},
+                 {"types", p.types}});
+  return a.dump();
+}
+
+void ReportLeftOutParams(const DiagramSpec& spec) {
+  for (const BlockSpec& b : spec.blocks) {
+    if (b.left_out.empty()) continue;
+    std::string names;
+    for (const std::string& n : b.left_out) names += (names.empty() ? "" : ", ") + n;
+    spdlog::info("block '{}' ({}): the file's parameters {} are for the file's type and are left "
+                 "out",
+                 b.name, b.type->name, names);
+  }
+}
 
 void EnsureDirectory(const std::string& dir) {
   std::error_code ec;

@@ -3,11 +3,16 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace CLI {
 class App;
 class Option;
 }  // namespace CLI
+
+namespace roterr {
+struct DiagramSpec;
+}  // namespace roterr
 
 namespace roterr::cli {
 
@@ -28,6 +33,19 @@ CLI::Option* AddWholeNumberOption(CLI::App* cmd, const std::string& name, int64_
 CLI::Option* AddWholeNumberOption(CLI::App* cmd, const std::string& name, int* value,
                                   const std::string& description, int64_t min, int64_t max,
                                   bool* given = nullptr);
+
+/// Loads the plugins of ROTERR_PLUGIN_PATH, then those of `paths` (the
+/// --plugin options, in order), into ProjectBlocks(). Throws InputError
+/// naming the plugin (diagrams/plugins.h).
+void LoadCommandLinePlugins(const std::vector<std::string>& paths);
+
+/// The loaded plugins as run.json and sweep.json record them: an array of
+/// {"name", "version", "path", "content_hash", "types"} as JSON text.
+std::string PluginsJsonText();
+
+/// Says, at info level, which of the file's parameters a type override
+/// left out (BlockSpec::left_out) for each block of `spec`.
+void ReportLeftOutParams(const DiagramSpec& spec);
 
 /// Creates `dir` (and parents); throws InputError naming it if it cannot.
 void EnsureDirectory(const std::string& dir);

@@ -11,6 +11,7 @@
 #include "roterr/diagrams/block_types.h"
 #include "roterr/diagrams/diagram_loader.h"
 #include "roterr/diagrams/diagram_schema.h"
+#include "roterr/diagrams/plugins.h"
 #include "roterr/framework/block_registry.h"
 #include "roterr/tools/commands.h"
 
@@ -76,7 +77,8 @@ void PrintList(const BlockRegistry& r) {
   for (int i = 0; i < r.size(); ++i) {
     const BlockType& t = r.at(i);
     const auto block = t.MakeDefault();
-    const std::string doc = FirstSentence(t.doc);
+    std::string doc = FirstSentence(t.doc);
+    if (const PluginInfo* p = PluginOfType(t.name)) doc += " [plugin " + p->name + "]";
     std::printf("  %s  %s\n", Pad(t.name, width).c_str(), doc.c_str());
     std::printf("  %s  in: %s\n", Pad("", width).c_str(), Ports(*block, true).c_str());
     std::printf("  %s  out: %s\n", Pad("", width).c_str(), Ports(*block, false).c_str());
@@ -93,6 +95,8 @@ void PrintType(const BlockType& t) {
     unit_width = std::max(unit_width, UnitColumn(block->get_output_port(i)).size());
   std::printf("%s", t.name.c_str());
   if (!t.aliases.empty()) std::printf(" (aliases: %s)", JoinNames(t.aliases).c_str());
+  if (const PluginInfo* p = PluginOfType(t.name))
+    std::printf("\n  from plugin %s %s (%s)", p->name.c_str(), p->version.c_str(), p->path.c_str());
   std::printf("\n  %s\n\nInputs (for the default parameters; unit - is none):\n", t.doc.c_str());
   for (int i = 0; i < block->num_input_ports(); ++i) {
     const InputPort& p = block->get_input_port(i);
@@ -151,6 +155,8 @@ ordered_json TypeJson(const BlockType& t) {
     params.push_back(p);
   }
   j["params"] = params;
+  if (const PluginInfo* p = PluginOfType(t.name))
+    j["plugin"] = {{"name", p->name}, {"version", p->version}, {"path", p->path}};
   ordered_json in = ordered_json::array(), out = ordered_json::array();
   for (int i = 0; i < block->num_input_ports(); ++i) {
     const InputPort& p = block->get_input_port(i);

@@ -18,6 +18,7 @@
 #include "roterr/diagrams/diagram_loader.h"
 #include "roterr/diagrams/paper_diagrams.h"
 #include "roterr/diagrams/paper_experiments.h"
+#include "roterr/diagrams/plugins.h"
 #include "roterr/framework/csv_writer.h"
 #include "roterr/framework/parallel_for.h"
 #include "roterr/version.h"
@@ -39,7 +40,64 @@ struct ReproduceOptions {
   bool plot = true;
   bool view = false;  // also write OUT/view
   std::string controllers = "paper";  // --controllers: also fly these
+  std::string metrics;                // --metrics: "" for Table I's eight
 };
+
+// One metric of --metrics: a catalogue metric (Table I) or a block type of
+// a plugin or of one's own registry, flown in the metric block's place.
+struct MetricChoice {
+  std::optional<MetricId> id;  // a catalogue metric
+  std::string type;            // the block type, for any other
+  std::string label;           // the letter or the type name: files, tables
+  std::string name;            // the catalogue's name, or the type's doc
+};
+
+// --metrics: comma-separated catalogue letters or names and registered
+// block types, each once; "" gives Table I's eight in the paper's order.
+std::vector<MetricChoice> ParseMetrics(const std::string& list) {
+  std::vector<MetricChoice> out;
+  if (list.empty()) {
+    for (MetricId id : PaperMetrics())
+      out.push_back({id, "", std::string(MetricLetter(id)), std::string(MetricName(id))});
+    return out;
+  }
+  size_t start = 0;
+  while (start <= list.size()) {
+    const size_t comma = std::min(list.find(',', start), list.size());
+    const std::string name = list.substr(start, comma - start);
+    start = comma + 1;
+    MetricChoice c;
+    const BlockType* type = ProjectBlocks().Find(name);
+    bool catalogue = false;
+    for (MetricId id : PaperMetrics())
+      if ((type != nullptr && type->name == MetricBlockTypeName(id)) ||
+          name == MetricLetter(id) || name == MetricName(id))
+        catalogue = true;
+    if (catalogue) {
+      const MetricId id = MetricFromName(name);
+      c = {id, "", std::string(MetricLetter(id)), std::string(MetricName(id))};
+    } else if (type != nullptr) {
+      c = {std::nullopt, type->name, type->name, type->doc};
+    } else {
+      std::vector<std::string> own;
+      for (const std::string& n : ProjectBlocks().type_names())
+        if (PluginOfType(n) != nullptr) own.push_back(n);
+      throw InputError("--metrics: '" + name + "' is neither a metric of Table I (A, B, C, D, "
+                       "E, F, G, ZYX, or their names) nor a block type" +
+                       (own.empty() ? std::string(" (no plugin is loaded: --plugin PATH)")
+                                    : "; the plugins' types are: " + JoinNames(own)));
+    }
+    for (const MetricChoice& d : out)
+      if (d.label == c.label) throw InputError("--metrics: '" + c.label + "' is listed twice");
+    out.push_back(c);
+  }
+  return out;
+}
+
+// A run's metric as the tables show it: letter or type name.
+std::string MetricLabel(const RunSummary& s) {
+  return s.metric ? std::string(MetricLetter(*s.metric)) : s.metric_label;
+}
 
 // --controllers: a comma-separated list of controller.type names
 // (docs/controllers.md), each once; "paper" (the paper's law with every
@@ -107,7 +165,13 @@ std::string MdCell(double v, const char* fmt = "%.3f") {
 }
 
 std::string MetricCell(const RunSummary& s) {
-  return std::string(MetricLetter(*s.metric)) + " (" + std::string(MetricName(*s.metric)) + ")";
+  return s.metric ? std::string(MetricLetter(*s.metric)) + " (" +
+                        std::string(MetricName(*s.metric)) + ")"
+                  : s.metric_label + " (" +
+                        (PluginOfType(s.metric_label) ? "plugin " +
+                                                            PluginOfType(s.metric_label)->name
+                                                      : std::string("own type")) +
+                        ")";
 }
 
 // One generated block of the report, between markers that
@@ -191,7 +255,7 @@ void WriteControllerTables(const std::string& out, const std::vector<RunSummary>
   };
   std::vector<Row> rows;
   for (const RunSummary& s : paper)
-    rows.push_back({"paper", std::string(MetricLetter(*s.metric)), &s});
+    rows.push_back({"paper", MetricLabel(s), &s});
   for (size_t i = 0; i < others.size(); ++i) rows.push_back({labels[n_paper + i], "", &others[i]});
   std::string csv =
       "experiment,controller,metric,roll_settling_s,max_tilt_error_deg,max_abs_x_m,"
@@ -258,34 +322,47 @@ void Reproduce(const ReproduceOptions& o) {
   // match PaperConfig + BuildCascade bit for bit).
   const std::string dir = o.diagrams.empty() ? FindPaperDiagramDir() : o.diagrams;
   const auto experiments = PaperExperiments();
-  const auto metrics = PaperMetrics();
+  const std::vector<MetricChoice> metrics = ParseMetrics(o.metrics);
+  if (!o.metrics.empty() && !o.report.empty())
+    throw InputError("--report writes docs/results.md's tables, which show every metric of "
+                     "Table I: leave out --metrics");
   MetricParams paper_params;  // F: a_yaw 0.5; D: with the sin yaw term
   paper_params.a_yaw = 0.5;
   paper_params.d_yaw = DYawTerm::kSin;
   std::vector<DiagramSpec> specs;
   std::vector<const ExperimentSpec*> which;
   std::vector<std::string> labels;  // file and table label of each run
+  auto chosen = [&](MetricId id) {
+    for (const MetricChoice& m : metrics)
+      if (m.id == id) return true;
+    return false;
+  };
   for (const auto& e : experiments)
-    for (MetricId m : metrics) {
-      specs.push_back(LoadPaperDiagram(dir, e, m, paper_params, plant));
+    for (const MetricChoice& m : metrics) {
+      specs.push_back(m.id ? LoadPaperDiagram(dir, e, *m.id, paper_params, plant)
+                           : LoadPaperDiagram(dir, e, m.type, plant));
       which.push_back(&e);
-      labels.push_back(std::string(MetricLetter(m)));
+      labels.push_back(m.label);
     }
   // Tilt-only variants (no yaw control at all), for exp. 2 and 3: what
   // staying on the line costs in yaw.
   const size_t n_main = specs.size();
   for (const auto& e : experiments) {
     if (e.number == 1) continue;
-    MetricParams d = paper_params;
-    d.d_yaw = DYawTerm::kNone;
-    specs.push_back(LoadPaperDiagram(dir, e, MetricId::kD, d, plant));
-    which.push_back(&e);
-    labels.push_back("D_none");
-    MetricParams f = paper_params;
-    f.a_yaw = 0.0;
-    specs.push_back(LoadPaperDiagram(dir, e, MetricId::kF, f, plant));
-    which.push_back(&e);
-    labels.push_back("F_ayaw0");
+    if (chosen(MetricId::kD)) {
+      MetricParams d = paper_params;
+      d.d_yaw = DYawTerm::kNone;
+      specs.push_back(LoadPaperDiagram(dir, e, MetricId::kD, d, plant));
+      which.push_back(&e);
+      labels.push_back("D_none");
+    }
+    if (chosen(MetricId::kF)) {
+      MetricParams f = paper_params;
+      f.a_yaw = 0.0;
+      specs.push_back(LoadPaperDiagram(dir, e, MetricId::kF, f, plant));
+      which.push_back(&e);
+      labels.push_back("F_ayaw0");
+    }
   }
   // Other controllers (--controllers): each experiment once per controller,
   // the file's metric observing.
@@ -316,9 +393,11 @@ void Reproduce(const ReproduceOptions& o) {
   std::string plot_error;
   if (o.plot) {
     std::string names;
-    for (MetricId id : metrics)
-      names += (names.empty() ? "" : ",") + std::string(MetricLetter(id)) + ":" +
-               std::string(MetricName(id));
+    for (const MetricChoice& m : metrics)
+      names += (names.empty() ? "" : ",") + m.label + ":" +
+               (m.id ? m.name
+                     : PluginOfType(m.type) ? "plugin " + PluginOfType(m.type)->name
+                                            : std::string("own type"));
     try {
       plot.emplace("plot_paper.py",
                    std::vector<std::string>{"--dir", o.out, "--names", names, "--stdin"},
@@ -373,8 +452,9 @@ void Reproduce(const ReproduceOptions& o) {
       "max_line_deviation_m,time_to_0p1m_s,final_position_error_m,final_yaw_error_deg,"
       "wall_time_s\n";
   for (const auto& s : summaries) {
-    csv += std::to_string(s.experiment) + "," + std::string(MetricLetter(*s.metric)) + "," +
-           std::string(MetricName(*s.metric)) + "," + Cell(s.roll_settling_s) + "," +
+    csv += std::to_string(s.experiment) + "," + MetricLabel(s) + "," +
+           (s.metric ? std::string(MetricName(*s.metric)) : s.metric_label) + "," +
+           Cell(s.roll_settling_s) + "," +
            Cell(s.max_tilt_error_deg) + "," + Cell(s.max_abs_x_m) + "," +
            Cell(s.max_line_deviation_m) + "," + Cell(s.time_to_0p1m_s) + "," +
            Cell(s.final_position_error_m, "%.3g") + "," +
@@ -402,8 +482,7 @@ void Reproduce(const ReproduceOptions& o) {
     }
     for (const auto& s : summaries) {
       if (s.experiment != e.number) continue;
-      md += "| " + std::string(MetricLetter(*s.metric)) + " (" +
-            std::string(MetricName(*s.metric)) + ") | ";
+      md += "| " + MetricCell(s) + " | ";
       if (e.number == 1) {
         md += MdCell(s.roll_settling_s) + " | " + MdCell(s.max_tilt_error_deg, "%.1f");
       } else if (e.number == 2) {
@@ -416,7 +495,7 @@ void Reproduce(const ReproduceOptions& o) {
             " |\n";
     }
   }
-  md += "\n## Tilt-only variants (no yaw control)\n\n"
+  if (!extras.empty()) md += "\n## Tilt-only variants (no yaw control)\n\n"
         "D with d_yaw = none is exactly eq. 17; F with a_yaw = 0 is rho_tv n_tv. "
         "Neither turns the vehicle about its z axis.\n\n"
         "| experiment | variant | path error (m): largest \\|x\\| in exp. 2, largest "
@@ -445,6 +524,7 @@ void Reproduce(const ReproduceOptions& o) {
   j["cores"] = CoreCount();
   j["jobs"] = jobs;
   j["plant"] = o.plant;
+  j["plugins"] = nlohmann::json::parse(PluginsJsonText());
   j["simulation_wall_time_s"] = sim_wall;
   nlohmann::json jr = nlohmann::json::array();
   for (size_t i = 0; i < runs.size(); ++i) {
@@ -485,7 +565,7 @@ void Reproduce(const ReproduceOptions& o) {
 void AddReproduceCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "reproduce",
-      "Run the paper's three experiments for every metric (A-G, ZYX) and write "
+      "Run the paper's three experiments for every metric (A-G, ZYX, or --metrics) and write "
       "per-run CSVs, summary.csv/.md, run.json and the figures");
   static ReproduceOptions o;
   cmd->add_option("--out", o.out, "output folder")->capture_default_str();
@@ -503,6 +583,11 @@ void AddReproduceCommand(CLI::App& app) {
                   "(comma-separated: paper, px4, mellinger, brescianini, lee; "
                   "docs/controllers.md); writes controllers.csv and controllers.md")
       ->capture_default_str();
+  cmd->add_option("--metrics", o.metrics,
+                  "fly only these metrics (comma-separated Table I letters or names, and "
+                  "block types of plugins: --plugin; docs/plugins.md), in this order "
+                  "(default: A,B,C,D,E,F,G,ZYX)")
+      ->type_name("LIST");
   cmd->add_option("--report", o.report,
                   "also write the tables of docs/results.md to this Markdown file "
                   "(scripts/update_results.py copies them into the doc)");

@@ -54,7 +54,9 @@ DiagramSpec Load(const DiagramOptions& o, const std::vector<DiagramOverride>& ex
   LoadOptions options;
   for (const auto& s : o.sets) options.overrides.push_back(DiagramOverride::Parse(s));
   for (const auto& e : extra) options.overrides.push_back(e);
-  return LoadDiagramFile(o.file, options);
+  DiagramSpec spec = LoadDiagramFile(o.file, options);
+  ReportLeftOutParams(spec);
+  return spec;
 }
 
 // A bar on standard error, drawn only once the run has taken a second and
@@ -247,6 +249,7 @@ void Run(const RunOptions& o) {
   j["git_revision"] = ROTERR_GIT_REVISION;
   j["file"] = o.diagram.file;
   j["overrides"] = o.diagram.sets;
+  j["plugins"] = nlohmann::ordered_json::parse(PluginsJsonText());
   j["simulated_time_s"] = t_end;
   j["steps"] = sim.num_steps();
   j["rejected_steps"] = sim.num_rejected_steps();

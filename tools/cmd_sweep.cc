@@ -153,6 +153,19 @@ ojson ResolvedAxes(const SweepSpec& spec) {
   return axes;
 }
 
+// The plugins a sweep.json records, by name, version and content hash
+// (not path: shards may run on machines that keep the file elsewhere).
+std::string PluginIdentity(const ojson& sweep_json) {
+  std::string id;
+  if (!sweep_json.contains("plugins") || !sweep_json["plugins"].is_array()) return "no plugins";
+  for (const ojson& p : sweep_json["plugins"]) {
+    if (!p.is_object()) continue;
+    id += (id.empty() ? "" : ", ") + p.value("name", std::string("?")) + " " +
+          p.value("version", std::string("?")) + " " + p.value("content_hash", std::string("?"));
+  }
+  return id.empty() ? "no plugins" : id;
+}
+
 void WriteResultJson(const std::string& dir, ojson j) {
   WriteFileAtomically(dir + "/sweep.json", j.dump(2) + "\n");
 }
@@ -337,6 +350,7 @@ void SweepOnRank(const SweepOptions& o, int rank, int ranks) {
   j["machine"] = CpuModelName();
   j["sweep_file"] = fs::absolute(o.file).lexically_normal().string();
   j["sweep_id"] = id;
+  j["plugins"] = ojson::parse(PluginsJsonText());
   j["sets"] = o.sets;
   j["base_file"] = spec.base_file;
   if (spec.base_files.size() > 1) j["base_files"] = spec.base_files;
@@ -403,6 +417,12 @@ void Merge(const MergeOptions& o) {
       throw InputError(dir + ": another sweep than " + o.dirs[0] +
                        " (a different sweep file, base, --set or --limit)");
     }
+    // Shards run with other plugins (or other builds of one) ran other
+    // code under the same type names: their rows do not belong together.
+    if (PluginIdentity(j) != PluginIdentity(first))
+      throw InputError(dir + ": ran with other plugins than " + o.dirs[0] + " (" +
+                       PluginIdentity(j) + " against " + PluginIdentity(first) +
+                       "); run every shard with the same --plugin files");
     for (const char* key : {"sweep_id", "sweep_file", "sets", "shard"})
       if (!j.contains(key))
         throw InputError(jpath + ": no \"" + std::string(key) +
@@ -427,8 +447,11 @@ void Merge(const MergeOptions& o) {
         check.spec = spec.get();
       } catch (const std::exception& e) {
         spdlog::warn("the sweep file {}: {}; the rows' axis values are not checked and the "
-                     "worst runs not re-run",
-                     file, e.what());
+                     "worst runs not re-run{}",
+                     file, e.what(),
+                     PluginIdentity(j) != PluginIdentity(ojson::object())
+                         ? " (the shards ran with plugins: give `sweep merge` the same --plugin)"
+                         : "");
         spec.reset();
         runner.reset();
       }

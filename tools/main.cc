@@ -12,6 +12,7 @@
 #include <memory>
 #include <string_view>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -82,6 +83,9 @@ int main(int argc, char** argv) {
 
   CLI::App app{"roterr: rotational error metrics for quadrotor control"};
   app.require_subcommand(1);
+  // Options of the program (--plugin, -v, -q) may also follow the
+  // subcommand: `roterr run file.json --plugin mine.so`.
+  app.fallthrough();
   // CLI11's own messages quote the command line: escaped like the rest.
   app.failure_message([](const CLI::App* a, const CLI::Error& e) {
     return roterr::EscapeControlCharacters(CLI::FailureMessage::simple(a, e));
@@ -91,10 +95,18 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", quiet, "errors only");
   app.set_version_flag("--version", std::string("roterr ") + ROTERR_VERSION +
                                         " (" + ROTERR_GIT_REVISION + ")");
+  std::vector<std::string> plugins;
+  app.add_option("--plugin", plugins,
+                 "load block types from this plugin (a shared library; docs/plugins.md) "
+                 "before the command runs; repeatable. ROTERR_PLUGIN_PATH (colon-separated "
+                 "files or folders of *.so) is loaded first")
+      ->type_name("PATH");
   app.parse_complete_callback([&]() {
     spdlog::set_level(quiet     ? spdlog::level::err
                       : verbose ? spdlog::level::debug
                                 : spdlog::level::info);
+    // Before any subcommand's callback: every command sees the types.
+    roterr::cli::LoadCommandLinePlugins(plugins);
   });
   roterr::cli::AddExampleCommand(app);
   roterr::cli::AddReproduceCommand(app);

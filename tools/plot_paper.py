@@ -85,7 +85,8 @@ def read_stdin():
 def style(letter, key, index=0):
     """The metric's colour and line style; thinner and lighter when the
     paper's figure does not show it."""
-    in_paper = letter in PAPER_METRICS[key]
+    # A metric of one's own (a plugin's) is what the user came to see.
+    in_paper = letter in PAPER_METRICS[key] or letter not in metric_style.METRICS
     return dict(metric_style.style(letter, index),
                 linewidth=1.8 if in_paper else 1.0,
                 alpha=1.0 if in_paper else 0.7)
@@ -95,9 +96,11 @@ def plot(ax, key, metrics, runs, x, y, labelled=False):
     """One line per metric of runs[letter][x] against [y]; returns the
     notes on the curves that coincide (metric_style.plot_lines)."""
     curves = []
-    for i, (letter, name) in enumerate(metrics):
+    # Metrics of one's own take the extra colours in turn.
+    extra = [letter for letter, _ in metrics if letter not in metric_style.COLORS]
+    for letter, name in metrics:
         r = runs[letter]
-        kw = style(letter, key, i)
+        kw = style(letter, key, extra.index(letter) if letter in extra else 0)
         if labelled:
             kw["label"] = label(letter, name)
         curves.append((letter, x(r) if callable(x) else r[x],

@@ -7,7 +7,9 @@
 //      metric.type = your type.
 //
 // The metric here is the rotation vector of R_e = R_WD^T R_WB (metric C)
-// with its body-z component scaled by a_yaw: a "soft yaw" rotation vector.
+// with its body-z component scaled by yaw_weight: a "soft yaw" rotation
+// vector, with a parameter struct of its own (SoftYawParams). The same
+// block as a plugin, for `roterr` itself: soft_yaw_plugin.cc.
 // Built with the project and run by ctest (docs_example_own_metric), so it
 // cannot rot. See docs/own_metric.md.
 //
@@ -28,6 +30,7 @@
 namespace {
 
 using namespace roterr;
+using roterr_examples::SoftYawParams;
 using roterr_examples::SoftYawRotationVector;
 
 void PrintRow(const std::string& what, const RunSummary& s) {
@@ -41,8 +44,8 @@ void PrintRow(const std::string& what, const RunSummary& s) {
 int main(int argc, char** argv) {
   const std::string paper_dir = argc > 1 ? argv[1] : "diagrams/paper";
   const std::vector<ExperimentSpec> experiments = PaperExperiments();
-  MetricParams soft;
-  soft.a_yaw = 0.2;
+  SoftYawParams soft;
+  soft.yaw_weight = 0.2;
 
   std::printf("%-34s %9s %10s %10s %12s\n", "experiment / metric", "path (m)",
               "to 0.1 m", "final (m)", "yaw (deg)");
@@ -63,12 +66,14 @@ int main(int argc, char** argv) {
     // 2. Diagram files: the project's block types plus this one.
     BlockRegistry registry;
     AddProjectBlocks(&registry);
-    registry.Add<MetricParams>(
-        "metric_soft_yaw", "rotation vector with its body-z part scaled by a_yaw",
-        [](const MetricParams& p) { return std::make_unique<SoftYawRotationVector>(p); });
+    registry.Add<SoftYawParams>(
+        "soft_yaw", "rotation vector with its body-z part scaled by yaw_weight",
+        [](const SoftYawParams& p) { return std::make_unique<SoftYawRotationVector>(p); });
     LoadOptions options;
     options.registry = &registry;
-    options.overrides = {{"metric", "type", "metric_soft_yaw"}, {"metric", "a_yaw", "0.2"}};
+    // The file's metric parameters (a_yaw, d_yaw) are the catalogue's:
+    // with the type changed to one with other parameters they are left out.
+    options.overrides = {{"metric", "type", "soft_yaw"}, {"metric", "yaw_weight", "0.2"}};
     const DiagramSpec spec = LoadDiagramFile(PaperDiagramPath(paper_dir, e), options);
     const RunSummary from_file = Summarize(e, RunCascadeDiagram(spec));
     PrintRow(e.key + " soft_yaw (file)", from_file);

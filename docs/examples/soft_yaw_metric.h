@@ -1,33 +1,48 @@
-// The metric of docs/examples/own_metric.cc: the rotation vector of
-// R_e = R_WD^T R_WB (metric C) with its body-z component scaled by a_yaw.
-// A header so that tests/diagrams/custom_metric_test.cc checks this very
-// block against hand-derived values.
+// The metric of docs/examples/own_metric.cc and of the plugin
+// docs/examples/soft_yaw_plugin.cc: the rotation vector of
+// R_e = R_WD^T R_WB (metric C) with its body-z component scaled by
+// yaw_weight. A header so that tests/diagrams/custom_metric_test.cc checks
+// this very block against hand-derived values.
 #pragma once
 
 #include <string>
 
 #include <Eigen/Geometry>
 
-#include "roterr/blocks/metric_block.h"
 #include "roterr/framework/leaf_system.h"
+#include "roterr/framework/parameters.h"
 
 namespace roterr_examples {
 
 using roterr::InputPort;
 using roterr::LeafContext;
 using roterr::LeafSystem;
-using roterr::MetricParams;
+using roterr::ParamSchema;
+using roterr::ParamSchemaBuilder;
 using roterr::PortDeps;
 using roterr::VectorOut;
 
+// The block's own parameters: a struct with a static Schema() that names,
+// documents and checks each field, so that diagram files, --set, sweeps
+// and `roterr blocks` know them.
+struct SoftYawParams {
+  double yaw_weight = 0.2;  ///< weight of the body-z part, in [0, 1]
+  static const ParamSchema& Schema() {
+    static const ParamSchema schema =
+        ParamSchemaBuilder<SoftYawParams>("SoftYawParams")
+            .Real("yaw_weight", &SoftYawParams::yaw_weight, "",
+                  "weight of the rotation vector's body-z component: 1 gives metric C",
+                  roterr::InRange(0.0, 1.0))
+            .Build();
+    return schema;
+  }
+};
+
 // A metric block: inputs R_WB and R_WD (rotations), output e_R_B
-// (3-vector, body frame), which is what the cascade wires. It takes
-// MetricParams, as every catalogue metric does, so the paper's files (whose
-// metric block sets a_yaw and d_yaw) load with this type too; a_yaw is the
-// weight of the yaw part here.
+// (3-vector, body frame), which is what the cascade wires.
 class SoftYawRotationVector final : public LeafSystem {
  public:
-  explicit SoftYawRotationVector(const MetricParams& params) {
+  explicit SoftYawRotationVector(const SoftYawParams& params) {
     DeclareParameters(params);
     R_WB_ = &DeclareRotationInputPort("R_WB");
     R_WD_ = &DeclareRotationInputPort("R_WD");
@@ -45,7 +60,7 @@ class SoftYawRotationVector final : public LeafSystem {
     // [0, pi], so the output is finite for every pair of rotations.
     const Eigen::AngleAxisd rotation(R_e);
     Eigen::Vector3d e = rotation.angle() * rotation.axis();
-    e.z() *= context.params<MetricParams>().a_yaw;
+    e.z() *= context.params<SoftYawParams>().yaw_weight;
     for (int i = 0; i < 3; ++i) e_R_B[i] = e[i];
   }
 

@@ -80,14 +80,14 @@ TEST(CustomMetricTest, ACatalogueBlockMadeByTheFactoryGivesTheSameRun) {
 }
 
 TEST(CustomMetricTest, AnOwnMetricChangesTheRunAsItsFormulaSays) {
-  // With a_yaw = 1 the soft-yaw metric is the rotation vector, metric C,
+  // With yaw_weight = 1 the soft-yaw metric is the rotation vector, metric C,
   // computed another way: the same path to rounding.
   const ExperimentSpec e = Experiment(2);
   const CascadeConfig c_cfg = PaperConfig(e, MetricId::kC, PlantType::kRigidBody);
   CascadeConfig soft = c_cfg;
   soft.metric = "soft_yaw";
-  MetricParams full;
-  full.a_yaw = 1.0;
+  roterr_examples::SoftYawParams full;
+  full.yaw_weight = 1.0;
   soft.custom_metric = [full] { return std::make_unique<SoftYawMetric>(full); };
   const RunSummary c = Summarize(e, RunCascade(c_cfg));
   const RunSummary same = Summarize(e, RunCascade(soft));
@@ -95,14 +95,14 @@ TEST(CustomMetricTest, AnOwnMetricChangesTheRunAsItsFormulaSays) {
   EXPECT_NEAR(same.time_to_0p1m_s, c.time_to_0p1m_s, 1e-9);
 
   // A pure 90 deg yaw step in hover (experiment 2 with the goal at the
-  // start): R_e is a rotation about body z, so e_R = (0, 0, a_yaw psi) and
+  // start): R_e is a rotation about body z, so e_R = (0, 0, yaw_weight psi) and
   // with J_z alpha_z = J_z (-kR_z e_z - kw_z w_z) the yaw error obeys
-  //   psi'' + kw_z psi' + a_yaw kR_z psi = 0,  kR_z = 30, kw_z = 10.
-  // a_yaw = 1 (metric C): s^2 + 10 s + 30, roots -5 +- 2.2361i; with
+  //   psi'' + kw_z psi' + yaw_weight kR_z psi = 0,  kR_z = 30, kw_z = 10.
+  // yaw_weight = 1 (metric C): s^2 + 10 s + 30, roots -5 +- 2.2361i; with
   // psi(0) = 90 deg, psi'(0) = 0:
   //   psi(1) = 90 e^-5 (cos 2.2361 + 5 / 2.2361 sin 2.2361)
   //          = 90 (0.0067379) (-0.6173 + 1.7591) = 0.692 deg.
-  // a_yaw = 0.2: s^2 + 10 s + 6, roots (-10 +- sqrt 76) / 2 = -0.6411 and
+  // yaw_weight = 0.2: s^2 + 10 s + 6, roots (-10 +- sqrt 76) / 2 = -0.6411 and
   // -9.3589; psi = A e^(-0.6411 t) + B e^(-9.3589 t), A + B = 90,
   // 0.6411 A + 9.3589 B = 0 -> A = 96.619, B = -6.619;
   //   psi(1) = 96.619 (0.52670) - 6.619 (0.000086) = 50.888 deg.
@@ -112,8 +112,8 @@ TEST(CustomMetricTest, AnOwnMetricChangesTheRunAsItsFormulaSays) {
   hover_c.duration_s = 1.0;
   CascadeConfig hover_soft = hover_c;
   hover_soft.metric = "soft_yaw";
-  MetricParams weak;
-  weak.a_yaw = 0.2;
+  roterr_examples::SoftYawParams weak;
+  weak.yaw_weight = 0.2;
   hover_soft.custom_metric = [weak] { return std::make_unique<SoftYawMetric>(weak); };
   ExperimentSpec hover = e;
   hover.goal_W = e.initial.p_W;
@@ -161,25 +161,36 @@ TEST(CustomMetricTest, AnOwnBlockTypeRunsFromThePaperFiles) {
   BlockRegistry registry;
   AddProjectBlocks(&registry);
   EXPECT_EQ(registry.size(), ProjectBlocks().size());
-  registry.Add<MetricParams>(
-      "metric_soft_yaw", "rotation vector with its z part scaled by a_yaw",
-      [](const MetricParams& p) { return std::make_unique<SoftYawMetric>(p); });
+  registry.Add<roterr_examples::SoftYawParams>(
+      "metric_soft_yaw", "rotation vector with its z part scaled by yaw_weight",
+      [](const roterr_examples::SoftYawParams& p) { return std::make_unique<SoftYawMetric>(p); });
   const ExperimentSpec e = Experiment(2);
   LoadOptions options;
   options.registry = &registry;
   options.overrides = {{"metric", "type", "metric_soft_yaw"},
-                       {"metric", "a_yaw", "0.2"},
+                       {"metric", "yaw_weight", "0.2"},
                        {"plant", "type", "rigid_body_quadrotor_plant"},
                        {"simulation", "duration_s", "1"}};
   const DiagramSpec spec = LoadDiagramFile(PaperDiagramPath(kPaperDir, e), options);
   const CascadeRun from_file = RunCascadeDiagram(spec);
   EXPECT_EQ(from_file.config.metric, "metric_soft_yaw");
+  // The file's a_yaw and d_yaw were the catalogue metric's: left out, and
+  // said so; a --set of one of them is still an error.
+  EXPECT_EQ(spec.GetBlock("metric").left_out, (std::vector<std::string>{"a_yaw", "d_yaw"}));
+  LoadOptions stray = options;
+  stray.overrides.push_back({"metric", "a_yaw", "0.5"});
+  try {
+    LoadDiagramFile(PaperDiagramPath(kPaperDir, e), stray);
+    FAIL() << "no error";
+  } catch (const InputError& err) {
+    EXPECT_THAT(err.what(), HasSubstr("a_yaw"));
+  }
 
   CascadeConfig cfg = PaperConfig(e, MetricId::kE, PlantType::kRigidBody);
   cfg.duration_s = 1.0;
   cfg.metric = "soft_yaw";
-  MetricParams weak;
-  weak.a_yaw = 0.2;
+  roterr_examples::SoftYawParams weak;
+  weak.yaw_weight = 0.2;
   cfg.custom_metric = [weak] { return std::make_unique<SoftYawMetric>(weak); };
   ExpectSameLog(from_file, RunCascade(cfg));
 

@@ -89,11 +89,15 @@ message(STATUS "\"framework/diagram_builder.h\" does not resolve, as it should")
 # 3. The README's snippets, as pasted. Takes the body of the first fenced
 # block of `lang` whose first line starts with `first_line`.
 function(readme_block lang first_line out_var)
-  file(READ "${README_FILE}" text)
+  doc_block("${README_FILE}" ${lang} "${first_line}" body)
+  set(${out_var} "${body}" PARENT_SCOPE)
+endfunction()
+function(doc_block doc lang first_line out_var)
+  file(READ "${doc}" text)
   set(fence "```${lang}\n${first_line}")
   string(FIND "${text}" "${fence}" begin)
   if(begin EQUAL -1)
-    message(FATAL_ERROR "${README_FILE} has no ```${lang} block starting with '${first_line}'")
+    message(FATAL_ERROR "${doc} has no ```${lang} block starting with '${first_line}'")
   endif()
   string(LENGTH "```${lang}\n" fence_length)
   math(EXPR begin "${begin} + ${fence_length}")
@@ -117,3 +121,50 @@ if(NOT r EQUAL 0 OR NOT out MATCHES "A: largest \\|x\\| 0\\.3[0-9]+ m"
    OR NOT out MATCHES "E: largest \\|x\\| 0\\.0[0-9]+ m")
   message(FATAL_ERROR "the README's program did not run correctly (${r}):\n${out}${err}")
 endif()
+
+# 4. docs/plugins.md's plugin, built against the installed package with its
+# CMakeLists.txt as the doc shows it, flown by the installed tool through
+# reproduce and a sweep; its runs equal those of the plugin built in the
+# source tree and loaded by the build tree's tool, byte for byte.
+doc_block("${PLUGINS_DOC}" cmake "# CMakeLists.txt of a plugin" plugin_cmake)
+file(WRITE "${WORK_DIR}/plugin/CMakeLists.txt" "${plugin_cmake}")
+foreach(f soft_yaw_plugin.cc soft_yaw_metric.h)
+  file(COPY "${EXAMPLES_DIR}/${f}" DESTINATION "${WORK_DIR}/plugin")
+endforeach()
+configure_and_build("${WORK_DIR}/plugin" "${WORK_DIR}/plugin/build")
+set(installed_plugin "${WORK_DIR}/plugin/build/soft_yaw.so")
+if(NOT EXISTS "${installed_plugin}")
+  message(FATAL_ERROR "roterr_add_plugin(soft_yaw ...) made no ${installed_plugin}")
+endif()
+foreach(side installed tree)
+  if(side STREQUAL "installed")
+    set(exe "${prefix}/bin/roterr")
+    set(lib "${installed_plugin}")
+  else()
+    set(exe "${ROTERR_EXE}")
+    set(lib "${TREE_PLUGIN}")
+  endif()
+  execute_process(COMMAND "${exe}" --plugin "${lib}" reproduce --metrics E,soft_yaw
+                          --plant rigid_body --no-plot --out "${WORK_DIR}/reproduce_${side}"
+                  RESULT_VARIABLE r OUTPUT_QUIET ERROR_VARIABLE err)
+  if(NOT r EQUAL 0)
+    message(FATAL_ERROR "${side}: roterr --plugin ${lib} reproduce failed (${r}):\n${err}")
+  endif()
+  execute_process(COMMAND "${exe}" --plugin "${lib}" sweep "${SWEEP_FILE}" --no-plot
+                          --out "${WORK_DIR}/sweep_${side}"
+                  RESULT_VARIABLE r OUTPUT_QUIET ERROR_VARIABLE err)
+  if(NOT r EQUAL 0)
+    message(FATAL_ERROR "${side}: roterr --plugin ${lib} sweep failed (${r}):\n${err}")
+  endif()
+endforeach()
+foreach(f reproduce_@/runs/exp2_yaw_step_soft_yaw.csv reproduce_@/runs/exp3_diagonal_soft_yaw.csv
+          sweep_@/sweep.csv)
+  string(REPLACE "@" "installed" a "${WORK_DIR}/${f}")
+  string(REPLACE "@" "tree" b "${WORK_DIR}/${f}")
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files "${a}" "${b}" RESULT_VARIABLE r)
+  if(NOT r EQUAL 0)
+    message(FATAL_ERROR "${a} and ${b} differ: the installed plugin flew otherwise")
+  endif()
+endforeach()
+message(STATUS "docs/plugins.md's plugin, built against the installed package, flies as the "
+               "source tree's does")
