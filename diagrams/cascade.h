@@ -60,7 +60,8 @@ struct CascadeConfig {
   /// The attitude controller: "paper" (the metric and AttitudeController,
   /// the only one BuildCascade builds) or, in what CascadeConfigOf reads
   /// from a diagram, the controller.type it was set to (px4, mellinger,
-  /// brescianini, lee; docs/controllers.md).
+  /// brescianini, lee; docs/controllers.md), or the block type of a
+  /// controller of one's own in the attitude controller's place.
   std::string controller = "paper";
   /// Gains and limits; inertia is taken from `vehicle`.
   AttitudeControllerParams attitude;

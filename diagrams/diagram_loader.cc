@@ -289,10 +289,38 @@ class Loader {
 
   void SwapController(json* root, const json& value, const std::string& where) {
     const std::vector<std::string>& names = ControllerNames();
+    if (value.is_string() &&
+        std::find(names.begin(), names.end(), value.get<std::string>()) == names.end()) {
+      if (const BlockType* own = registry_->Find(value.get<std::string>())) {
+        // A controller of one's own (a plugin's, a Python block's) takes
+        // the paper controller's place, ports and connections: it is
+        // attitude_controller.type=NAME, given before any other --set.
+        std::vector<std::string> missing;
+        const auto block = own->MakeDefault();
+        bool has_in = false, has_out = false;
+        for (int i = 0; i < block->num_input_ports(); ++i)
+          has_in = has_in || block->get_input_port(i).name() == "e_R_B";
+        for (int i = 0; i < block->num_output_ports(); ++i)
+          has_out = has_out || block->get_output_port(i).name() == "torque_Nm_B";
+        if (!has_in || !has_out)
+          Fail(where, "controller.type=" + own->name + ": a block type of one's own takes the "
+                      "paper controller's place, so it needs an input e_R_B and an output "
+                      "torque_Nm_B (and may have w_B, w_des_B, alpha_des_B); " + own->name +
+                      " has " + (has_in ? "no output torque_Nm_B" : "no input e_R_B"));
+        Entry e;
+        e.key = "type";
+        e.value = own->name;
+        e.where = where;
+        auto& entries = overrides_["attitude_controller"];
+        entries.insert(entries.begin(), std::move(e));
+        return;
+      }
+    }
     if (!value.is_string() ||
         std::find(names.begin(), names.end(), value.get<std::string>()) == names.end())
       Fail(where, "unknown controller " + Show(value) + "; controllers are: " +
-                      JoinNames(names) + " (docs/controllers.md)");
+                      JoinNames(names) + " (docs/controllers.md), or a registered block type "
+                      "with the paper controller's ports (a plugin's)");
     const std::string name = value.get<std::string>();
     if (name == "paper") return;
     if (!root->is_object() || !root->contains("blocks") || !(*root)["blocks"].is_array())

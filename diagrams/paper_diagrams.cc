@@ -57,6 +57,13 @@ DiagramSpec LoadBuiltInPaperDiagram(const std::string& key, MetricId metric, Pla
   return LoadBuiltIn(key, options);
 }
 
+DiagramSpec LoadBuiltInPaperDiagram(const std::string& key, const std::string& metric_type,
+                                    PlantType plant) {
+  LoadOptions options;
+  options.overrides = {{"metric", "type", metric_type}, PlantOverride(plant)};
+  return LoadBuiltIn(key, options);
+}
+
 std::string PaperDiagramPath(const std::string& dir, const ExperimentSpec& e) {
   return dir + "/" + e.key + ".json";
 }
@@ -109,15 +116,19 @@ CascadeConfig CascadeConfigOf(const DiagramSpec& spec) {
                    .params.get<PositionControllerParams>();
   c.command = Block(spec, "attitude_command", {"attitude_command"})
                   .params.get<AttitudeCommandParams>();
-  const BlockSpec& attitude = Block(
-      spec, "attitude_controller",
-      {"attitude_controller", "px4_attitude_controller", "mellinger_attitude_controller",
-       "brescianini_attitude_controller", "lee_attitude_controller"});
+  const BlockSpec& attitude = spec.GetBlock("attitude_controller");
+  const std::vector<std::string> firmware = {
+      "px4_attitude_controller", "mellinger_attitude_controller",
+      "brescianini_attitude_controller", "lee_attitude_controller"};
   if (attitude.type->name == "attitude_controller") {
     c.attitude = attitude.params.get<AttitudeControllerParams>();
-  } else {
+  } else if (std::find(firmware.begin(), firmware.end(), attitude.type->name) != firmware.end()) {
     // px4_attitude_controller -> px4, and so on (controller.type's names).
     c.controller = attitude.type->name.substr(0, attitude.type->name.find('_'));
+  } else {
+    // A controller of one's own in the paper controller's place (a
+    // plugin's, a Python block's): named by its type.
+    c.controller = attitude.type->name;
   }
   const BlockSpec& plant =
       Block(spec, "plant", {"simbody_quadrotor_plant", "rigid_body_quadrotor_plant"});

@@ -39,6 +39,11 @@ DiagramSpec LoadPaperDiagram(const std::string& dir, const ExperimentSpec& e,
 DiagramSpec LoadBuiltInPaperDiagram(const std::string& key);
 DiagramSpec LoadBuiltInPaperDiagram(const std::string& key, MetricId metric,
                                     PlantType plant, const std::string& controller = "paper");
+/// The same with the block "metric" of type `metric_type`, any type of
+/// ProjectBlocks() (a plugin's, a Python block's): the file's metric
+/// parameters the type does not have are left out.
+DiagramSpec LoadBuiltInPaperDiagram(const std::string& key, const std::string& metric_type,
+                                    PlantType plant);
 
 /// What a diagram wired like BuildCascade's says, in CascadeConfig's terms:
 /// it reads the blocks reference, position_controller, attitude_command,

@@ -106,6 +106,16 @@ const PluginInfo& LoadPlugin(const std::string& path) {
     throw InputError(where + ": built against a " + build + " roterr; this roterr is " +
                      ROTERR_PLUGIN_BUILD +
                      " (ROTERR_CHECKS): rebuild the plugin against this roterr");
+  using AbiFn = uint64_t (*)();
+  auto abi_fn = Symbol<AbiFn>(handle, "roterr_plugin_abi");
+  if (abi_fn == nullptr || abi_fn() != PluginAbiFingerprint()) {
+    char mine[20], theirs[20];
+    std::snprintf(mine, sizeof mine, "%016" PRIx64, PluginAbiFingerprint());
+    std::snprintf(theirs, sizeof theirs, "%016" PRIx64, abi_fn ? abi_fn() : 0);
+    throw InputError(where + ": built against roterr headers whose types differ from this "
+                     "roterr's (layout fingerprint " + std::string(abi_fn ? theirs : "none") +
+                     ", this roterr " + mine + "): rebuild the plugin against this roterr");
+  }
   auto name_fn = Symbol<TextFn>(handle, "roterr_plugin_name");
   auto version_fn = Symbol<TextFn>(handle, "roterr_plugin_version");
   PluginInfo info;

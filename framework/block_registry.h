@@ -33,6 +33,17 @@ class BlockParams {
     return b;
   }
 
+  /// The same with a schema made at run time (which describes a P and
+  /// outlives every copy), for types whose parameters are known only at
+  /// run time: the Python module's blocks.
+  template <typename P>
+  static BlockParams OfWithSchema(const P& params, const ParamSchema* schema) {
+    BlockParams b;
+    b.schema_ = schema;
+    b.value_ = std::make_unique<Value<P>>(params);
+    return b;
+  }
+
   bool empty() const { return value_ == nullptr; }
   const ParamSchema& schema() const;
   std::type_index type() const;
@@ -115,6 +126,10 @@ class BlockRegistry {
     t->make = [make](const BlockParams& p) { return make(p.get<P>()); };
     return AddImpl(std::move(t));
   }
+  /// Registers a type made by hand (its `defaults` from BlockParams::Of or
+  /// OfWithSchema, its `make` set); throws std::logic_error if the name is
+  /// taken or empty. The entry stays valid for the registry's life.
+  BlockType& AddType(std::unique_ptr<BlockType> type) { return AddImpl(std::move(type)); }
   /// Adds an alias of a registered type; throws std::logic_error if taken.
   void AddAlias(const std::string& type, const std::string& alias);
 

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <string_view>
 #include <typeinfo>
 
@@ -155,6 +156,35 @@ bool LeafSystem::OutputReadsInput(int output, int input) const {
   if (port.deps().all || num_cache_entries() > 0) return true;
   const auto& in = port.deps().inputs;
   return std::find(in.begin(), in.end(), input) != in.end();
+}
+
+OutputPort& LeafSystem::DeclareOutputPortFunction(
+    std::string name, PortType type, int size,
+    std::function<void(const LeafContext&, double*)> calc, PortDeps deps,
+    std::vector<std::string> components) {
+  if (type != PortType::kVector && type != PortType::kRotation)
+    throw std::logic_error("DeclareOutputPortFunction: '" + name +
+                           "' must be a vector or rotation output");
+  if (type == PortType::kRotation && size != 9)
+    throw std::logic_error("DeclareOutputPortFunction: rotation output '" + name +
+                           "' has 9 numbers, not " + std::to_string(size));
+  if (!calc) throw std::logic_error("DeclareOutputPortFunction: '" + name + "' has no calc");
+  function_calcs_.push_back(
+      std::make_unique<std::function<void(const LeafContext&, double*)>>(std::move(calc)));
+  const std::function<void(const LeafContext&, double*)>* f = function_calcs_.back().get();
+  OutputCalc c;
+  c.fn = &FunctionTrampoline;
+  c.self = this;
+  c.size = size;
+  std::memcpy(c.method, &f, sizeof(f));
+  return AddOutput(std::move(name), type, size, std::move(components), typeid(void),
+                   std::move(deps), c);
+}
+
+void LeafSystem::FunctionTrampoline(const OutputCalc& c, const LeafContext& ctx, double* out) {
+  const std::function<void(const LeafContext&, double*)>* f;
+  std::memcpy(&f, c.method, sizeof(f));
+  (*f)(ctx, out);
 }
 
 OutputPort& LeafSystem::DeclareStateOutputPort(std::string name, int offset,

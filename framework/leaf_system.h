@@ -152,6 +152,17 @@ class LeafSystem : public System {
     return AddOutput(std::move(name), PortType::kVector, size,
                      std::move(components), typeid(void), std::move(deps), c);
   }
+  /// Declares a numeric output computed by any callable `calc(context,
+  /// out)`, `out` holding the port's `size` numbers (a rotation: 9,
+  /// column-major); `type` is PortType::kVector or kRotation (size 9).
+  /// For blocks whose outputs are known only at run time, such as the
+  /// Python module's roterr.LeafSystem; a calc method is one indirect call
+  /// cheaper. Throws std::logic_error for another type or a rotation of
+  /// another size.
+  OutputPort& DeclareOutputPortFunction(
+      std::string name, PortType type, int size,
+      std::function<void(const LeafContext&, double*)> calc,
+      PortDeps deps = PortDeps::All(), std::vector<std::string> components = {});
   /// An output that is `size` entries of this block's continuous (or
   /// discrete) state starting at `offset`: read in place, no calc method.
   /// It depends on the state only. The state must be declared by the time
@@ -288,6 +299,17 @@ class LeafSystem : public System {
     };
   }
 
+  /// DeclareParameters with a schema made at run time rather than
+  /// P::Schema(), for blocks whose parameters are known only at run time
+  /// (the Python module's blocks); `schema` describes a P and outlives the
+  /// block.
+  template <typename P>
+  void DeclareParametersWithSchema(const P& defaults, const ParamSchema* schema) {
+    param_schema_ = schema;
+    param_schema_->Validate(&defaults);
+    params0_ = std::make_unique<Value<P>>(defaults);
+  }
+
   /// Declares abstract state (any copyable type), e.g. a logger's record.
   template <typename T>
   void DeclareAbstractState(const T& initial) {
@@ -371,6 +393,9 @@ class LeafSystem : public System {
     std::memcpy(&m, c.method, sizeof(M));
     (static_cast<const S*>(c.self)->*m)(ctx, Eigen::Map<Eigen::Matrix3d>(out));
   }
+  // A DeclareOutputPortFunction calc: the callable's address is kept in
+  // `method`.
+  static void FunctionTrampoline(const OutputCalc& c, const LeafContext& ctx, double* out);
   // A cache view's calc: brings the entry up to date (the output's values
   // are the entry's own); the entry's index is kept in `method`.
   static void CacheViewTrampoline(const OutputCalc& c, const LeafContext& ctx, double*);
@@ -378,6 +403,8 @@ class LeafSystem : public System {
 
   std::vector<OutputCalc> calcs_;
   std::vector<OutputCalc> cache_calcs_;
+  std::vector<std::unique_ptr<std::function<void(const LeafContext&, double*)>>>
+      function_calcs_;
   std::vector<std::function<void(const LeafContext&, AbstractValue*)>>
       abstract_calcs_;
   std::vector<std::unique_ptr<AbstractValue>> abstract_models_;

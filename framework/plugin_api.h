@@ -19,7 +19,13 @@
 // installed package's roterr_add_plugin(NAME SOURCES...), which links it
 // against the same roterr libraries the tool uses.
 
+#include <cstdint>
+
 #include "roterr/framework/block_registry.h"
+#include "roterr/framework/context.h"
+#include "roterr/framework/leaf_system.h"
+#include "roterr/framework/parameters.h"
+#include "roterr/framework/port.h"
 
 /// The version of the interface between roterr and its plugins: the C entry
 /// points below and the C++ types they hand over (BlockRegistry, BlockType,
@@ -31,6 +37,23 @@
 #else
 #define ROTERR_PLUGIN_BUILD "unchecked"
 #endif
+
+namespace roterr {
+/// A fingerprint of the layout of the C++ types a plugin shares with roterr
+/// (their sizes and alignments): a plugin compiled against headers in which
+/// one of them differs (a member added since) would read the other's
+/// objects wrongly, so the loader refuses it before calling into it.
+constexpr uint64_t PluginAbiFingerprint() {
+  const uint64_t parts[] = {sizeof(LeafSystem),   alignof(LeafSystem), sizeof(System),
+                            sizeof(BlockType),    sizeof(BlockRegistry), sizeof(BlockParams),
+                            sizeof(ParamSchema),  sizeof(ParamField),  sizeof(ParamValue),
+                            sizeof(InputPort),    sizeof(OutputPort),  sizeof(OutputCalc),
+                            sizeof(LeafContext),  sizeof(PortDeps),    sizeof(std::string)};
+  uint64_t h = 1469598103934665603ull;
+  for (uint64_t p : parts) h = (h ^ p) * 1099511628211ull;
+  return h;
+}
+}  // namespace roterr
 
 /// Defines a plugin called NAME (a string) at version VERSION (a string),
 /// whose registration is the body that follows, with `REGISTRY` a
@@ -45,6 +68,10 @@
   extern "C" __attribute__((visibility("default"))) const char*                \
   roterr_plugin_build() {                                                      \
     return ROTERR_PLUGIN_BUILD;                                                \
+  }                                                                            \
+  extern "C" __attribute__((visibility("default"))) uint64_t                   \
+  roterr_plugin_abi() {                                                        \
+    return ::roterr::PluginAbiFingerprint();                                   \
   }                                                                            \
   extern "C" __attribute__((visibility("default"))) const char*                \
   roterr_plugin_name() {                                                       \

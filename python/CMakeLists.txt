@@ -19,12 +19,12 @@ set(ROTERR_HAVE_PYTHON ON PARENT_SCOPE)
 set(ROTERR_PYTHON_EXECUTABLE ${Python_EXECUTABLE} PARENT_SCOPE)
 
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/roterr)
-pybind11_add_module(roterr_python MODULE roterr_python.cc)
+pybind11_add_module(roterr_python MODULE roterr_python.cc python_block.cc)
 set_target_properties(roterr_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 target_link_libraries(roterr_python PRIVATE roterr::sweep roterr_warnings)
 add_dependencies(roterr_python roterr_version)
-foreach(f __init__.py metrics.py _core.pyi)
+foreach(f __init__.py metrics.py leaf_system.py _core.pyi)
   configure_file(roterr/${f} ${package_dir}/${f} COPYONLY)
 endforeach()
 file(WRITE ${package_dir}/py.typed "")
@@ -33,5 +33,5 @@ set(ROTERR_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
 file(RELATIVE_PATH module_to_lib "/${ROTERR_PYTHON_INSTALL_DIR}/roterr" "/${CMAKE_INSTALL_LIBDIR}")
 set_target_properties(roterr_python PROPERTIES INSTALL_RPATH "$ORIGIN/${module_to_lib}")
 install(TARGETS roterr_python LIBRARY DESTINATION ${ROTERR_PYTHON_INSTALL_DIR}/roterr)
-install(FILES roterr/__init__.py roterr/metrics.py roterr/_core.pyi ${package_dir}/py.typed
+install(FILES roterr/__init__.py roterr/metrics.py roterr/leaf_system.py roterr/_core.pyi ${package_dir}/py.typed
         DESTINATION ${ROTERR_PYTHON_INSTALL_DIR}/roterr)

@@ -7,11 +7,13 @@
 #include <pybind11/stl.h>
 
 #include <map>
+#include <optional>
 #include <thread>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "python_block.h"
 #include "roterr/roterr.h"
 
 namespace py = pybind11;
@@ -24,7 +26,6 @@ using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 // A diagram loaded from a file or text, built, ready to simulate (each
 // simulation has its own context).
 struct PyDiagram {
-  std::shared_ptr<BlockRegistry> registry;  // set for diagrams with Python blocks
   DiagramSpec spec;
   BuiltDiagram built;
 };
@@ -144,91 +145,6 @@ py::array_t<double> MetricError(const std::string& name, const Array& R_WB, cons
   return out;
 }
 
-// KeyboardInterrupt inside Python code the simulator called: a
-// SimulationError so that the simulator passes it on untouched, turned back
-// into KeyboardInterrupt at the module's edge.
-struct PythonKeyboardInterrupt : SimulationError {
-  PythonKeyboardInterrupt() : SimulationError("KeyboardInterrupt") {}
-};
-
-// A metric written in Python: e_R_B = f(R_WB, R_WD), 3x3 NumPy arrays in,
-// three numbers out. Each evaluation takes the GIL, so it is slow (docs/
-// python.md measures it); for prototyping a metric before writing it in C++.
-class PythonMetric final : public LeafSystem {
- public:
-  explicit PythonMetric(py::object f) : f_(std::move(f)) {
-    R_WB_ = &DeclareRotationInputPort("R_WB");
-    R_WD_ = &DeclareRotationInputPort("R_WD");
-    DeclareVectorOutputPort("e_R_B", 3, &PythonMetric::Calc, PortDeps::All(), {"x", "y", "z"});
-  }
-  ~PythonMetric() override {
-    py::gil_scoped_acquire gil;
-    f_ = py::object();
-  }
-  std::string type_name() const override { return "python_metric"; }
-
- private:
-  void Calc(const LeafContext& c, VectorOut e) const {
-    const Eigen::Matrix3d B = R_WB_->EvalRotation(c), D = R_WD_->EvalRotation(c);
-    py::gil_scoped_acquire gil;
-    auto to_numpy = [](const Eigen::Matrix3d& M) {
-      py::array_t<double> a({3, 3});
-      double* p = a.mutable_data();
-      for (int r = 0; r < 3; ++r)
-        for (int col = 0; col < 3; ++col) p[3 * r + col] = M(r, col);
-      return a;
-    };
-    py::object out;
-    try {
-      out = f_(to_numpy(B), to_numpy(D));
-    } catch (py::error_already_set& err) {
-      // Ctrl-C stays Ctrl-C: raised again as KeyboardInterrupt, not a
-      // failed run.
-      if (err.matches(PyExc_KeyboardInterrupt)) throw PythonKeyboardInterrupt();
-      throw SimulationError("block '" + PathName() + "': the Python metric raised " +
-                            std::string(err.what()));
-    }
-    Array v;
-    try {
-      v = out.cast<Array>();
-    } catch (const py::cast_error&) {
-      throw SimulationError("block '" + PathName() +
-                            "': the Python metric must return 3 numbers, got " +
-                            std::string(py::str(py::type::of(out).attr("__name__"))));
-    }
-    if (v.size() != 3)
-      throw SimulationError("block '" + PathName() +
-                            "': the Python metric must return 3 numbers, got " +
-                            std::to_string(v.size()));
-    for (int i = 0; i < 3; ++i) e[i] = v.data()[i];
-  }
-  py::object f_;
-  const InputPort *R_WB_, *R_WD_;
-};
-
-// A diagram whose metric block (any block of a metric type, or `block`) is
-// the Python callable `f`.
-std::shared_ptr<PyDiagram> LoadWithPythonMetric(const std::string& path,
-                                                std::vector<std::string> sets, py::object f,
-                                                const std::string& block) {
-  if (!PyCallable_Check(f.ptr()))
-    throw InputError("metric: expected a callable f(R_WB, R_WD) -> e_R_B, got " +
-                     std::string(py::str(py::type::of(f).attr("__name__"))));
-  auto registry = std::make_shared<BlockRegistry>();
-  AddProjectBlocks(registry.get());
-  registry->Add<MetricParams>(
-      "python_metric",
-      "A metric written in Python (roterr.load_diagram(..., metric=f)): e_R_B = f(R_WB, R_WD).",
-      [f](const MetricParams&) { return std::make_unique<PythonMetric>(f); });
-  sets.push_back(block + ".type=python_metric");
-  LoadOptions o;
-  o.overrides = Overrides(sets);
-  o.registry = registry.get();
-  auto d = Build(LoadDiagramFile(path, o));
-  d->registry = registry;  // the blocks' type descriptions outlive the load
-  return d;
-}
-
 // The log section's record as {"time": array, column: array, ...}.
 py::dict Simulate(const PyDiagram& d, py::object t_end) {
   const double t = t_end.is_none() ? d.spec.simulation.duration_s : t_end.cast<double>();
@@ -270,6 +186,39 @@ void CheckJobs(int jobs) {
                      ", got " + std::to_string(jobs));
 }
 
+// Whether a sweep's diagrams hold a Python block: a base diagram's block,
+// or a value of a ".type" axis.
+bool UsesPythonBlocks(const SweepSpec& spec) {
+  for (size_t b = 0; b < spec.base_texts.size(); ++b) {
+    LoadOptions o;
+    o.overrides = spec.fixed;
+    o.registry = spec.registry;
+    const DiagramSpec d = LoadDiagramString(spec.base_texts[b], spec.base_files[b], o);
+    for (const BlockSpec& block : d.blocks)
+      if (IsPythonBlockType(block.type->name)) return true;
+  }
+  for (const SweepAxis& a : spec.axes)
+    for (size_t p = 0; p < a.paths.size(); ++p) {
+      const std::string& path = a.paths[p];
+      if (path.size() < 5 || path.compare(path.size() - 5, 5, ".type") != 0) continue;
+      for (const std::vector<std::string>& s : a.settings) {
+        std::string v = s.size() > p ? s[p] : s.front();
+        if (v.size() >= 2 && v.front() == '"' && v.back() == '"') v = v.substr(1, v.size() - 2);
+        if (IsPythonBlockType(v)) return true;
+      }
+    }
+  return false;
+}
+
+// Threads for `jobs`: 0 is every core, or one when Python blocks run (their
+// calls take the GIL in turn, and on two threads the hand-over of the GIL
+// made a sweep 3x slower than on one: docs/python.md).
+int Threads(int jobs, bool python_blocks) {
+  if (jobs > 0) return jobs;
+  if (python_blocks) return 1;
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 // The sweep's rows as CSV text (the bytes `roterr sweep` writes).
 std::string SweepCsv(const std::string& path, const std::vector<std::string>& sets, int jobs,
                      int64_t limit) {
@@ -278,15 +227,15 @@ std::string SweepCsv(const std::string& path, const std::vector<std::string>& se
                                   std::to_string(limit));
   const SweepSpec spec = LoadSweepFile(path, Overrides(sets));
   const SweepRunner runner(spec);
+  const int threads = Threads(jobs, UsesPythonBlocks(spec));
   const int64_t n = limit > 0 ? std::min(limit, spec.num_runs) : spec.num_runs;
   std::vector<int64_t> indices(static_cast<size_t>(n));
   for (int64_t i = 0; i < n; ++i) indices[static_cast<size_t>(i)] = i;
   std::map<int64_t, std::string> lines;
   {
     py::gil_scoped_release release;
-    RunParallel(runner, indices, jobs > 0 ? jobs : static_cast<int>(std::max(
-                                                      1u, std::thread::hardware_concurrency())),
-                nullptr, [&](int64_t i, const RunMeasures& m) { lines[i] = runner.RowLine(i, m); });
+    RunParallel(runner, indices, threads, nullptr,
+                [&](int64_t i, const RunMeasures& m) { lines[i] = runner.RowLine(i, m); });
   }
   std::string text = runner.HeaderLine();
   for (const auto& [i, l] : lines) text += l;
@@ -294,7 +243,8 @@ std::string SweepCsv(const std::string& path, const std::vector<std::string>& se
 }
 
 py::list Reproduce(const std::string& plant_name, int jobs,
-                   const std::vector<std::string>& controllers) {
+                   const std::vector<std::string>& controllers,
+                   const std::vector<std::string>& metrics) {
   CheckJobs(jobs);
   PlantType plant;
   if (plant_name == "rigid_body") {
@@ -305,23 +255,64 @@ py::list Reproduce(const std::string& plant_name, int jobs,
     throw InputError("plant: '" + plant_name + "' is not one of: rigid_body, simbody");
   }
   const std::vector<ExperimentSpec> experiments = PaperExperiments();
+  // The metrics: Table I's (default), or letters, names and registered
+  // block types (a plugin's, a Python class's) in the caller's order.
+  std::vector<std::optional<MetricId>> ids;
+  std::vector<std::string> types;
+  for (size_t k = 0; k < metrics.size(); ++k) {
+    const std::string& name = metrics[k];
+    if (std::find(metrics.begin(), metrics.begin() + k, name) != metrics.begin() + k)
+      throw InputError("metrics: '" + name + "' is listed twice");
+    const BlockType* t = ProjectBlocks().Find(name);
+    std::optional<MetricId> id;
+    for (MetricId m : PaperMetrics())
+      if ((t != nullptr && t->name == MetricBlockTypeName(m)) || name == MetricLetter(m) ||
+          name == MetricName(m))
+        id = m;
+    if (!id && t == nullptr)
+      throw InputError("metrics: '" + name + "' is neither a metric of Table I (A, B, C, D, E, "
+                       "F, G, ZYX, or their names) nor a block type (a plugin's: "
+                       "roterr.load_plugin; a Python class: roterr.register_block)");
+    ids.push_back(id);
+    types.push_back(id ? std::string() : t->name);
+  }
+  if (metrics.empty())
+    for (MetricId m : PaperMetrics()) {
+      ids.push_back(m);
+      types.push_back("");
+    }
   std::vector<CascadeConfig> configs;
   std::vector<std::pair<const ExperimentSpec*, MetricId>> which;
+  std::vector<size_t> config_row;  // each config's place among the rows
+  std::vector<DiagramSpec> type_specs;
+  std::vector<std::pair<const ExperimentSpec*, size_t>> type_which;  // and its row
+  size_t row = 0;
   for (const ExperimentSpec& e : experiments)
-    for (MetricId m : PaperMetrics()) {
-      configs.push_back(PaperConfig(e, m, plant));
-      which.push_back({&e, m});
+    for (size_t k = 0; k < ids.size(); ++k, ++row) {
+      if (ids[k]) {
+        configs.push_back(PaperConfig(e, *ids[k], plant));
+        which.push_back({&e, *ids[k]});
+        config_row.push_back(row);
+      } else {
+        type_specs.push_back(LoadBuiltInPaperDiagram(e.key, types[k], plant));
+        type_which.push_back({&e, row});
+      }
     }
+  const size_t n_rows = row;
   // Other controllers (docs/controllers.md): the built-in files with
   // controller.type set, the file's metric E observing.
   std::vector<DiagramSpec> specs;
   std::vector<std::pair<const ExperimentSpec*, std::string>> others;
+  bool python_controllers = false;
+  for (const std::string& c : controllers) python_controllers |= IsPythonBlockType(c);
   for (size_t k = 0; k < controllers.size(); ++k) {
     const std::string& c = controllers[k];
     const auto& names = ControllerNames();
-    if (std::find(names.begin(), names.end(), c) == names.end())
+    if (std::find(names.begin(), names.end(), c) == names.end() &&
+        ProjectBlocks().Find(c) == nullptr)
       throw InputError("controllers: '" + c + "' is not a controller; they are: " +
-                       JoinNames(names));
+                       JoinNames(names) + ", or a block type with the paper controller's ports "
+                       "(a plugin's, a roterr.LeafSystem class)");
     if (std::find(controllers.begin(), controllers.begin() + k, c) != controllers.begin() + k)
       throw InputError("controllers: '" + c + "' is listed twice");
     if (c == "paper") continue;
@@ -330,23 +321,38 @@ py::list Reproduce(const std::string& plant_name, int jobs,
       others.push_back({&e, c});
     }
   }
-  std::vector<CascadeRun> runs, other_runs;
+  bool python_blocks = false;
+  for (const std::string& t : types) python_blocks = python_blocks || IsPythonBlockType(t);
+  std::vector<CascadeRun> config_runs, type_runs, other_runs;
   {
     py::gil_scoped_release release;
-    runs = RunAll(configs, jobs > 0 ? jobs : 2);
-    other_runs = RunAllCascadeDiagrams(specs, jobs > 0 ? jobs : 2);
+    config_runs = RunAll(configs, jobs > 0 ? jobs : 2);
+    type_runs = RunAllCascadeDiagrams(type_specs, jobs > 0 ? jobs : python_blocks ? 1 : 2);
+    other_runs = RunAllCascadeDiagrams(specs, jobs > 0 ? jobs : python_controllers ? 1 : 2);
+  }
+  // The paper's law's rows in experiment-then-metric order, then the other
+  // controllers'.
+  std::vector<CascadeRun> runs(n_rows);
+  std::vector<const ExperimentSpec*> run_experiment(n_rows);
+  for (size_t i = 0; i < config_runs.size(); ++i) {
+    runs[config_row[i]] = std::move(config_runs[i]);
+    run_experiment[config_row[i]] = which[i].first;
+  }
+  for (size_t i = 0; i < type_runs.size(); ++i) {
+    runs[type_which[i].second] = std::move(type_runs[i]);
+    run_experiment[type_which[i].second] = type_which[i].first;
   }
   for (size_t i = 0; i < other_runs.size(); ++i) {
     runs.push_back(std::move(other_runs[i]));
-    which.push_back({others[i].first, MetricId::kE});
+    run_experiment.push_back(others[i].first);
   }
   py::list rows;
   for (size_t i = 0; i < runs.size(); ++i) {
-    const RunSummary s = Summarize(*which[i].first, runs[i]);
-    const bool paper = i < configs.size();
+    const RunSummary s = Summarize(*run_experiment[i], runs[i]);
+    const bool paper = i < n_rows;
     py::dict r;
     r["experiment"] = s.experiment;
-    r["controller"] = paper ? std::string("paper") : others[i - configs.size()].second;
+    r["controller"] = paper ? std::string("paper") : others[i - n_rows].second;
     r["metric"] = paper ? s.metric_label : std::string();
     r["roll_settling_s"] = s.roll_settling_s;
     r["max_tilt_error_deg"] = s.max_tilt_error_deg;
@@ -359,6 +365,106 @@ py::list Reproduce(const std::string& plant_name, int jobs,
     rows.append(r);
   }
   return rows;
+}
+
+py::dict PluginDict(const PluginInfo& p) {
+  py::dict d;
+  d["name"] = p.name;
+  d["version"] = p.version;
+  d["path"] = p.path;
+  d["content_hash"] = p.content_hash;
+  d["types"] = p.types;
+  return d;
+}
+
+// roterr.summarize: the run measures (RunMeasures, as `roterr run` and the
+// sweeps compute them) of a run given as arrays of samples, through the
+// same MeasureAccumulator.
+py::dict SummarizeSamples(const Array& time, const Array& p_W, const Array& R_WB,
+                          const Array& R_WD, const Array& p_ref_W, py::object thrust_N,
+                          py::object saturated, double yaw_rad, const py::dict& settings) {
+  if (time.ndim() != 1) throw InputError("summarize: time must be 1-D, got " +
+                                         std::to_string(time.ndim()) + "-D");
+  const py::ssize_t n = time.shape(0);
+  auto rows = [&](const Array& a, const char* what, py::ssize_t cols) {
+    if (a.ndim() != 2 || a.shape(0) != n || a.shape(1) != cols)
+      throw InputError(std::string("summarize: ") + what + " must have shape (" +
+                       std::to_string(n) + ", " + std::to_string(cols) + "), one row per time");
+  };
+  rows(p_W, "p_W", 3);
+  const Rotations B(R_WB, "R_WB"), D(R_WD, "R_WD");
+  if (B.size() != static_cast<size_t>(n) || D.size() != static_cast<size_t>(n))
+    throw InputError("summarize: R_WB and R_WD must hold one rotation per time (" +
+                     std::to_string(n) + "), got " + std::to_string(B.size()) + " and " +
+                     std::to_string(D.size()));
+  const bool moving = p_ref_W.ndim() == 2;
+  if (moving) {
+    rows(p_ref_W, "reference", 3);
+  } else if (p_ref_W.ndim() != 1 || p_ref_W.shape(0) != 3) {
+    throw InputError("summarize: reference must be a position (3,) or one per time (" +
+                     std::to_string(n) + ", 3)");
+  }
+  Array thrust, sat;
+  if (!thrust_N.is_none()) {
+    thrust = thrust_N.cast<Array>();
+    if (thrust.ndim() != 1 || thrust.shape(0) != n)
+      throw InputError("summarize: thrust_N must have one value per time (" +
+                       std::to_string(n) + ")");
+  }
+  if (!saturated.is_none()) {
+    sat = saturated.cast<Array>();
+    if (sat.ndim() != 1 || sat.shape(0) != n)
+      throw InputError("summarize: saturated must have one value per time (" +
+                       std::to_string(n) + ")");
+  }
+  if (n == 0) throw InputError("summarize: the log holds no sample");
+  MeasureSettings ms;
+  for (auto item : settings) {
+    const std::string key = py::str(item.first);
+    const double v = item.second.cast<double>();
+    if (key == "position_tolerance_m") ms.position_tolerance_m = v;
+    else if (key == "tilt_tolerance_deg") ms.tilt_tolerance_deg = v;
+    else if (key == "bound_m") ms.bound_m = v;
+    else if (key == "startup_s") ms.startup_s = v;
+    else if (key == "tube_m") ms.tube_m = v;
+    else throw InputError("summarize: unknown setting '" + key + "'; the settings are: "
+                          "position_tolerance_m, tilt_tolerance_deg, bound_m, startup_s, tube_m");
+    if (!std::isfinite(v) || v < 0)
+      throw InputError("summarize: " + key + " must be finite and >= 0, got " + FormatNumber(v));
+  }
+  const double* t = time.data();
+  const double* p = p_W.data();
+  const double* r = p_ref_W.data();
+  const Eigen::Vector3d goal_W = moving ? Eigen::Vector3d(r[3 * (n - 1)], r[3 * (n - 1) + 1],
+                                                          r[3 * (n - 1) + 2])
+                                        : Eigen::Vector3d(r[0], r[1], r[2]);
+  MeasureAccumulator acc(ms, goal_W, yaw_rad);
+  for (py::ssize_t i = 0; i < n; ++i) {
+    if (i > 0 && !(t[i] > t[i - 1]))
+      throw InputError("summarize: time must increase, but time[" + std::to_string(i) + "] = " +
+                       FormatNumber(t[i]) + " after " + FormatNumber(t[i - 1]));
+    MeasureSample s;
+    s.t = t[i];
+    s.p_W = Eigen::Vector3d(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+    s.R_WB = B.At(static_cast<size_t>(i));
+    s.R_WD = D.At(static_cast<size_t>(i));
+    s.p_ref_W = moving ? Eigen::Vector3d(r[3 * i], r[3 * i + 1], r[3 * i + 2]) : goal_W;
+    s.thrust_N = thrust_N.is_none() ? 0.0 : thrust.data()[i];
+    s.saturated = saturated.is_none() ? false : sat.data()[i] != 0.0;
+    if (!acc.Add(s)) break;
+  }
+  const RunMeasures m = acc.Finish();
+  py::dict out;
+  for (const RunMeasures::Field& f : RunMeasures::Fields()) {
+    if (f.flag != nullptr) {
+      out[f.name] = m.*f.flag;
+    } else if (f.number != nullptr) {
+      out[f.name] = m.*f.number;
+    } else {
+      out[f.name] = m.*f.text;
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -430,10 +536,30 @@ PYBIND11_MODULE(_core, m) {
     o.overrides = Overrides(sets);
     return Build(LoadDiagramString(text, name, o));
   });
-  m.def("load_diagram_with_python_metric", &LoadWithPythonMetric, py::arg("path"),
-        py::arg("sets"), py::arg("metric"), py::arg("block"));
   m.def("simulate", &Simulate, py::arg("diagram"), py::arg("t_end") = py::none());
   m.def("sweep_csv", &SweepCsv, py::arg("path"), py::arg("sets"), py::arg("jobs"),
         py::arg("limit"));
-  m.def("reproduce", &Reproduce, py::arg("plant"), py::arg("jobs"), py::arg("controllers"));
+  m.def("reproduce", &Reproduce, py::arg("plant"), py::arg("jobs"), py::arg("controllers"),
+        py::arg("metrics"));
+  m.def("load_plugin", [](const std::string& path) { return PluginDict(LoadPlugin(path)); },
+        py::arg("path"));
+  m.def("loaded_plugins", [] {
+    py::list l;
+    for (const PluginInfo& p : LoadedPlugins()) l.append(PluginDict(p));
+    return l;
+  });
+  m.def("summarize", &SummarizeSamples, py::arg("time"), py::arg("p_W"), py::arg("R_WB"),
+        py::arg("R_WD"), py::arg("p_ref_W"), py::arg("thrust_N"), py::arg("saturated"),
+        py::arg("yaw_rad"), py::arg("settings"));
+  m.def("measure_settings", [] {
+    const MeasureSettings d;
+    py::dict s;
+    s["position_tolerance_m"] = d.position_tolerance_m;
+    s["tilt_tolerance_deg"] = d.tilt_tolerance_deg;
+    s["bound_m"] = d.bound_m;
+    s["startup_s"] = d.startup_s;
+    s["tube_m"] = d.tube_m;
+    return s;
+  });
+  BindPythonBlocks(m);
 }

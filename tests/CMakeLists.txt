@@ -75,7 +75,7 @@ roterr_add_plugin(soft_yaw_plugin ${PROJECT_SOURCE_DIR}/docs/examples/soft_yaw_p
 target_include_directories(soft_yaw_plugin PRIVATE ${PROJECT_SOURCE_DIR}/docs/examples)
 set_target_properties(soft_yaw_plugin PROPERTIES OUTPUT_NAME soft_yaw
                       LIBRARY_OUTPUT_DIRECTORY ${ROTERR_TEST_PLUGIN_DIR})
-set(ROTERR_BAD_PLUGINS no_entry api_mismatch build_mismatch builtin_name twice_type same_name
+set(ROTERR_BAD_PLUGINS no_entry api_mismatch build_mismatch abi_mismatch builtin_name twice_type same_name
     throws empty)
 foreach(kind ${ROTERR_BAD_PLUGINS})
   roterr_add_plugin(bad_plugin_${kind} plugins/bad_plugin.cc)
@@ -283,7 +283,7 @@ if(ROTERR_HAVE_PYTHON)
     COMMAND ${ROTERR_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
             ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_module PROPERTIES TIMEOUT 600
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ROTERR_EXE=$<TARGET_FILE:roterr>;ROTERR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ROTERR_EXE=$<TARGET_FILE:roterr>;ROTERR_SOURCE_DIR=${PROJECT_SOURCE_DIR};ROTERR_TEST_PLUGIN=${ROTERR_TEST_PLUGIN_DIR}/soft_yaw.so")
   add_test(NAME python_docs_example
     COMMAND ${ROTERR_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/run_docs_example.py
             ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_docs_example)

@@ -109,9 +109,11 @@ std::vector<std::string> ParseControllers(const std::string& list) {
     const size_t comma = std::min(list.find(',', start), list.size());
     const std::string name = list.substr(start, comma - start);
     const auto& names = ControllerNames();
-    if (std::find(names.begin(), names.end(), name) == names.end())
+    if (std::find(names.begin(), names.end(), name) == names.end() &&
+        ProjectBlocks().Find(name) == nullptr)
       throw InputError("--controllers: '" + name + "' is not a controller; they are: " +
-                       JoinNames(names) + " (comma-separated, e.g. paper,px4,lee)");
+                       JoinNames(names) + " (comma-separated, e.g. paper,px4,lee), or a "
+                       "plugin's block type with the paper controller's ports");
     if (std::find(out.begin(), out.end(), name) != out.end())
       throw InputError("--controllers: '" + name + "' is listed twice");
     if (name != "paper") out.push_back(name);

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "roterr/tools/sweep_mpi.h"
+#include "roterr/diagrams/plugins.h"
+#include "roterr/framework/errors.h"
 #include "roterr/framework/parallel_for.h"
 #include "roterr/framework/system.h"
 
@@ -56,6 +58,30 @@ std::string RunChunk(const SweepRunner& runner, const std::vector<int64_t>& indi
   std::string text;
   for (const auto& [i, line] : lines) text += line;
   return text;
+}
+
+// The plugins this rank loaded, by name, version and content hash (not
+// path: ranks on other machines may keep the file elsewhere).
+std::string PluginIdentity() {
+  std::string id;
+  for (const PluginInfo& p : LoadedPlugins())
+    id += (id.empty() ? "" : ", ") + p.name + " " + p.version + " " + p.content_hash;
+  return id.empty() ? "no plugins" : id;
+}
+
+// Every rank must run the same code under the same type names: a rank whose
+// plugins differ from rank 0's (another --plugin, another ROTERR_PLUGIN_PATH
+// on its node, another build of one) stops the sweep, naming both.
+void CheckSamePlugins(int rank) {
+  std::string mine = PluginIdentity();
+  int64_t n = static_cast<int64_t>(mine.size());
+  std::string first = mine;
+  MPI_Bcast(&n, 1, MPI_INT64_T, 0, MPI_COMM_WORLD);
+  first.resize(static_cast<size_t>(n));
+  MPI_Bcast(first.data(), static_cast<int>(n), MPI_CHAR, 0, MPI_COMM_WORLD);
+  if (rank != 0 && first != mine)
+    Abort(rank, InputError("this rank loaded other plugins (" + mine + ") than rank 0 (" + first +
+                           "): give every rank the same --plugin files"));
 }
 
 // Rank 0 and the workers share the run list: rank 0's (after --resume, the
@@ -159,6 +185,7 @@ MpiSweepEnd RunOverRanks(const SweepRunner& runner, const std::vector<int64_t>& 
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
+  CheckSamePlugins(rank);
   const std::vector<int64_t> indices = ShareIndices(rank0_indices);
   const int64_t num_chunks =
       (static_cast<int64_t>(indices.size()) + kSweepChunk - 1) / kSweepChunk;

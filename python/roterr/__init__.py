@@ -12,6 +12,7 @@ NumPy arrays. docs/python.md has the guide.
     >>> log = roterr.simulate(d)          # {"time": array, "state.px": array, ...}
 """
 
+import builtins as _builtins
 import csv as _csv
 import io as _io
 import json as _json
@@ -29,13 +30,58 @@ except ImportError as _e:  # the compiled part is missing: say how to build it
         "roterr_python` (scripts/test.sh builds it too), then "
         "PYTHONPATH=build/release/python /usr/bin/python3 (docs/python.md)") from _e
 from . import metrics
-from ._core import Diagram, InputError, SimulationError
+from ._core import BlockContext, Diagram, InputError, SimulationError
+from .leaf_system import LeafSystem
 
 __version__ = _core.__version__
 git_revision = _core.git_revision
 
-__all__ = ["Diagram", "DiagramBuilder", "InputError", "SimulationError", "load_diagram",
-           "load_diagram_string", "metrics", "reproduce", "simulate", "sweep", "__version__"]
+__all__ = ["BlockContext", "Diagram", "DiagramBuilder", "InputError", "LeafSystem",
+           "SimulationError", "load_diagram", "load_diagram_string", "load_plugin",
+           "loaded_plugins", "metrics", "register_block", "reproduce", "simulate", "summarize",
+           "sweep", "__version__"]
+
+
+def register_block(cls, name=None, doc=None):
+    """Makes the roterr.LeafSystem subclass `cls` a block type called
+    `name` (default: the class's name), usable wherever a built-in type is:
+    diagram files ("type": name), set={"metric.type": name}, sweeps,
+    reproduce(metrics=[...]). Registering a name again (a class edited in a
+    notebook) replaces the class. Returns the name.
+
+    The class is made without arguments, once now to read its declarations
+    and once for every block built; its declared parameters are the type's.
+    """
+    if name is None:
+        name = getattr(cls, "__name__", None)
+    if not isinstance(name, str):
+        raise InputError(f"register_block: name must be a string, got {name!r}")
+    return _core.register_python_block(name, cls, "" if doc is None else str(doc))
+
+
+def _register_blocks(blocks):
+    """{"name": class} (or a list of classes) from a `blocks=` argument."""
+    if blocks is None:
+        return
+    if isinstance(blocks, dict):
+        for name, cls in blocks.items():
+            register_block(cls, name)
+    else:
+        for cls in blocks:
+            register_block(cls)
+
+
+def load_plugin(path):
+    """Loads a plugin (a shared library of block types, docs/plugins.md):
+    its types become usable like built-in ones. Returns what run.json
+    records of it: {"name", "version", "path", "content_hash", "types"}.
+    Loading the same file again does nothing."""
+    return _core.load_plugin(_os.fspath(path))
+
+
+def loaded_plugins():
+    """The plugins loaded so far, as load_plugin returns them."""
+    return _core.loaded_plugins()
 
 
 def _input_error(message, where=None):
@@ -102,7 +148,7 @@ def _sets(set):
     return out
 
 
-def load_diagram(path, set=None, metric=None, metric_block="metric"):
+def load_diagram(path, set=None, metric=None, metric_block="metric", blocks=None):
     """Loads and builds a diagram file (docs/diagrams.md).
 
     set: {"block.key": value} changes applied before any check, as
@@ -115,15 +161,43 @@ def load_diagram(path, set=None, metric=None, metric_block="metric"):
     the file): a metric of your own in the paper's loop, for prototyping.
     It is called on every evaluation with the GIL held, so runs are much
     slower than with a built-in metric (docs/python.md measures it).
+
+    blocks: {"type name": roterr.LeafSystem subclass} registered first
+    (register_block), so that the file or `set` can name them.
     """
+    _register_blocks(blocks)
+    sets = _sets(set)
     if metric is not None:
-        return _core.load_diagram_with_python_metric(_os.fspath(path), _sets(set), metric,
-                                                     metric_block)
-    return _core.load_diagram(_os.fspath(path), _sets(set))
+        register_block(_metric_class(metric), "python_metric")
+        sets.append(f"{metric_block}.type=python_metric")
+    return _core.load_diagram(_os.fspath(path), sets)
 
 
-def load_diagram_string(text, name="<string>", set=None):
+def _metric_class(f):
+    """A metric block whose e_R_B is f(R_WB, R_WD) (load_diagram(metric=f))."""
+    if not callable(f):
+        raise InputError("metric: expected a callable f(R_WB, R_WD) -> e_R_B, got "
+                         f"{type(f).__name__}")
+
+    class PythonMetric(LeafSystem):
+        """A metric written in Python (roterr.load_diagram(..., metric=f)): e_R_B = f(R_WB, R_WD)."""
+
+        def __init__(self):
+            super().__init__()
+            self.declare_rotation_input("R_WB")
+            self.declare_rotation_input("R_WD")
+            self.declare_vector_output("e_R_B", 3, self.calc, components=["x", "y", "z"])
+
+        def calc(self, context):
+            return f(context.input("R_WB"), context.input("R_WD"))
+
+    PythonMetric.__qualname__ = f"PythonMetric({getattr(f, '__qualname__', type(f).__name__)})"
+    return PythonMetric
+
+
+def load_diagram_string(text, name="<string>", set=None, blocks=None):
     """load_diagram for diagram JSON in a string; `name` appears in errors."""
+    _register_blocks(blocks)
     if isinstance(text, dict):
         text = _json_text(text, name)
     return _core.load_diagram_string(text, name, _sets(set))
@@ -157,15 +231,21 @@ def _table(text):
     return out
 
 
-def sweep(sweep, jobs=0, set=None, limit=0):
+def sweep(sweep, jobs=0, set=None, limit=0, blocks=None):
     """Runs a sweep (docs/sweeps.md) and returns its table, sweep.csv's
     columns, as a dict of NumPy arrays (text columns as object arrays).
 
     sweep: a sweep file's path, or the same as a dict (a relative "base" is
-    then taken from the current folder). jobs: threads (0: every core).
+    then taken from the current folder). jobs: threads (0: every core, or
+    one when the sweep holds a Python block, whose calls take the GIL in
+    turn: docs/python.md measures two threads slower than one).
     set: overrides of the base diagram, as for load_diagram. limit: only the
-    first `limit` runs (0: all).
+    first `limit` runs (0: all). blocks: {"type name": roterr.LeafSystem
+    subclass}, registered first (register_block), so that the sweep's axes
+    and set can name them; their calcs take the GIL, so threads run them one
+    at a time (docs/python.md).
     """
+    _register_blocks(blocks)
     if isinstance(sweep, dict):
         doc = dict(sweep)
         base = doc.get("base")
@@ -182,16 +262,33 @@ def sweep(sweep, jobs=0, set=None, limit=0):
                                   _number("limit", limit, integer=True)))
 
 
-def reproduce(out=None, plant="rigid_body", jobs=0, controllers=()):
+def reproduce(out=None, plant="rigid_body", jobs=0, controllers=(), metrics=None):
     """Runs the paper's 24 runs (3 experiments x 8 metrics) and returns the
     summary rows (the numbers of `roterr reproduce`'s summary.csv) as a list
     of dicts. plant: "rigid_body" (fast) or "simbody". controllers: also
     fly the experiments with these (px4, mellinger, brescianini, lee;
-    docs/controllers.md), one row each per experiment, its "metric" empty.
+    docs/controllers.md, or a roterr.LeafSystem subclass or plugin type with
+    the paper controller's ports), one row each per experiment, its
+    "metric" empty. metrics: the metrics to fly, in order (default: Table I's eight): Table
+    I's letters or names, block types (a plugin's), and roterr.LeafSystem
+    subclasses (registered under their class name; their rows' "metric").
     out: a folder to also write the rows to, as summary.csv."""
     if isinstance(controllers, str):
         controllers = controllers.split(",") if controllers else []
-    rows = _core.reproduce(plant, _number("jobs", jobs, integer=True), list(controllers))
+    controllers = [register_block(c) if isinstance(c, type) and issubclass(c, LeafSystem)
+                   else c for c in controllers]
+    if isinstance(metrics, str):
+        metrics = metrics.split(",")
+    names = []
+    for m in metrics or []:
+        if isinstance(m, type) and issubclass(m, LeafSystem):
+            m = register_block(m)
+        if not isinstance(m, str):
+            raise InputError(f"reproduce: metrics holds {m!r}; give letters, type names or "
+                             "roterr.LeafSystem subclasses")
+        names.append(m)
+    rows = _core.reproduce(plant, _number("jobs", jobs, integer=True), list(controllers),
+                           names)
     if out is not None:
         _os.makedirs(out, exist_ok=True)
         with open(_os.path.join(out, "summary.csv"), "w", newline="") as f:
@@ -218,7 +315,11 @@ class DiagramBuilder:
                      "blocks": [], "connections": []}
 
     def add(self, type, name, **params):
-        """Adds a block of a registered type (`roterr blocks`) with parameters."""
+        """Adds a block of a registered type (`roterr blocks`) with
+        parameters; `type` may be a roterr.LeafSystem subclass, which is
+        registered under its class name (register_block)."""
+        if isinstance(type, _builtins.type) and issubclass(type, LeafSystem):
+            type = register_block(type)
         self._doc["blocks"].append({"name": name, "type": type, "params": params})
         return self
 
@@ -250,3 +351,55 @@ class DiagramBuilder:
         if simulation:
             doc["simulation"] = simulation
         return load_diagram_string(_json_text(doc, name), name)
+
+
+def _columns(log, names, what):
+    import numpy as _np
+    missing = [n for n in names if n not in log]
+    if missing:
+        raise InputError(f"summarize: the log has no {what} (no column {missing[0]!r}); give "
+                         f"log[{what!r}] or log the block's output (docs/python.md)")
+    return _np.column_stack([_np.asarray(log[n], dtype=float) for n in names])
+
+
+def summarize(log, reference, yaw_rad=0.0, **settings):
+    """The run measures of a logged run: the same numbers as `roterr run`'s
+    summary and a sweep's row (docs/sweeps.md#measures), computed by the
+    same C++ code. Returns {measure: value}.
+
+    log: simulate()'s record of a cascade diagram (the paper's files log
+    what is needed: "state.px".. "state.qz", "R_WD.R00".., "thrust_N"), or
+    a dict with "time" and "p_W" (N, 3), "R_WB" (N, 3, 3 or N, 4 as w, x,
+    y, z), "R_WD" (N, 3, 3 or N, 4), and optionally "thrust_N" (N,) and
+    "saturated" (N,). reference: the goal position (3,), or the reference
+    position at each time (N, 3), whose last row is then the goal; yaw_rad:
+    the goal's yaw. settings: position_tolerance_m, tilt_tolerance_deg,
+    bound_m, startup_s, tube_m (defaults: roterr.measure_settings()).
+    """
+    import numpy as _np
+    if not isinstance(log, dict) or "time" not in log:
+        raise InputError("summarize: log must be a dict with a 'time' array (simulate()'s "
+                         "record)")
+    time = _np.asarray(log["time"], dtype=float)
+    p_W = (_np.asarray(log["p_W"], dtype=float) if "p_W" in log
+           else _columns(log, ["state.px", "state.py", "state.pz"], "p_W"))
+    if "R_WB" in log:
+        R_WB = _np.asarray(log["R_WB"], dtype=float)
+    else:
+        R_WB = _columns(log, ["state.qw", "state.qx", "state.qy", "state.qz"], "R_WB")
+    if "R_WD" in log and _np.ndim(log["R_WD"]) >= 2:
+        R_WD = _np.asarray(log["R_WD"], dtype=float)
+    else:
+        cols = [f"R_WD.R{r}{c}" for r in range(3) for c in range(3)]
+        R_WD = _columns(log, cols, "R_WD").reshape(-1, 3, 3)
+    thrust = log.get("thrust_N")
+    saturated = log.get("saturated")
+    return _core.summarize(time, p_W, R_WB, R_WD, _np.asarray(reference, dtype=float),
+                           None if thrust is None else _np.asarray(thrust, dtype=float),
+                           None if saturated is None else _np.asarray(saturated, dtype=float),
+                           float(yaw_rad), dict(settings))
+
+
+def measure_settings():
+    """The measures' settings and their defaults (the sweeps' and roterr run's)."""
+    return _core.measure_settings()

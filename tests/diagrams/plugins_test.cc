@@ -161,6 +161,10 @@ TEST(PluginsTest, EveryWayAPluginCanBeWrongIsNamed) {
                         "version 1: rebuild the plugin against this roterr"));
   EXPECT_THAT(LoadError(Bad("build_mismatch")), HasSubstr("build_mismatch.so': built against a"));
   EXPECT_THAT(LoadError(Bad("build_mismatch")), HasSubstr("(ROTERR_CHECKS): rebuild the plugin"));
+  EXPECT_THAT(LoadError(Bad("abi_mismatch")),
+              HasSubstr("abi_mismatch.so': built against roterr headers whose types differ "
+                        "from this roterr's (layout fingerprint "));
+  EXPECT_THAT(LoadError(Bad("abi_mismatch")), HasSubstr("): rebuild the plugin against this roterr"));
   EXPECT_THAT(LoadError(Bad("builtin_name")),
               HasSubstr("builtin_name.so' (shadow 0.1): block type 'gain' is already a built-in "
                         "type; give the plugin's type another name"));

@@ -56,6 +56,23 @@ extern "C" __attribute__((visibility("default"))) int roterr_plugin_register(
   AddType(registry, "other_build");
   return ROTERR_PLUGIN_API_VERSION;
 }
+#elif defined(BAD_abi_mismatch)
+// The right API and build, but headers whose types have another layout (a
+// plugin built against an older tree).
+extern "C" __attribute__((visibility("default"))) int roterr_plugin_api_version() {
+  return ROTERR_PLUGIN_API_VERSION;
+}
+extern "C" __attribute__((visibility("default"))) const char* roterr_plugin_build() {
+  return ROTERR_PLUGIN_BUILD;
+}
+extern "C" __attribute__((visibility("default"))) uint64_t roterr_plugin_abi() {
+  return roterr::PluginAbiFingerprint() + 1;
+}
+extern "C" __attribute__((visibility("default"))) int roterr_plugin_register(
+    roterr::BlockRegistry& registry) {
+  AddType(registry, "old_layout");
+  return ROTERR_PLUGIN_API_VERSION;
+}
 #elif defined(BAD_builtin_name)
 // A type name the project has already.
 ROTERR_PLUGIN("shadow", "0.1", registry) { AddType(registry, "gain"); }

@@ -254,10 +254,10 @@ def test_a_python_metric_that_fails_is_named():
         raise ValueError("my metric broke")
 
     d = roterr.load_diagram(EXP2, set=RIGID, metric=raises)
-    with pytest.raises(roterr.SimulationError, match="my metric broke"):
+    with pytest.raises(roterr.InputError, match="my metric broke"):
         roterr.simulate(d, t_end=0.1)
     d = roterr.load_diagram(EXP2, set=RIGID, metric=lambda a, b: [1.0, 2.0])
-    with pytest.raises(roterr.SimulationError, match="must return 3 numbers, got 2"):
+    with pytest.raises(roterr.InputError, match=r"must return 3 numbers, got an array of shape \(2,\)"):
         roterr.simulate(d, t_end=0.1)
     with pytest.raises(roterr.InputError, match="callable"):
         roterr.load_diagram(EXP2, set=RIGID, metric=3)
@@ -311,7 +311,7 @@ def test_a_missing_compiled_core_says_how_to_build_it(tmp_path):
     pkg = tmp_path / "roterr"
     pkg.mkdir()
     here = pathlib.Path(roterr.__file__).parent
-    for f in ("__init__.py", "metrics.py"):
+    for f in ("__init__.py", "metrics.py", "leaf_system.py"):
         (pkg / f).write_text((here / f).read_text())
     r = subprocess.run([sys.executable, "-c", "import roterr"], cwd=tmp_path,
                        capture_output=True, text=True)

@@ -97,6 +97,10 @@ expect_error(["reproduce", "--metrics", "A,soft_yaw", "--out", os.path.join(work
              "(no plugin is loaded: --plugin PATH)")
 expect_error(["--plugin", plugin, "reproduce", "--metrics", "A,mine", "--out",
               os.path.join(work, "x")], "the plugins' types are: soft_yaw")
+expect_error(["--plugin", plugin, "reproduce", "--controllers", "paper,soft_yaw", "--plant",
+              "rigid_body", "--out", os.path.join(work, "x")],
+             "controller.type=soft_yaw: a block type of one's own takes the paper controller's "
+             "place, so it needs an input e_R_B and an output torque_Nm_B")
 expect_error(["reproduce", "--metrics", "A,E,A", "--out", os.path.join(work, "x")],
              "--metrics: 'A' is listed twice")
 expect_error(["reproduce", "--metrics", "A", "--report", os.path.join(work, "r.md"),
@@ -140,6 +144,21 @@ if have_mpi == "1" and shutil.which("mpirun"):
         cmd=["mpirun", "--oversubscribe", "--allow-run-as-root", "-np", "2", roterr])
     check(open(os.path.join(mpi, "sweep.csv")).read() == whole,
           "the sweep on 2 MPI ranks differs from the threaded one")
+    # A rank with another build of the plugin (the same file with a byte
+    # more: another content hash) stops the sweep.
+    other_build = os.path.join(work, "other_build", "soft_yaw.so")
+    os.makedirs(os.path.dirname(other_build))
+    shutil.copy(plugin, other_build)
+    with open(other_build, "ab") as f:
+        f.write(b"\0")
+    args = ["sweep", sweep_file, "--out", os.path.join(work, "sweep_mpi_bad"), "--no-plot",
+            "--jobs", "1"]
+    p = run([], code=2, cmd=["mpirun", "--oversubscribe", "--allow-run-as-root",
+                             "-np", "1", roterr, "--plugin", plugin, *args, ":",
+                             "-np", "1", roterr, "--plugin", other_build, *args])
+    check("this rank loaded other plugins (soft_yaw 1.0 fnv1a64:" in p.stderr and
+          "give every rank the same --plugin files" in p.stderr,
+          "MPI ranks with other plugins:\n" + p.stderr)
 else:
     print("plugin_cli_test: no MPI in this build; the MPI run is skipped")
 
@@ -153,6 +172,8 @@ expect_error(["--plugin", text, "blocks"], f"plugin '{text}': not a shared libra
 for kind, part in [("no_entry", "has no roterr_plugin_register"),
                    ("api_mismatch", "built for plugin API version 2; this roterr has version 1"),
                    ("build_mismatch", "(ROTERR_CHECKS): rebuild the plugin against this roterr"),
+                   ("abi_mismatch", "built against roterr headers whose types differ from "
+                    "this roterr's (layout fingerprint"),
                    ("builtin_name", "block type 'gain' is already a built-in type"),
                    ("throws", "its registration failed: the licence file is missing"),
                    ("empty", "registered no block type")]:
