@@ -776,12 +776,12 @@ class Loader {
     }
     if (type_where != path + "/type") {
       // The type was changed by an override. When the new type takes
-      // another parameter struct (a plugin's metric with parameters of its
+      // another parameter struct (another schema) (a plugin's metric with parameters of its
       // own in place of a catalogue metric's a_yaw and d_yaw), the file's
       // parameters it does not have were written for the file's type and
       // are left out; an override naming one is still an error.
       const BlockType* file_type = registry_->Find(file_type_name);
-      if (file_type != nullptr && file_type->defaults.type() != block.type->defaults.type()) {
+      if (file_type != nullptr && &file_type->schema() != &block.type->schema()) {
         std::vector<Entry> kept;
         for (size_t i = 0; i < entries.size(); ++i) {
           if (i < n_file_entries && !block.type->schema().has_field(entries[i].key))

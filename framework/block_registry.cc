@@ -64,12 +64,19 @@ std::unique_ptr<LeafSystem> BlockType::Make(const BlockParams& params) const {
 BlockRegistry::BlockRegistry() = default;
 BlockRegistry::~BlockRegistry() = default;
 
-bool BlockRegistry::Taken(const std::string& name) const {
-  return Find(name) != nullptr;
+// Every public member takes mutex_; the *Locked helpers expect it held.
+const BlockType* BlockRegistry::FindLocked(std::string_view name) const {
+  for (const auto& t : types_)
+    if (t->name == name) return t.get();
+  for (const auto& t : types_)
+    for (const auto& a : t->aliases)
+      if (a == name) return t.get();
+  return nullptr;
 }
 
 BlockType& BlockRegistry::AddImpl(std::unique_ptr<BlockType> type) {
-  if (type->name.empty() || Taken(type->name))
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (type->name.empty() || FindLocked(type->name) != nullptr)
     throw std::logic_error("BlockRegistry: type name '" + type->name +
                            "' is empty or already registered");
   types_.push_back(std::move(type));
@@ -77,7 +84,8 @@ BlockType& BlockRegistry::AddImpl(std::unique_ptr<BlockType> type) {
 }
 
 void BlockRegistry::AddAlias(const std::string& type, const std::string& alias) {
-  if (alias.empty() || Taken(alias))
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (alias.empty() || FindLocked(alias) != nullptr)
     throw std::logic_error("BlockRegistry: alias '" + alias +
                            "' is empty or already registered");
   for (auto& t : types_)
@@ -89,24 +97,23 @@ void BlockRegistry::AddAlias(const std::string& type, const std::string& alias) 
 }
 
 void BlockRegistry::Adopt(BlockRegistry&& other) {
+  if (&other == this) return;
+  std::scoped_lock lock(mutex_, other.mutex_);
   std::vector<std::string> incoming;
   for (const auto& t : other.types_) {
     incoming.push_back(t->name);
     for (const auto& a : t->aliases) incoming.push_back(a);
   }
   for (const std::string& n : incoming)
-    if (Taken(n)) throw std::logic_error("BlockRegistry: '" + n + "' is already registered");
+    if (FindLocked(n) != nullptr)
+      throw std::logic_error("BlockRegistry: '" + n + "' is already registered");
   for (auto& t : other.types_) types_.push_back(std::move(t));
   other.types_.clear();
 }
 
 const BlockType* BlockRegistry::Find(std::string_view name) const {
-  for (const auto& t : types_)
-    if (t->name == name) return t.get();
-  for (const auto& t : types_)
-    for (const auto& a : t->aliases)
-      if (a == name) return t.get();
-  return nullptr;
+  std::lock_guard<std::mutex> lock(mutex_);
+  return FindLocked(name);
 }
 
 const BlockType& BlockRegistry::Get(std::string_view name) const {
@@ -116,9 +123,20 @@ const BlockType& BlockRegistry::Get(std::string_view name) const {
 }
 
 std::vector<std::string> BlockRegistry::type_names() const {
+  std::lock_guard<std::mutex> lock(mutex_);
   std::vector<std::string> names;
   for (const auto& t : types_) names.push_back(t->name);
   return names;
+}
+
+int BlockRegistry::size() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return static_cast<int>(types_.size());
+}
+
+const BlockType& BlockRegistry::at(int i) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return *types_.at(static_cast<size_t>(i));
 }
 
 }  // namespace roterr

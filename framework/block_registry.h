@@ -2,6 +2,7 @@
 
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <typeindex>
@@ -97,6 +98,8 @@ struct BlockType {
 };
 
 /// Block types by name, for loaders and the `roterr blocks` listing.
+/// Thread-safe: types may be added while other threads look them up (a
+/// type, once added, stays where it is).
 ///
 ///     BlockRegistry r;
 ///     r.Add<GainBlockParams>("gain", "y = k .* u",
@@ -145,12 +148,15 @@ class BlockRegistry {
   const BlockType& Get(std::string_view name) const;
   /// The registered names, in registration order (aliases not included).
   std::vector<std::string> type_names() const;
-  int size() const { return static_cast<int>(types_.size()); }
-  const BlockType& at(int i) const { return *types_.at(i); }
+  int size() const;
+  const BlockType& at(int i) const;
 
  private:
   BlockType& AddImpl(std::unique_ptr<BlockType> type);
-  bool Taken(const std::string& name) const;
+  const BlockType* FindLocked(std::string_view name) const;
+  // Guards types_: a plugin or a Python block may be registered while
+  // other threads load diagrams (the types themselves never move).
+  mutable std::mutex mutex_;
   std::vector<std::unique_ptr<BlockType>> types_;
 };
 
