@@ -21,6 +21,7 @@ roterr_add_test(framework_test
   framework/dot_export_test.cc
   framework/signal_blocks_test.cc
   framework/contract_test.cc
+  framework/block_registry_threads_test.cc
   LIBS roterr::framework)
 
 # Replaces global operator new to count allocations, so it gets its own
@@ -98,6 +99,11 @@ add_test(NAME plugin_cli
           $<TARGET_FILE:roterr> ${ROTERR_TEST_PLUGIN_DIR} ${ROTERR_TEST_BAD_PLUGIN_DIR}
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/plugin_cli "$<BOOL:${ROTERR_HAVE_MPI}>")
 set_tests_properties(plugin_cli PROPERTIES TIMEOUT 600)
+if(ROTERR_SANITIZE)
+  # Its MPI runs: Open MPI's allocations need the slow unwinder to name
+  # libmpi for tests/sanitizers/lsan.supp (as for sweep_mpi, below).
+  set_tests_properties(plugin_cli PROPERTIES ENVIRONMENT "ASAN_OPTIONS=fast_unwind_on_malloc=0")
+endif()
 
 # The installed package works from an outside project.
 add_test(NAME install_consumer

@@ -122,15 +122,16 @@ if(NOT r EQUAL 0 OR NOT out MATCHES "A: largest \\|x\\| 0\\.3[0-9]+ m"
   message(FATAL_ERROR "the README's program did not run correctly (${r}):\n${out}${err}")
 endif()
 
-# 4. docs/plugins.md's plugin, built against the installed package with its
-# CMakeLists.txt as the doc shows it, flown by the installed tool through
+# 4. docs/plugins.md's plugin, built against the installed package from its
+# source and CMakeLists.txt as the doc shows them, flown by the installed tool through
 # reproduce and a sweep; its runs equal those of the plugin built in the
 # source tree and loaded by the build tree's tool, byte for byte.
 doc_block("${PLUGINS_DOC}" cmake "# CMakeLists.txt of a plugin" plugin_cmake)
 file(WRITE "${WORK_DIR}/plugin/CMakeLists.txt" "${plugin_cmake}")
-foreach(f soft_yaw_plugin.cc soft_yaw_metric.h)
-  file(COPY "${EXAMPLES_DIR}/${f}" DESTINATION "${WORK_DIR}/plugin")
-endforeach()
+# The plugin's source as the doc shows it; the metric's header beside it.
+doc_block("${PLUGINS_DOC}" cpp "// soft_yaw_plugin.cc" plugin_source)
+file(WRITE "${WORK_DIR}/plugin/soft_yaw_plugin.cc" "${plugin_source}")
+file(COPY "${EXAMPLES_DIR}/soft_yaw_metric.h" DESTINATION "${WORK_DIR}/plugin")
 configure_and_build("${WORK_DIR}/plugin" "${WORK_DIR}/plugin/build")
 set(installed_plugin "${WORK_DIR}/plugin/build/soft_yaw.so")
 if(NOT EXISTS "${installed_plugin}")

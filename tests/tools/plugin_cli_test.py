@@ -189,6 +189,32 @@ expect_error(["blocks"], "ROTERR_PLUGIN_PATH: '/no/such/dir' does not exist",
 # second load.
 run(["--plugin", plugin, "blocks", "soft_yaw"], env={"ROTERR_PLUGIN_PATH": plugin})
 
+# --- docs/plugins.md's commands, as they stand (all but the build's,
+# which install_consumer runs against an installed package), from a folder
+# that looks like the repository's top, PLUGIN at the built plugin.
+doc = open(os.path.join(source, "docs", "plugins.md")).read()
+import re  # noqa: E402
+blocks = re.findall(r"^```sh\n(.*?)^```", doc, re.S | re.M)
+commands = []
+for body in blocks:
+    for line in body.replace("\\\n", " ").splitlines():
+        if line.strip() and not line.startswith(("#", "cmake ", "export PLUGIN=")):
+            commands.append(line)
+check(len(commands) >= 5 and any("reproduce --metrics" in c for c in commands) and
+      any(" sweep " in c for c in commands), f"docs/plugins.md's commands: {commands}")
+top = os.path.join(work, "doc_top")
+os.makedirs(os.path.join(top, "tests"))
+os.symlink(os.path.join(source, "diagrams"), os.path.join(top, "diagrams"))
+os.symlink(os.path.join(source, "tests", "plugins"), os.path.join(top, "tests", "plugins"))
+env = dict(os.environ, PLUGIN=plugin,
+           PATH=os.path.dirname(roterr) + ":" + os.environ.get("PATH", "/usr/bin:/bin"))
+env.pop("ROTERR_PLUGIN_PATH", None)
+for c in commands:
+    r = subprocess.run(["bash", "-c", c], cwd=top, env=env, capture_output=True, text=True)
+    check(r.returncode == 0, f"docs/plugins.md: `{c}` exits {r.returncode}:\n{r.stderr}")
+check(os.path.exists(os.path.join(top, "out", "soft_yaw_sweep", "sweep.json")),
+      "docs/plugins.md's sweep wrote no sweep.json")
+
 if failures:
     print("\n\n".join(failures), file=sys.stderr)
     sys.exit(1)
