@@ -9,6 +9,7 @@
 #include "roterr/blocks/position_controller.h"
 #include "roterr/diagrams/block_types.h"
 #include "roterr/diagrams/diagram_loader.h"
+#include "roterr/diagrams/plugins.h"
 
 namespace roterr {
 namespace {
@@ -88,6 +89,23 @@ DiagramSpec LoadPaperDiagram(const std::string& dir, const ExperimentSpec& e,
   LoadOptions options;
   options.overrides = {{"metric", "type", metric_type}, PlantOverride(plant)};
   return LoadDiagramFile(PaperDiagramPath(dir, e), options);
+}
+
+PaperMetricChoice ResolvePaperMetric(const std::string& name, const std::string& what,
+                                     const std::string& how_to_load) {
+  const BlockType* type = ProjectBlocks().Find(name);
+  for (MetricId id : PaperMetrics())
+    if ((type != nullptr && type->name == MetricBlockTypeName(id)) || name == MetricLetter(id) ||
+        name == MetricName(id))
+      return {id, ""};
+  if (type != nullptr) return {std::nullopt, type->name};
+  std::vector<std::string> own;
+  for (const std::string& n : ProjectBlocks().type_names())
+    if (PluginOfType(n) != nullptr) own.push_back(n);
+  throw InputError(what + ": '" + name + "' is neither a metric of Table I (A, B, C, D, E, F, G, "
+                   "ZYX, or their names) nor a block type" +
+                   (own.empty() ? " (no plugin is loaded: " + how_to_load + ")"
+                                : "; the plugins' types are: " + JoinNames(own)));
 }
 
 CascadeConfig CascadeConfigOf(const DiagramSpec& spec) {

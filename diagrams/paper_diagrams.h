@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,21 @@ DiagramSpec LoadPaperDiagram(const std::string& dir, const ExperimentSpec& e,
 /// the type does not have are left out (BlockSpec::left_out).
 DiagramSpec LoadPaperDiagram(const std::string& dir, const ExperimentSpec& e,
                              const std::string& metric_type, PlantType plant);
+
+/// What a name in `roterr reproduce --metrics` (and Python's
+/// reproduce(metrics=...)) means: a metric of Table I (its letter, name or
+/// block type name, e.g. "E", "decomposed_half_angle", "metric_E"), or
+/// else the name of any type of ProjectBlocks() (a plugin's, a Python
+/// block's), flown in the metric block's place.
+struct PaperMetricChoice {
+  std::optional<MetricId> id;  ///< a catalogue metric
+  std::string type;            ///< the block type otherwise
+};
+/// Throws InputError, naming `what` (the option) and the plugins' types,
+/// or saying `how_to_load` them when none is loaded, for a name that is
+/// neither.
+PaperMetricChoice ResolvePaperMetric(const std::string& name, const std::string& what,
+                                     const std::string& how_to_load);
 
 /// The library's built-in copy of the experiment file `<key>.json` (built
 /// from diagrams/paper/ with the library), as it is; with `metric` and

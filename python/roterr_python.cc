@@ -263,18 +263,10 @@ py::list Reproduce(const std::string& plant_name, int jobs,
     const std::string& name = metrics[k];
     if (std::find(metrics.begin(), metrics.begin() + k, name) != metrics.begin() + k)
       throw InputError("metrics: '" + name + "' is listed twice");
-    const BlockType* t = ProjectBlocks().Find(name);
-    std::optional<MetricId> id;
-    for (MetricId m : PaperMetrics())
-      if ((t != nullptr && t->name == MetricBlockTypeName(m)) || name == MetricLetter(m) ||
-          name == MetricName(m))
-        id = m;
-    if (!id && t == nullptr)
-      throw InputError("metrics: '" + name + "' is neither a metric of Table I (A, B, C, D, E, "
-                       "F, G, ZYX, or their names) nor a block type (a plugin's: "
-                       "roterr.load_plugin; a Python class: roterr.register_block)");
-    ids.push_back(id);
-    types.push_back(id ? std::string() : t->name);
+    const PaperMetricChoice r = ResolvePaperMetric(
+        name, "metrics", "roterr.load_plugin; a Python class: roterr.register_block");
+    ids.push_back(r.id);
+    types.push_back(r.type);
   }
   if (metrics.empty())
     for (MetricId m : PaperMetrics()) {

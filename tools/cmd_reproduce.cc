@@ -66,27 +66,11 @@ std::vector<MetricChoice> ParseMetrics(const std::string& list) {
     const size_t comma = std::min(list.find(',', start), list.size());
     const std::string name = list.substr(start, comma - start);
     start = comma + 1;
-    MetricChoice c;
-    const BlockType* type = ProjectBlocks().Find(name);
-    bool catalogue = false;
-    for (MetricId id : PaperMetrics())
-      if ((type != nullptr && type->name == MetricBlockTypeName(id)) ||
-          name == MetricLetter(id) || name == MetricName(id))
-        catalogue = true;
-    if (catalogue) {
-      const MetricId id = MetricFromName(name);
-      c = {id, "", std::string(MetricLetter(id)), std::string(MetricName(id))};
-    } else if (type != nullptr) {
-      c = {std::nullopt, type->name, type->name, type->doc};
-    } else {
-      std::vector<std::string> own;
-      for (const std::string& n : ProjectBlocks().type_names())
-        if (PluginOfType(n) != nullptr) own.push_back(n);
-      throw InputError("--metrics: '" + name + "' is neither a metric of Table I (A, B, C, D, "
-                       "E, F, G, ZYX, or their names) nor a block type" +
-                       (own.empty() ? std::string(" (no plugin is loaded: --plugin PATH)")
-                                    : "; the plugins' types are: " + JoinNames(own)));
-    }
+    const PaperMetricChoice r = ResolvePaperMetric(name, "--metrics", "--plugin PATH");
+    const MetricChoice c =
+        r.id ? MetricChoice{r.id, "", std::string(MetricLetter(*r.id)),
+                            std::string(MetricName(*r.id))}
+             : MetricChoice{std::nullopt, r.type, r.type, ProjectBlocks().Get(r.type).doc};
     for (const MetricChoice& d : out)
       if (d.label == c.label) throw InputError("--metrics: '" + c.label + "' is listed twice");
     out.push_back(c);
