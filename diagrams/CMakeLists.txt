@@ -19,10 +19,11 @@ configure_file("${PROJECT_SOURCE_DIR}/cmake/paper_files.cc.in"
 roterr_add_library(diagrams
   SOURCES mass_spring_damper.cc cascade.cc paper_experiments.cc
     block_types.cc diagram_spec.cc strict_json.cc diagram_loader.cc diagram_saver.cc
-    diagram_schema.cc paper_diagrams.cc plugins.cc
+    diagram_schema.cc paper_diagrams.cc plugins.cc operating_point.cc
     ${CMAKE_CURRENT_BINARY_DIR}/paper_files.cc
   HEADERS mass_spring_damper.h cascade.h paper_experiments.h
     block_types.h diagram_spec.h diagram_loader.h diagram_schema.h paper_diagrams.h plugins.h
+    operating_point.h
   PUBLIC_DEPS roterr::plants
   PRIVATE_DEPS nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 # The paper's experiments and the examples as diagram files, found by

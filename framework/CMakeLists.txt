@@ -7,7 +7,7 @@ roterr_add_library(framework
     primitives/integrator.cc primitives/logger.cc
     primitives/zero_order_hold.cc primitives/saturation.cc primitives/first_order_lag.cc
     primitives/discrete_delay.cc primitives/mux.cc primitives/random_source.cc
-    block_registry.cc
+    block_registry.cc linearize.cc
   HEADERS
     abstract_value.h context.h csv_writer.h diagram.h diagram_builder.h
     dot_export.h errors.h flat_system.h leaf_system.h output_calc.h parallel_for.h parameters.h
@@ -18,7 +18,7 @@ roterr_add_library(framework
     primitives/integrator.h primitives/logger.h primitives/zero_order_hold.h
     primitives/saturation.h primitives/first_order_lag.h primitives/discrete_delay.h
     primitives/mux.h primitives/random_source.h
-    block_registry.h
+    block_registry.h linearize.h
   PUBLIC_DEPS Eigen3::Eigen)
 # ParallelFor's threads.
 find_package(Threads REQUIRED)

@@ -460,6 +460,17 @@ void Context::FixInput(const InputPort& port, const Eigen::VectorXd& value) {
   Invalidate();
 }
 
+Eigen::VectorXd Context::InputValue(const InputPort& port) const {
+  if (port.type() == PortType::kAbstract)
+    throw InputError("input port '" + port.FullName() + "' is abstract: it has no numeric value");
+  for (int s : SlotsOf(port)) {
+    if (slots_[s].out == nullptr && slots_[s].value != nullptr)
+      return Eigen::Map<const Eigen::VectorXd>(slots_[s].value, port.size());
+  }
+  throw InputError("input port '" + port.FullName() +
+                   "' has no value: fix it (Context::FixInput) or give it a default");
+}
+
 void Context::FixInput(const InputPort& port, double value) {
   FixInput(port, Eigen::VectorXd::Constant(1, value));
 }

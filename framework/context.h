@@ -229,6 +229,11 @@ class Context {
   void FixInput(const InputPort& port, const Eigen::VectorXd& value);
   void FixInput(const InputPort& port, double value);
   void FixAbstractInput(const InputPort& port, const AbstractValue& value);
+  /// The value a numeric input reads when nothing is connected to it: its
+  /// fixed value, else the port's default. Throws InputError naming the
+  /// port when it has neither (or is fed by a connection inside the
+  /// system), since then no value of its own exists.
+  Eigen::VectorXd InputValue(const InputPort& port) const;
 
   /// Evaluates any output port below this context's system.
   const double* EvalOutput(const OutputPort& port) const;

@@ -253,6 +253,19 @@ void LeafSystem::DeclareContinuousState(const Eigen::VectorXd& initial,
   xc_names_ = std::move(names);
 }
 
+void LeafSystem::DeclareQuaternionState(int offset) {
+  if (offset < 0 || offset + 4 > num_continuous_states())
+    throw std::logic_error("block '" + PathName() + "': DeclareQuaternionState(" +
+                           std::to_string(offset) + ") is outside its " +
+                           std::to_string(num_continuous_states()) + " continuous states");
+  for (int o : quaternion_offsets_)
+    if (offset < o + 4 && o < offset + 4)
+      throw std::logic_error("block '" + PathName() + "': DeclareQuaternionState(" +
+                             std::to_string(offset) + ") overlaps the quaternion at " +
+                             std::to_string(o));
+  quaternion_offsets_.push_back(offset);
+}
+
 void LeafSystem::DeclareDiscreteState(const Eigen::VectorXd& initial,
                                       std::vector<std::string> names) {
   xd0_ = initial;

@@ -53,6 +53,9 @@ class LeafSystem : public System {
     return xd_names_;
   }
   const std::vector<PeriodicEvent>& periodic_events() const { return events_; }
+  /// Where unit quaternions (w, x, y, z) start in the continuous state
+  /// (DeclareQuaternionState): Linearize perturbs them by rotation vectors.
+  const std::vector<int>& quaternion_state_offsets() const { return quaternion_offsets_; }
 
   /// The parameter schema (nullptr for blocks without parameters).
   const ParamSchema* param_schema() const { return param_schema_; }
@@ -247,6 +250,15 @@ class LeafSystem : public System {
                               std::vector<std::string> names = {});
   void DeclareDiscreteState(const Eigen::VectorXd& initial,
                             std::vector<std::string> names = {});
+  /// Declares that continuous states offset .. offset + 3 are a unit
+  /// quaternion (w, x, y, z) of the block's attitude, R = R(q), whose time
+  /// derivative is q_dot = q * (0, w_B) / 2 for a body rate w_B (any
+  /// q_dot of a rotation with that rate: the convention of the rate does not
+  /// matter). Linearize then uses three rotation-vector coordinates for
+  /// them: q = q0 * Exp(dtheta) about the operating quaternion q0, so a
+  /// rigid body's linear model has 12 states, not 13. Call after
+  /// DeclareContinuousState; throws std::logic_error for a slice outside it.
+  void DeclareQuaternionState(int offset);
 
   /// Periodic update of the discrete state at t = offset + k * period.
   template <typename S>
@@ -411,6 +423,7 @@ class LeafSystem : public System {
   Eigen::VectorXd xc0_, xd0_;
   std::vector<std::string> xc_names_, xd_names_;
   std::vector<PeriodicEvent> events_;
+  std::vector<int> quaternion_offsets_;
   const ParamSchema* param_schema_ = nullptr;
   std::unique_ptr<AbstractValue> params0_;
   std::function<void(const void*)> param_rule_;

@@ -35,6 +35,7 @@ QuadrotorPlant::QuadrotorPlant(const QuadrotorParams& params, int engine_states,
                                StoredOutputs stored)
     : params_(params),
       engine_states_(engine_states),
+      quaternion_offset_(stored.q_WB),
       engine_state_names_(std::move(engine_state_names)) {
   params_.Validate();
   ideal_thrust_motors_ = !has_motor_state() && params_.motor_model != MotorModel::kRotorSpeed;
@@ -106,6 +107,7 @@ void QuadrotorPlant::Init(const PlantInitialState& initial) {
       names.push_back((rotor_speed_motors() ? "rotor_speed_" : "rotor_thrust_") +
                       std::to_string(i));
   DeclareContinuousState(InitialVector(initial), names);
+  DeclareQuaternionState(quaternion_offset_);
 }
 
 void QuadrotorPlant::SetInitialState(LeafContext& context,
@@ -200,7 +202,7 @@ RigidBodyQuadrotorPlant::RigidBodyQuadrotorPlant(const QuadrotorParams& params,
                                                  const PlantInitialState& initial)
     : QuadrotorPlant(params, RigidBodyState::kSize, RigidBodyStateNames(),
                      {RigidBodyState::kPositionW, RigidBodyState::kVelocityW,
-                      RigidBodyState::kAngularVelocityB}),
+                      RigidBodyState::kAngularVelocityB, RigidBodyState::kQuaternionWB}),
       model_(this->params()) {
   Init(initial);
 }
@@ -270,7 +272,7 @@ SimbodyQuadrotorPlant::SimbodyQuadrotorPlant(const QuadrotorParams& params,
     : QuadrotorPlant(params, rotor_model == RotorModel::kBodies ? 21 : 13,
                      SimbodyStateNames(rotor_model),
                      // q = (quaternion, p_W[, rotor angles]), u = (w_W, v_W, ...)
-                     {4, rotor_model == RotorModel::kBodies ? 14 : 10, -1}),
+                     {4, rotor_model == RotorModel::kBodies ? 14 : 10, -1, 0}),
       rotor_model_(rotor_model),
       layout_(std::make_unique<SimbodyQuadrotorModel>(params, ToModel(rotor_model))) {
   if (layout_->num_states() != engine_states())

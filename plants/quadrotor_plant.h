@@ -68,8 +68,11 @@ class QuadrotorPlant : public LeafSystem {
   /// Where an engine stores p_W, v_W and w_B as plain entries of its
   /// state (-1: not stored, computed by EngineOutputs). Stored ones become
   /// outputs that view the state in place, with no calc at all.
+  /// q_WB: where the engine's unit quaternion (w, x, y, z) of R_WB starts
+  /// (LeafSystem::DeclareQuaternionState).
   struct StoredOutputs {
     int p_W = -1, v_W = -1, w_B = -1;
+    int q_WB = -1;
   };
   QuadrotorPlant(const QuadrotorParams& params, int engine_states,
                  std::vector<std::string> engine_state_names, StoredOutputs stored);
@@ -113,6 +116,7 @@ class QuadrotorPlant : public LeafSystem {
   // Thrust motors with no lag: the actual thrust is the command.
   bool ideal_thrust_motors_ = false;
   int engine_states_;
+  int quaternion_offset_;
   std::vector<std::string> engine_state_names_;
   const InputPort *cmd_, *f_ext_;
 };

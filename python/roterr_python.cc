@@ -2,6 +2,8 @@
 // wraps it): metrics over NumPy arrays, diagram files, runs and sweeps.
 // Simulations release the GIL, so Python threads can run several at once.
 
+#include <pybind11/complex.h>
+#include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -14,6 +16,8 @@
 #include <vector>
 
 #include "python_block.h"
+#include "roterr/diagrams/operating_point.h"
+#include "roterr/framework/linearize.h"
 #include "roterr/roterr.h"
 
 namespace py = pybind11;
@@ -528,6 +532,87 @@ PYBIND11_MODULE(_core, m) {
     o.overrides = Overrides(sets);
     return Build(LoadDiagramString(text, name, o));
   });
+  m.def(
+      "linearize",
+      [](const PyDiagram& d, const std::string& about, std::optional<double> at,
+         const std::string& holds, bool taylor, const std::vector<std::string>& outputs) {
+        const Diagram& diagram = *d.built.diagram;
+        LinearizeOptions lo;
+        if (holds == "sampled") lo.holds = HoldsMode::kSampled;
+        else if (holds == "passthrough") lo.holds = HoldsMode::kPassthrough;
+        else throw InputError("linearize: holds='" + holds + "' is not one of: sampled, passthrough");
+        lo.taylor = taylor;
+        lo.simulator = d.spec.simulation.options();
+        std::unique_ptr<Context> context;
+        if (about == "hover") {
+          if (at) throw InputError("linearize: give at= or about='hover', not both");
+          context = diagram.CreateDefaultContext();
+          SetHoverAtGoal(diagram, context.get(), d.spec.simulation.duration_s);
+        } else if (about.empty()) {
+          const double t = at.value_or(0.0);
+          if (!std::isfinite(t) || t < 0)
+            throw InputError("linearize: at=" + FormatParamValue(t) + " must be finite and >= 0");
+          if (t > d.spec.simulation.duration_s)
+            throw InputError("linearize: at=" + FormatParamValue(t) + " is beyond the run's duration (" +
+                             FormatParamValue(d.spec.simulation.duration_s) +
+                             " s); raise simulation.duration_s to go further");
+          py::gil_scoped_release release;
+          Simulator sim(diagram, nullptr, d.spec.simulation.options());
+          sim.AdvanceTo(t);
+          context = sim.context().Clone();
+        } else {
+          throw InputError("linearize: about='" + about + "': the one named point is 'hover'");
+        }
+        std::vector<const OutputPort*> ports;
+        for (const std::string& name : outputs) {
+          const size_t dot = name.rfind('.');
+          if (dot == std::string::npos)
+            throw InputError("linearize: output '" + name + "': expected 'block.port'");
+          ports.push_back(&diagram.GetSubsystemByPath(name.substr(0, dot))
+                               .GetOutputPort(name.substr(dot + 1)));
+        }
+        LinearModel m;
+        {
+          py::gil_scoped_release release;
+          m = Linearize(diagram, *context, {}, ports, lo);
+        }
+        const std::vector<Pole> poles = Poles(m);
+        py::array_t<std::complex<double>> s(static_cast<py::ssize_t>(poles.size())),
+            z(static_cast<py::ssize_t>(poles.size()));
+        py::array_t<double> wn(static_cast<py::ssize_t>(poles.size())),
+            zeta(static_cast<py::ssize_t>(poles.size()));
+        for (size_t i = 0; i < poles.size(); ++i) {
+          s.mutable_at(i) = poles[i].s;
+          z.mutable_at(i) = poles[i].z;
+          wn.mutable_at(i) = poles[i].natural_frequency_radps;
+          zeta.mutable_at(i) = poles[i].damping_ratio;
+        }
+        py::dict out;
+        out["A"] = py::cast(m.A);
+        out["C"] = py::cast(m.C);
+        out["f0"] = py::cast(m.f0);
+        out["y0"] = py::cast(m.y0);
+        out["state_names"] = m.state_names;
+        out["output_names"] = m.output_names;
+        out["period_s"] = m.period_s;
+        out["time_s"] = m.time_s;
+        out["error_estimate"] = m.error_estimate;
+        out["poles"] = s;
+        out["z"] = z;
+        out["natural_frequency_radps"] = wn;
+        out["damping_ratio"] = zeta;
+        return out;
+      },
+      py::arg("diagram"), py::arg("about"), py::arg("at"), py::arg("holds"), py::arg("taylor"),
+      py::arg("outputs"));
+  m.def(
+      "lqr",
+      [](const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+         const Eigen::MatrixXd& R, bool discrete) {
+        const LqrResult r = discrete ? DiscreteLqr(A, B, Q, R) : Lqr(A, B, Q, R);
+        return py::make_tuple(r.K, r.S);
+      },
+      py::arg("A"), py::arg("B"), py::arg("Q"), py::arg("R"), py::arg("discrete"));
   m.def("simulate", &Simulate, py::arg("diagram"), py::arg("t_end") = py::none());
   m.def("sweep_csv", &SweepCsv, py::arg("path"), py::arg("sets"), py::arg("jobs"),
         py::arg("limit"));

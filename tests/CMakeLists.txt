@@ -48,6 +48,12 @@ roterr_add_test(diagrams_test diagrams/mass_spring_damper_test.cc
   diagrams/simbody_paths_test.cc
   LIBS roterr::diagrams)
 
+# Linearize and the LQR helpers: closed forms, the plants at hover, the
+# paper's cascade per metric.
+roterr_add_test(linearize_test framework/linearize_test.cc plants/plant_linearize_test.cc
+  diagrams/linearize_cascade_test.cc
+  LIBS roterr::diagrams)
+
 # Contexts of one diagram in parallel threads; its own executable, so the
 # tsan preset (ThreadSanitizer) can build and run just this.
 roterr_add_test(parallel_contexts_test diagrams/parallel_contexts_test.cc
@@ -104,6 +110,17 @@ if(ROTERR_SANITIZE)
   # libmpi for tests/sanitizers/lsan.supp (as for sweep_mpi, below).
   set_tests_properties(plugin_cli PROPERTIES ENVIRONMENT "ASAN_OPTIONS=fast_unwind_on_malloc=0")
 endif()
+
+# roterr linearize: docs/analysis.md's commands, outputs and bad inputs.
+add_test(NAME linearize_cli
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/linearize_cli_test.py
+          $<TARGET_FILE:roterr> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/linearize_cli)
+set_tests_properties(linearize_cli PROPERTIES TIMEOUT 300)
+# docs/analysis.md's pole tables and findings against a fresh linearization.
+add_test(NAME analysis_doc
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/update_analysis_doc.py
+          --roterr $<TARGET_FILE:roterr> --work ${CMAKE_CURRENT_BINARY_DIR}/analysis_doc --check)
+set_tests_properties(analysis_doc PROPERTIES TIMEOUT 300)
 
 # The installed package works from an outside project.
 add_test(NAME install_consumer

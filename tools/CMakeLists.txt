@@ -2,7 +2,7 @@ add_executable(roterr main.cc cli_common.cc plot_runner.cc cmd_example.cc
   cmd_reproduce.cc)
 target_sources(roterr PRIVATE cmd_metrics.cc)
 target_sources(roterr PRIVATE cmd_run.cc cmd_blocks.cc diagram_dirs.cc cmd_sweep.cc
-  cmd_view.cc view_writer.cc csv_read.cc sweep_results.cc)
+  cmd_view.cc view_writer.cc csv_read.cc sweep_results.cc cmd_linearize.cc)
 # Sweeps over MPI ranks when MPI (Debian's OpenMPI) is found; otherwise
 # `roterr sweep` runs on threads only and says so under mpirun.
 option(ROTERR_WITH_MPI "Build roterr sweep with MPI when MPI is found" ON)

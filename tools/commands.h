@@ -21,6 +21,8 @@ void AddBlocksCommand(CLI::App& app);
 void AddSweepCommand(CLI::App& app);
 /// `roterr view` (tools/cmd_view.cc).
 void AddViewCommand(CLI::App& app);
+/// `roterr linearize` (tools/cmd_linearize.cc).
+void AddLinearizeCommand(CLI::App& app);
 /// Says where the view page is and, with `open`, opens it.
 void ReportView(const std::string& page, bool open);
 

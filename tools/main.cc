@@ -115,6 +115,7 @@ int main(int argc, char** argv) {
   roterr::cli::AddBlocksCommand(app);
   roterr::cli::AddSweepCommand(app);
   roterr::cli::AddViewCommand(app);
+  roterr::cli::AddLinearizeCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -38,7 +38,7 @@ git_revision = _core.git_revision
 
 __all__ = ["BlockContext", "Diagram", "DiagramBuilder", "InputError", "LeafSystem",
            "SimulationError", "load_diagram", "load_diagram_string", "load_plugin",
-           "loaded_plugins", "metrics", "register_block", "reproduce", "simulate", "summarize",
+           "linearize", "loaded_plugins", "lqr", "metrics", "register_block", "reproduce", "simulate", "summarize",
            "sweep", "__version__"]
 
 
@@ -214,6 +214,52 @@ def simulate(diagram, t_end=None):
     roterr.SimulationError when a value stops being finite.
     """
     return _core.simulate(diagram, _number("t_end", t_end, allow_none=True))
+
+
+def linearize(diagram, about=None, at=None, holds="sampled", taylor=False, outputs=(), set=None):
+    """The linear model of `diagram` (a Diagram or a diagram file's path)
+    about an operating point, as `roterr linearize` computes it
+    (docs/analysis.md).
+
+    about="hover": the plant at rest at the reference's goal position and
+    yaw; else the run's state at time `at` (default 0, the file's initial
+    state). holds="sampled" gives the discrete loop at the hold period (A
+    maps x[k] to x[k+1]; "z" its eigenvalues, "poles" s = ln(z) / T);
+    holds="passthrough" the continuous loop with the holds as wires.
+    taylor=True linearizes where the point is no equilibrium (f0 is then
+    the state's rate there); otherwise such a point raises roterr.InputError
+    naming the largest derivative. `outputs`: "block.port" names whose rows
+    C has. `set` applies overrides when `diagram` is a path.
+
+    Returns a dict of NumPy arrays: "A", "C", "f0", "y0", "poles" (complex
+    s, slowest first), "z", "natural_frequency_radps", "damping_ratio", and
+    "state_names", "output_names", "period_s" (0 for a continuous model),
+    "time_s", "error_estimate". Attitudes are three rotation-vector states
+    ("plant.q_WB.dtheta_x", ...) about the operating attitude.
+    """
+    if isinstance(diagram, (str, _os.PathLike)):
+        diagram = load_diagram(_os.fspath(diagram), set=set)
+    elif set:
+        raise _input_error("linearize: set= applies to a path; load the diagram with it instead")
+    if about is not None and not isinstance(about, str):
+        raise _input_error("linearize: about must be 'hover' or None")
+    if isinstance(outputs, str):
+        outputs = [outputs]
+    return _core.linearize(diagram, about or "", _number("at", at, allow_none=True), holds,
+                           bool(taylor), list(outputs))
+
+
+def lqr(A, B, Q, R, discrete=False):
+    """The LQR gain K (u = -K x) and the Riccati solution S for
+    dx/dt = A x + B u (or x[k+1] = A x[k] + B u[k] with discrete=True),
+    minimizing the integral (sum) of x'Qx + u'Ru. Returns (K, S) as NumPy
+    arrays; raises roterr.InputError for sizes that do not fit, an R that
+    is not positive definite or a pair (A, B) that cannot be stabilized."""
+    import numpy as _np
+    def m(x):
+        a = _np.atleast_2d(_np.asarray(x, dtype=float))
+        return a
+    return _core.lqr(m(A), m(B), m(Q), m(R), bool(discrete))
 
 
 def _table(text):
