@@ -146,9 +146,14 @@ def findings(cases):
     slowest = {m["label"]: max(p.real for p in poles(m)) for m in cases["yaw_step"]["models"]}
     if max(slowest.values()) - min(slowest.values()) < 0.1:
         problems.append("the metrics' poles at the yaw step's start do not differ")
-    circle_a = next(m for m in cases["circle"]["models"] if m["label"] == "A")
-    if not match(hover["A"], poles(circle_a)) < 0.1:
+    circle = {m["label"]: poles(m) for m in cases["circle"]["models"]}
+    if not match(hover["A"], circle["A"]) < 0.1:
         problems.append("the circle's poles at t = 2 s are not within 10 % of hover's")
+    for label, ps in circle.items():
+        alike = match(circle["A"], ps) < 0.01
+        if alike != (label not in ("F", "ZYX")):
+            problems.append(f"on the circle, metric {label}'s poles are "
+                            f"{'within' if alike else 'not within'} 1 % of A's")
     return problems
 
 
