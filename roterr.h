@@ -65,6 +65,7 @@
 #include "roterr/blocks/rotation_metrics.h"
 
 // Plants: the Simbody multibody quadrotor and the rigid-body equations.
+#include "roterr/plants/ground.h"
 #include "roterr/plants/quadrotor_plant.h"
 #include "roterr/plants/rigid_body_dynamics.h"
 #include "roterr/plants/simbody_check.h"

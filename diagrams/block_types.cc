@@ -29,6 +29,7 @@
 #include "roterr/framework/primitives/integrator.h"
 #include "roterr/framework/primitives/logger.h"
 #include "roterr/framework/primitives/zero_order_hold.h"
+#include "roterr/plants/ground.h"
 
 namespace roterr {
 namespace {
@@ -716,6 +717,13 @@ void AddPlants(BlockRegistry& r) {
   simbody.rotation_params = {"initial_R_WB"};
   simbody.resolve = &ResolveArms<QuadrotorPlantBlockParams>;
   r.AddAlias("simbody_quadrotor_plant", "SimbodyQuadrotorPlant");
+  r.Add<GroundParams>(
+      "ground",
+      "The ground plane z = height_m as a witness function on a plant's position_W: at "
+      "contact (located to the simulator's witness tolerance) the run stops, or the plant's "
+      "vertical velocity reverses times the restitution (docs/analysis.md).",
+      [](const GroundParams& p) { return std::make_unique<Ground>(p); });
+  r.AddAlias("ground", "Ground");
 }
 
 }  // namespace

@@ -253,6 +253,17 @@ void LeafSystem::DeclareContinuousState(const Eigen::VectorXd& initial,
   xc_names_ = std::move(names);
 }
 
+void LeafSystem::AddWitness(WitnessFunction w) {
+  if (const std::string problem = NameProblem(w.name); !problem.empty())
+    throw std::logic_error("block '" + PathName() + "': witness function name '" +
+                           Printable(w.name) + "' " + problem);
+  for (const WitnessFunction& other : witnesses_)
+    if (other.name == w.name)
+      throw std::logic_error("block '" + PathName() + "': two witness functions named '" +
+                             w.name + "'");
+  witnesses_.push_back(std::move(w));
+}
+
 void LeafSystem::DeclareQuaternionState(int offset) {
   if (offset < 0 || offset + 4 > num_continuous_states())
     throw std::logic_error("block '" + PathName() + "': DeclareQuaternionState(" +

@@ -3,6 +3,7 @@
 #include <cstring>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <typeindex>
 #include <vector>
@@ -31,6 +32,39 @@ struct PeriodicEvent {
   std::function<void(LeafContext&)> publish;
 };
 
+class Context;
+
+/// Which sign changes of a witness function fire it.
+enum class WitnessDirection {
+  kRising,   ///< from below zero to zero or above
+  kFalling,  ///< from above zero to zero or below
+  kBoth,
+};
+
+/// A witness function (DeclareWitnessFunction): a scalar of the context
+/// whose zero crossing the simulator locates within
+/// SimulatorOptions::witness_time_tolerance_s, ending the step there and
+/// then taking the action.
+struct WitnessFunction {
+  enum class Action {
+    kPublish,             ///< `publish`: may change the leaf's abstract state only
+    kDiscreteUpdate,      ///< `discrete_update`: the leaf's next discrete state
+    kUnrestrictedUpdate,  ///< `unrestricted_update`: any state of the whole context
+    kStop,                ///< ends the run: AdvanceTo returns at the crossing
+  };
+  std::string name;
+  WitnessDirection direction = WitnessDirection::kBoth;
+  Action action = Action::kStop;
+  std::function<double(const LeafContext&)> value;
+  std::function<void(LeafContext&)> publish;
+  std::function<void(const LeafContext&, VectorOut)> discrete_update;
+  /// The root context and this leaf's view of it; a change of state made
+  /// through them (mutable_continuous_state of any leaf) is what the run
+  /// continues from, e.g. a velocity reversed at a bounce. Returns true to
+  /// end the run there (as kStop does), e.g. once the bounces die out.
+  std::function<bool(Context&, LeafContext&)> unrestricted_update;
+};
+
 /// A system that computes: it declares its ports, state, parameters and
 /// events in its constructor, and implements calc methods that read inputs,
 /// state and parameters from a LeafContext. It keeps no mutable data of its
@@ -53,6 +87,7 @@ class LeafSystem : public System {
     return xd_names_;
   }
   const std::vector<PeriodicEvent>& periodic_events() const { return events_; }
+  const std::vector<WitnessFunction>& witness_functions() const { return witnesses_; }
   /// Where unit quaternions (w, x, y, z) start in the continuous state
   /// (DeclareQuaternionState): Linearize perturbs them by rotation vectors.
   const std::vector<int>& quaternion_state_offsets() const { return quaternion_offsets_; }
@@ -288,6 +323,61 @@ class LeafSystem : public System {
     AddEvent(std::move(e));
   }
 
+  /// Declares a witness function `value(context)` and what its crossing
+  /// does: stop the run (WitnessFunction::Action::kStop), or call the
+  /// method given, which is a publish (LeafContext&), a discrete update
+  /// (const LeafContext&, VectorOut next) or an unrestricted update
+  /// (bool (Context& root, LeafContext& self): true ends the run). The simulator evaluates every
+  /// witness after each step; when one changes sign in `direction`, it
+  /// finds the first such time within witness_time_tolerance_s by
+  /// bisecting the step (re-taking it from its start with the same
+  /// integrator), ends the step just past the crossing, and fires the
+  /// witnesses that crossed there, in block order. Two crossings in one
+  /// step fire in time order.
+  template <typename S>
+  void DeclareWitnessFunction(std::string name, WitnessDirection direction,
+                              double (S::*value)(const LeafContext&) const,
+                              WitnessFunction::Action stop) {
+    if (stop != WitnessFunction::Action::kStop)
+      throw std::logic_error("DeclareWitnessFunction '" + name +
+                             "': an action other than kStop needs its method");
+    AddWitness(MakeWitness(std::move(name), direction, value, stop));
+  }
+  template <typename S>
+  void DeclareWitnessFunction(std::string name, WitnessDirection direction,
+                              double (S::*value)(const LeafContext&) const,
+                              void (S::*publish)(LeafContext&) const) {
+    WitnessFunction w =
+        MakeWitness(std::move(name), direction, value, WitnessFunction::Action::kPublish);
+    const S* self = static_cast<const S*>(this);
+    w.publish = [self, publish](LeafContext& c) { (self->*publish)(c); };
+    AddWitness(std::move(w));
+  }
+  template <typename S>
+  void DeclareWitnessFunction(std::string name, WitnessDirection direction,
+                              double (S::*value)(const LeafContext&) const,
+                              void (S::*update)(const LeafContext&, VectorOut) const) {
+    WitnessFunction w = MakeWitness(std::move(name), direction, value,
+                                    WitnessFunction::Action::kDiscreteUpdate);
+    const S* self = static_cast<const S*>(this);
+    w.discrete_update = [self, update](const LeafContext& c, VectorOut n) {
+      (self->*update)(c, n);
+    };
+    AddWitness(std::move(w));
+  }
+  template <typename S>
+  void DeclareWitnessFunction(std::string name, WitnessDirection direction,
+                              double (S::*value)(const LeafContext&) const,
+                              bool (S::*update)(Context&, LeafContext&) const) {
+    WitnessFunction w = MakeWitness(std::move(name), direction, value,
+                                    WitnessFunction::Action::kUnrestrictedUpdate);
+    const S* self = static_cast<const S*>(this);
+    w.unrestricted_update = [self, update](Context& root, LeafContext& c) {
+      return (self->*update)(root, c);
+    };
+    AddWitness(std::move(w));
+  }
+
   /// Declares the block's parameters: a `...Params` struct with a static
   /// `Schema()`. The values given here are the defaults of new contexts;
   /// they are validated now. Fields the schema marks structural are fixed
@@ -412,6 +502,19 @@ class LeafSystem : public System {
   // are the entry's own); the entry's index is kept in `method`.
   static void CacheViewTrampoline(const OutputCalc& c, const LeafContext& ctx, double*);
   void AddEvent(PeriodicEvent e);
+  void AddWitness(WitnessFunction w);
+  template <typename S>
+  WitnessFunction MakeWitness(std::string name, WitnessDirection direction,
+                              double (S::*value)(const LeafContext&) const,
+                              WitnessFunction::Action action) const {
+    WitnessFunction w;
+    w.name = std::move(name);
+    w.direction = direction;
+    w.action = action;
+    const S* self = static_cast<const S*>(this);
+    w.value = [self, value](const LeafContext& c) { return (self->*value)(c); };
+    return w;
+  }
 
   std::vector<OutputCalc> calcs_;
   std::vector<OutputCalc> cache_calcs_;
@@ -423,6 +526,7 @@ class LeafSystem : public System {
   Eigen::VectorXd xc0_, xd0_;
   std::vector<std::string> xc_names_, xd_names_;
   std::vector<PeriodicEvent> events_;
+  std::vector<WitnessFunction> witnesses_;
   std::vector<int> quaternion_offsets_;
   const ParamSchema* param_schema_ = nullptr;
   std::unique_ptr<AbstractValue> params0_;

@@ -168,6 +168,8 @@ void Simulator::FireEvents(double t, bool scheduled) {
 
 void Simulator::Initialize() {
   initialized_ = true;
+  stopped_ = false;
+  stop_reason_.clear();
   reached_s_ = context_->time();
   monitored_steps_ = -1;
   h_next_ = 0.0;
@@ -185,7 +187,11 @@ void Simulator::AdvanceTo(double t_final) {
   // run: its start-time events fire again (as Initialize() does when
   // called).
   if (!initialized_ || t_now < reached_s_) Initialize();
+  if (stopped_) return;  // a witness ended the run; Initialize starts over
   fsal_valid_ = false;  // the user may have changed the context
+  // The witnesses' values where the run goes on from (the user may have
+  // changed the context too).
+  if (!witnesses_.empty()) EvalWitnesses(&w_prev_);
   // So may the state be: checked once here, then after each change.
   if (options_.check_finite) CheckFinite(kCheckContinuous | kCheckDiscrete);
   for (int i = 0; i < context_->num_leaves(); ++i) {
@@ -206,8 +212,12 @@ void Simulator::AdvanceTo(double t_final) {
     const bool event_first = t_event <= t_final + t_final_tol;
     const double t_target = event_first ? t_event : t_final;
     IntegrateTo(t_target, event_first);
+    if (stopped_) break;
+    if (context_->time() < t_target) continue;  // a witness ended a step early
     if (!event_first) continue;
     FireEvents(t_target, /*scheduled=*/true);
+    // A discrete update moves the witnesses by a jump, not a crossing.
+    if (!witnesses_.empty()) EvalWitnesses(&w_prev_);
     // The events that fired move on by one period; the next firing is the
     // earliest of them all.
     const double tol = TimeTolerance(t_target);
@@ -224,7 +234,7 @@ void Simulator::AdvanceTo(double t_final) {
   // in pieces and in one call fire it alike); the run still ends at the
   // time asked for, never past it, so the same AdvanceTo(t) again is a
   // no-op.
-  if (context_->time() > t_final) context_->SetTime(t_final);
+  if (!stopped_ && context_->time() > t_final) context_->SetTime(t_final);
   reached_s_ = context_->time();
 }
 
@@ -242,7 +252,12 @@ void Simulator::IntegrateTo(double t_target, bool events_follow) {
       }
       const bool last = remaining <= options_.step_s * (1 + 1e-9);
       BeforeStep();
-      StepRk4(last ? remaining : options_.step_s, !(last && events_follow));
+      const double t0 = context_->time(), h = last ? remaining : options_.step_s;
+      StepRk4(h, !(last && events_follow));
+      if (!witnesses_.empty() && HandleWitnesses(t0, h)) {
+        if (stopped_) return;
+        continue;
+      }
       if (last) context_->SetTime(t_target);
     }
     return;
@@ -266,6 +281,10 @@ void Simulator::IntegrateTo(double t_target, bool events_follow) {
       // A step shortened to land on an event says nothing about the step
       // the dynamics allow: keep the larger proposal.
       h_next_ = last ? std::max(h_next_, h * factor) : h * factor;
+      if (!witnesses_.empty() && HandleWitnesses(t, h)) {
+        if (stopped_) return;
+        continue;
+      }
       if (last) context_->SetTime(t_target);
     } else {
       ++num_rejected_;
@@ -555,6 +574,171 @@ void Simulator::CheckFinite(unsigned what) const {
       ((what & kCheckOutputs) &&
        AnyNonFinite(c.output_buffer().data(), static_cast<size_t>(c.checked_outputs_size())));
   if (bad) ThrowNonFinite(what);
+}
+
+
+// ------------------------------------------------------------- witnesses
+
+void Simulator::AddWitness(std::string name, WitnessDirection direction,
+                           std::function<double(const Context&)> value,
+                           std::function<void(double, const Context&)> on_crossing) {
+  if (!value || !on_crossing)
+    throw InputError("Simulator::AddWitness '" + name + "': value and on_crossing must be set");
+  Witness w;
+  w.name = std::move(name);
+  w.direction = direction;
+  w.observe = std::move(value);
+  w.on_crossing = std::move(on_crossing);
+  witnesses_.push_back(std::move(w));
+}
+
+void Simulator::EvalWitnesses(std::vector<double>* values) {
+  values->resize(witnesses_.size());
+  for (size_t i = 0; i < witnesses_.size(); ++i) {
+    const Witness& w = witnesses_[i];
+    if (w.leaf < 0) {
+      (*values)[i] = w.observe(*context_);
+    } else {
+      double v = 0;
+      Located(*context_, w.leaf, "evaluating a witness function",
+              [&] { v = w.function->value(context_->leaf_at(w.leaf)); });
+      (*values)[i] = v;
+    }
+  }
+}
+
+bool Simulator::Crossed(int i, double before, double after) const {
+  const bool rising = before < 0 && after >= 0;
+  const bool falling = before > 0 && after <= 0;
+  switch (witnesses_[i].direction) {
+    case WitnessDirection::kRising: return rising;
+    case WitnessDirection::kFalling: return falling;
+    case WitnessDirection::kBoth: return rising || falling;
+  }
+  return false;
+}
+
+void Simulator::TrialStep(double t0, double tau) {
+  for (Eigen::VectorXd& k : w_k_) k.resize(w_x0_.size());
+  auto f = [&](double t, const Eigen::VectorXd& x, Eigen::VectorXd* k) {
+    EvalDerivatives(t, x, k);
+  };
+  Eigen::VectorXd* k = w_k_;
+  f(t0, w_x0_, &k[0]);
+  if (options_.integrator == IntegratorType::kRk4) {
+    w_xt_ = w_x0_ + (0.5 * tau) * k[0];
+    f(t0 + 0.5 * tau, w_xt_, &k[1]);
+    w_xt_ = w_x0_ + (0.5 * tau) * k[1];
+    f(t0 + 0.5 * tau, w_xt_, &k[2]);
+    w_xt_ = w_x0_ + tau * k[2];
+    f(t0 + tau, w_xt_, &k[3]);
+    w_xt_ = w_x0_ + (tau / 6.0) * (k[0] + 2.0 * k[1] + 2.0 * k[2] + k[3]);
+  } else {
+    w_xt_ = w_x0_ + tau * (kA21 * k[0]);
+    f(t0 + kC2 * tau, w_xt_, &k[1]);
+    w_xt_ = w_x0_ + tau * (kA31 * k[0] + kA32 * k[1]);
+    f(t0 + kC3 * tau, w_xt_, &k[2]);
+    w_xt_ = w_x0_ + tau * (kA41 * k[0] + kA42 * k[1] + kA43 * k[2]);
+    f(t0 + kC4 * tau, w_xt_, &k[3]);
+    w_xt_ = w_x0_ + tau * (kA51 * k[0] + kA52 * k[1] + kA53 * k[2] + kA54 * k[3]);
+    f(t0 + kC5 * tau, w_xt_, &k[4]);
+    w_xt_ = w_x0_ + tau * (kA61 * k[0] + kA62 * k[1] + kA63 * k[2] + kA64 * k[3] +
+                           kA65 * k[4]);
+    f(t0 + tau, w_xt_, &k[5]);
+    w_xt_ = w_x0_ + tau * (kA71 * k[0] + kA73 * k[2] + kA74 * k[3] + kA75 * k[4] +
+                           kA76 * k[5]);
+  }
+  context_->SetTimeAndContinuousState(t0 + tau, w_xt_);
+}
+
+bool Simulator::HandleWitnesses(double t0, double h) {
+  EvalWitnesses(&w_now_);
+  bool any = false;
+  for (size_t i = 0; i < witnesses_.size(); ++i)
+    any = any || Crossed(static_cast<int>(i), w_prev_[i], w_now_[i]);
+  if (!any) {
+    w_prev_.swap(w_now_);
+    return false;
+  }
+  // Bisect the step for the first crossing: lo has none yet, hi has one.
+  w_x0_ = x0_;
+  double lo = 0.0, hi = h;
+  const double tol = options_.witness_time_tolerance_s;
+  bool at_hi = true;  // the context holds the state at t0 + hi
+  while (hi - lo > tol) {
+    const double mid = 0.5 * (lo + hi);
+    if (!(mid > lo && mid < hi)) break;  // no double between: as close as time allows
+    TrialStep(t0, mid);
+    EvalWitnesses(&w_trial_);
+    bool crossed = false;
+    for (size_t i = 0; i < witnesses_.size(); ++i)
+      crossed = crossed || Crossed(static_cast<int>(i), w_prev_[i], w_trial_[i]);
+    if (crossed) {
+      hi = mid;
+      at_hi = true;
+      w_now_.swap(w_trial_);
+    } else {
+      lo = mid;
+      at_hi = false;
+    }
+  }
+  if (!at_hi) {
+    TrialStep(t0, hi);
+    EvalWitnesses(&w_now_);
+  }
+  const double t_cross = t0 + hi;
+  fsal_valid_ = false;
+  if (options_.check_finite) CheckFinite(kCheckContinuous | kCheckOutputs);
+  // Fire what crossed there, in block order (observers after the leaves'
+  // own, in the order they were added).
+  for (size_t i = 0; i < witnesses_.size(); ++i)
+    if (Crossed(static_cast<int>(i), w_prev_[i], w_now_[i])) FireWitness(static_cast<int>(i), t_cross);
+  if (options_.check_finite) CheckFinite(kCheckAll);
+  outputs_unchecked_ = false;
+  fsal_valid_ = false;
+  EvalWitnesses(&w_prev_);
+  return true;
+}
+
+void Simulator::FireWitness(int i, double t) {
+  ++num_crossings_;
+  const Witness& w = witnesses_[i];
+  if (w.leaf < 0) {
+    w.on_crossing(t, *context_);
+    return;
+  }
+  LeafContext& lc = context_->leaf_at(w.leaf);
+  const char* what = "a witness function's action";
+  auto stop = [&] {
+    if (!stopped_)
+      stop_reason_ = "witness '" + w.name + "' of block '" +
+                     context_->flat().leaves[w.leaf].path + "' at t = " + FormatTime(t) + " s";
+    stopped_ = true;
+  };
+  switch (w.function->action) {
+    case WitnessFunction::Action::kStop:
+      stop();
+      return;
+    case WitnessFunction::Action::kPublish:
+      Located(*context_, w.leaf, what, [&] { w.function->publish(lc); });
+      return;
+    case WitnessFunction::Action::kDiscreteUpdate: {
+      xd_next_ = context_->discrete_state();
+      Located(*context_, w.leaf, what, [&] {
+        w.function->discrete_update(
+            lc, VectorOut(xd_next_.data() + lc.discrete_state_start(), lc.num_discrete_states()));
+      });
+      context_->SetDiscreteState(xd_next_);
+      return;
+    }
+    case WitnessFunction::Action::kUnrestrictedUpdate: {
+      bool ends = false;
+      Located(*context_, w.leaf, what,
+              [&] { ends = w.function->unrestricted_update(*context_, lc); });
+      if (ends) stop();
+      return;
+    }
+  }
 }
 
 }  // namespace roterr

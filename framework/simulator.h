@@ -39,6 +39,10 @@ struct SimulatorOptions {
   /// a stiff run cannot crawl unattended for hours. 0: no limit. The default
   /// allows 1e4 s of simulated time at RK4's default 1 ms step.
   int64_t max_steps = 10'000'000;
+  /// Witness functions (LeafSystem::DeclareWitnessFunction,
+  /// Simulator::AddWitness): a crossing is located to within this time,
+  /// by bisection of the step in which it happened.
+  double witness_time_tolerance_s = 1e-10;
 
   /// Throws InputError naming the field and value.
   void Validate() const;
@@ -93,6 +97,23 @@ class Simulator {
     return options_.integrator == IntegratorType::kRk4 ? options_.step_s : h_next_;
   }
 
+  /// Watches `value(context)` (a scalar of the context that the simulator
+  /// must not change) like a leaf's witness function: at each crossing in
+  /// `direction`, located within witness_time_tolerance_s, the step ends
+  /// just past it and `on_crossing(t, context)` is called with the context
+  /// there, before the run goes on. For measures that need exact times,
+  /// such as when an error enters a band. Add before AdvanceTo.
+  void AddWitness(std::string name, WitnessDirection direction,
+                  std::function<double(const Context&)> value,
+                  std::function<void(double, const Context&)> on_crossing);
+  /// Whether a witness function with Action::kStop ended the run, and
+  /// which ("witness 'contact' of block 'ground' at t = 1.234 s"). Later
+  /// AdvanceTo calls return at once until Initialize starts over.
+  bool stopped() const { return stopped_; }
+  const std::string& stop_reason() const { return stop_reason_; }
+  /// Witness crossings fired so far (each witness of a crossing counts).
+  int64_t num_witness_crossings() const { return num_crossings_; }
+
   /// Integration steps taken (accepted) and rejected so far.
   int64_t num_steps() const { return num_steps_; }
   int64_t num_rejected_steps() const { return num_rejected_; }
@@ -106,8 +127,26 @@ class Simulator {
     double k_next = 0;
     double next_s = 0;
   };
+  struct Witness {
+    int leaf = -1;  // -1: an observer added with AddWitness
+    const WitnessFunction* function = nullptr;
+    std::string name;
+    WitnessDirection direction = WitnessDirection::kBoth;
+    std::function<double(const Context&)> observe;
+    std::function<void(double, const Context&)> on_crossing;
+  };
   void EvalDerivatives(double t, const Eigen::VectorXd& x,
                        Eigen::VectorXd* xdot);
+  // Witness values at the context now, into *values.
+  void EvalWitnesses(std::vector<double>* values);
+  bool Crossed(int i, double before, double after) const;
+  // After a step of h from (t0, x0_): when a witness crossed, ends the step
+  // just past the first crossing, fires it and returns true.
+  bool HandleWitnesses(double t0, double h);
+  // The state at t0 + tau from (t0, w_x0_) by one step of the integrator,
+  // written into the context.
+  void TrialStep(double t0, double tau);
+  void FireWitness(int i, double t);
   // Defined in simulator.cc, inlined into the integrators' stages.
   inline void EvalDerivativesAtContext(Eigen::VectorXd* xdot);
   // The index k of the first firing of e after t (beyond its tolerance).
@@ -163,6 +202,13 @@ class Simulator {
   // RK4: the step before ended at a state whose outputs no event checked;
   // the next step's first stage computes them and checks them.
   bool outputs_unchecked_ = false;
+  std::vector<Witness> witnesses_;
+  std::vector<double> w_prev_, w_now_, w_trial_;
+  bool stopped_ = false;
+  std::string stop_reason_;
+  int64_t num_crossings_ = 0;
+  Eigen::VectorXd w_x0_, w_xt_;
+  Eigen::VectorXd w_k_[7];
   // Scratch, allocated once.
   Eigen::VectorXd x0_, xt_, k1_, k2_, k3_, k4_, k5_, k6_, k7_, xnew_, err_;
   Eigen::VectorXd xd_next_;

@@ -37,6 +37,8 @@ void SimulatorOptions::Validate() const {
     throw bad("initial_step_s", initial_step_s, "must be finite and >= 0");
   if (max_steps < 0)
     throw bad("max_steps", static_cast<double>(max_steps), "must be >= 0 (0: no limit)");
+  if (!(std::isfinite(witness_time_tolerance_s) && witness_time_tolerance_s > 0))
+    throw bad("witness_time_tolerance_s", witness_time_tolerance_s, "must be finite and > 0");
 }
 
 Simulator::Simulator(const System& system, std::unique_ptr<Context> context,
@@ -56,6 +58,14 @@ Simulator::Simulator(const System& system, std::unique_ptr<Context> context,
       if (e.kind == PeriodicEvent::Kind::kPublish) ++num_publish_events_;
     }
     if (lc.num_continuous_states() > 0) stateful_.push_back(&lc);
+    for (const WitnessFunction& w : lc.system().witness_functions()) {
+      Witness entry;
+      entry.leaf = i;
+      entry.function = &w;
+      entry.name = w.name;
+      entry.direction = w.direction;
+      witnesses_.push_back(std::move(entry));
+    }
   }
   const int n = static_cast<int>(context_->continuous_state().size());
   for (Eigen::VectorXd* v :

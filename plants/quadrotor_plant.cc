@@ -36,6 +36,7 @@ QuadrotorPlant::QuadrotorPlant(const QuadrotorParams& params, int engine_states,
     : params_(params),
       engine_states_(engine_states),
       quaternion_offset_(stored.q_WB),
+      velocity_offset_(stored.v_W),
       engine_state_names_(std::move(engine_state_names)) {
   params_.Validate();
   ideal_thrust_motors_ = !has_motor_state() && params_.motor_model != MotorModel::kRotorSpeed;
@@ -108,6 +109,16 @@ void QuadrotorPlant::Init(const PlantInitialState& initial) {
                       std::to_string(i));
   DeclareContinuousState(InitialVector(initial), names);
   DeclareQuaternionState(quaternion_offset_);
+}
+
+double QuadrotorPlant::ReverseVerticalVelocity(LeafContext& context,
+                                               double restitution) const {
+  if (velocity_offset_ < 0)
+    throw std::logic_error("block '" + PathName() + "': its engine does not store v_W");
+  auto x = context.mutable_continuous_state();
+  double& v_z = x[velocity_offset_ + 2];
+  if (v_z < 0) v_z = -restitution * v_z;
+  return v_z;
 }
 
 void QuadrotorPlant::SetInitialState(LeafContext& context,

@@ -61,6 +61,10 @@ class QuadrotorPlant : public LeafSystem {
   const OutputPort& rotor_thrust_output() const { return get_output_port(4); }
   const OutputPort& state_output() const { return get_output_port(5); }
 
+  /// A ground contact (the Ground block): v_W.z becomes -restitution v_W.z
+  /// when it is downwards (v_W.z < 0); returns the new upward speed.
+  double ReverseVerticalVelocity(LeafContext& context, double restitution) const;
+
   /// Writes an initial state into the plant's part of `context`.
   void SetInitialState(LeafContext& context, const PlantInitialState& s) const;
 
@@ -117,6 +121,7 @@ class QuadrotorPlant : public LeafSystem {
   bool ideal_thrust_motors_ = false;
   int engine_states_;
   int quaternion_offset_;
+  int velocity_offset_;  // where v_W is in the engine's state
   std::vector<std::string> engine_state_names_;
   const InputPort *cmd_, *f_ext_;
 };

@@ -188,4 +188,43 @@ void CascadeProbe::Read(const Context& c, const Limits& limits, MeasureSample* s
   s->saturated = saturated;
 }
 
+void CascadeProbe::AddBandWitnesses(Simulator* sim, const Limits& limits,
+                                    const MeasureSettings& settings) const {
+  // One sample per state the four witnesses look at: kept while the
+  // context's cache epoch (anything changed) and time stay the same.
+  struct Cache {
+    uint64_t epoch = 0;
+    double t = NAN;
+    MeasureSample s;
+  };
+  auto cache = std::make_shared<Cache>();
+  auto sample = [this, cache, limits](const Context& c) -> const MeasureSample& {
+    if (cache->epoch != c.epoch() || cache->t != c.time()) {
+      Read(c, limits, &cache->s);
+      cache->epoch = c.epoch();
+      cache->t = c.time();
+    }
+    return cache->s;
+  };
+  const double cos_tol = std::cos(settings.tilt_tolerance_deg * M_PI / 180.0);
+  const double pos2 = settings.position_tolerance_m * settings.position_tolerance_m;
+  const double tube2 = settings.tube_m * settings.tube_m;
+  const Eigen::Vector3d goal = limits.goal_W;
+  auto none = [](double, const Context&) {};
+  sim->AddWitness("position_band", WitnessDirection::kBoth, [=](const Context& c) {
+    return pos2 - (sample(c).p_W - goal).squaredNorm();
+  }, none);
+  sim->AddWitness("tilt_band", WitnessDirection::kBoth, [=](const Context& c) {
+    const MeasureSample& m = sample(c);
+    return m.R_WD.col(2).dot(m.R_WB.col(2)) - cos_tol;
+  }, none);
+  sim->AddWitness("level_band", WitnessDirection::kBoth, [=](const Context& c) {
+    return sample(c).R_WB(2, 2) - cos_tol;
+  }, none);
+  sim->AddWitness("tube", WitnessDirection::kBoth, [=](const Context& c) {
+    const MeasureSample& m = sample(c);
+    return tube2 - (m.p_W - m.p_ref_W).squaredNorm();
+  }, none);
+}
+
 }  // namespace roterr

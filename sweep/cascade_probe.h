@@ -14,6 +14,7 @@
 #include "roterr/diagrams/diagram_spec.h"
 #include "roterr/framework/context.h"
 #include "roterr/framework/diagram.h"
+#include "roterr/framework/simulator.h"
 #include "roterr/sweep/measures.h"
 
 namespace roterr {
@@ -40,6 +41,15 @@ class CascadeProbe {
   Limits LimitsIn(const Context& context, double duration_s) const;
   /// The sample of `context`'s current time and state.
   void Read(const Context& context, const Limits& limits, MeasureSample* s) const;
+  /// Makes `sim` (running `context`'s diagram) end a step exactly, within
+  /// its witness tolerance, wherever a sample crosses the border of a band
+  /// the measures time: the position tolerance about the goal, the tilt
+  /// tolerance, level (R_WB(2,2) against the tilt tolerance) and the tube
+  /// about the reference. The accumulator's settling, tilt-settling, level
+  /// and tube times are then the crossing times, not the first step's end
+  /// after them, and agree across step sizes.
+  void AddBandWitnesses(Simulator* sim, const Limits& limits,
+                        const MeasureSettings& settings) const;
   const std::string& plant() const { return plant_; }
   /// The reference does not change with time (a set point).
   bool constant_reference() const { return constant_reference_; }

@@ -22,6 +22,7 @@ roterr_add_test(framework_test
   framework/signal_blocks_test.cc
   framework/contract_test.cc
   framework/block_registry_threads_test.cc
+  framework/witness_test.cc
   LIBS roterr::framework)
 
 # Replaces global operator new to count allocations, so it gets its own
@@ -40,7 +41,7 @@ roterr_add_test(blocks_test blocks/rotation_metrics_test.cc
 
 roterr_add_test(plants_test plants/simbody_check_test.cc
   plants/rigid_body_dynamics_test.cc plants/simbody_quadrotor_test.cc
-  plants/quadrotor_plant_test.cc
+  plants/quadrotor_plant_test.cc plants/ground_test.cc
   LIBS roterr::plants)
 
 roterr_add_test(diagrams_test diagrams/mass_spring_damper_test.cc
@@ -116,6 +117,11 @@ add_test(NAME linearize_cli
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/linearize_cli_test.py
           $<TARGET_FILE:roterr> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/linearize_cli)
 set_tests_properties(linearize_cli PROPERTIES TIMEOUT 300)
+# Witness functions through roterr run: the ground block, exact band times.
+add_test(NAME witness_cli
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/witness_cli_test.py
+          $<TARGET_FILE:roterr> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/witness_cli)
+set_tests_properties(witness_cli PROPERTIES TIMEOUT 300)
 # docs/analysis.md's pole tables and findings against a fresh linearization.
 add_test(NAME analysis_doc
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/update_analysis_doc.py

@@ -121,6 +121,7 @@ struct RunOptions {
   std::string progress = "auto";
   bool view = false;
   std::string startup_s = "0", tube_m = "0.02";
+  bool exact_crossings = false;
 };
 
 // A measure setting given as an option: a finite number, >= 0 or > 0.
@@ -185,6 +186,7 @@ void Run(const RunOptions& o) {
   if (probe) {
     limits = probe->LimitsIn(sim.context(), t_end);
     acc = std::make_unique<MeasureAccumulator>(measure_settings, limits.goal_W, limits.goal_yaw);
+    if (o.exact_crossings) probe->AddBandWitnesses(&sim, limits, measure_settings);
   }
   // Progress from the simulator's step monitor, which sees every step (also
   // the steps of an adaptive run that crawls between two events) and does
@@ -210,6 +212,11 @@ void Run(const RunOptions& o) {
                  s.num_steps(), s.num_rejected_steps(), s.current_step_s());
   }, 1);
   sim.AdvanceTo(t_end);
+  // A witness function (a ground block) may end the run before t_end.
+  const double t_reached = sim.context().time();
+  if (sim.stopped())
+    spdlog::info("{}: the run ended at t = {:.9g} s of {:.6g} s: {}", spec.file, t_reached,
+                 t_end, sim.stop_reason());
   std::optional<RunMeasures> measures;
   if (acc) {
     probe->Read(sim.context(), limits, &sample);  // the state at the end
@@ -250,7 +257,9 @@ void Run(const RunOptions& o) {
   j["file"] = o.diagram.file;
   j["overrides"] = o.diagram.sets;
   j["plugins"] = nlohmann::ordered_json::parse(PluginsJsonText());
-  j["simulated_time_s"] = t_end;
+  j["simulated_time_s"] = t_reached;
+  j["stopped_by"] = sim.stopped() ? nlohmann::ordered_json(sim.stop_reason())
+                                  : nlohmann::ordered_json();
   j["steps"] = sim.num_steps();
   j["rejected_steps"] = sim.num_rejected_steps();
   j["derivative_evaluations"] = sim.num_derivative_evaluations();
@@ -287,7 +296,7 @@ void Run(const RunOptions& o) {
   WriteFileAtomically(o.out + "/run.json", text + "\n");
   folder.MarkComplete();
   written.push_back("run.json");
-  spdlog::info("simulated {} s in {} steps ({:.3f} s wall)", t_end, sim.num_steps(), wall);
+  spdlog::info("simulated {} s in {} steps ({:.3f} s wall)", t_reached, sim.num_steps(), wall);
   if (measures) {
     const RunMeasures& m = *measures;
     const std::string from =
@@ -420,6 +429,9 @@ void AddDiagramCommands(CLI::App& app) {
                 "the measures give the time from which the position error stays within M")
       ->type_name("M")
       ->capture_default_str();
+  r->add_flag("--exact-crossings", run.exact_crossings,
+              "time the measures' band entries (settling, tilt settling, level, tube) at the "
+              "exact crossing, located by witness functions, not at the next step's end");
   r->callback([]() { Run(run); });
 
   static DiagramOptions validate;

@@ -1,6 +1,8 @@
 // Framework overhead: a chain of N blocks (alternating gain and integrator)
 // and the mass-spring-damper, stepped with fixed-step RK4. Reported as
-// nanoseconds per block per step (counter "ns_per_block_step").
+// nanoseconds per block per step (counter "ns_per_block_step"). And the
+// cost of a witness function that never crosses: a hovering rigid-body
+// plant with (Arg 1) and without (Arg 0) a ground block 100 m below.
 #include <memory>
 
 #include <benchmark/benchmark.h>
@@ -10,6 +12,8 @@
 #include "roterr/framework/primitives/gain.h"
 #include "roterr/framework/primitives/integrator.h"
 #include "roterr/framework/simulator.h"
+#include "roterr/plants/ground.h"
+#include "roterr/plants/quadrotor_plant.h"
 
 namespace roterr {
 namespace {
@@ -88,6 +92,39 @@ void BM_MassSpringDamper(benchmark::State& state) {
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_MassSpringDamper)->Unit(benchmark::kMicrosecond);
+
+void BM_WitnessNeverCrosses(benchmark::State& state) {
+  QuadrotorParams p;
+  p.motor_time_constant_s = 0;
+  DiagramBuilder b;
+  b.AddSystem("plant", std::make_unique<RigidBodyQuadrotorPlant>(p));
+  if (state.range(0) == 1) {
+    GroundParams g;
+    g.height_m = -100;
+    b.AddSystem("ground", std::make_unique<Ground>(g));
+    b.Connect("plant.position_W", "ground.position_W");
+  }
+  b.ExportInput(b.GetSystem("plant").GetInputPort("rotor_thrust_cmd_N"), "cmd");
+  auto d = b.Build("hover");
+  SimulatorOptions opt;
+  opt.max_steps = 0;
+  Simulator sim(*d, nullptr, opt);
+  sim.context().FixInput(d->GetInputPort("cmd"),
+                         Eigen::Vector4d::Constant(p.mass_kg * p.gravity_mps2 / 4));
+  const Eigen::VectorXd x0 = sim.context().continuous_state();
+  double t = 0;
+  const int64_t steps_before = sim.num_steps();
+  for (auto _ : state) {
+    sim.context().SetTimeAndContinuousState(t, x0);
+    t += 1.0;
+    sim.AdvanceTo(t);
+  }
+  if (sim.num_witness_crossings() != 0) state.SkipWithError("the ground was reached");
+  state.counters["ns_per_step"] = benchmark::Counter(
+      static_cast<double>(sim.num_steps() - steps_before),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_WitnessNeverCrosses)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace roterr

@@ -152,6 +152,10 @@ TEST(ParamEffectTest, EveryTunableParameterTakesEffectAndEveryStructuralOneIsRef
   no_visible_effect.insert("mellinger_attitude_controller.integral_limit_s");
   for (const char* f : {"large_rotation_heuristic", "heuristic_rate_radps"})
     no_visible_effect.insert(std::string("brescianini_attitude_controller.") + f);
+  // The ground has no outputs: its parameters act through its witness
+  // function, on the run (ground_test and witness_cli cover each).
+  for (const char* f : {"height_m", "restitution", "min_bounce_speed_mps"})
+    no_visible_effect.insert(std::string("ground.") + f);
   int tunable = 0, structural = 0, blocks = 0;
   std::set<std::string> unchanged;
   for (int t = 0; t < registry.size(); ++t) {

@@ -357,7 +357,7 @@ TEST(CmdRunTest, BlocksListsTypesPortsAndParameters) {
   r = Roterr(dir, "blocks --json");
   ASSERT_EQ(r.exit_code, 0);
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j.size(), 42u);
+  EXPECT_EQ(j.size(), 43u);
   EXPECT_EQ(j[0]["name"], "constant");
   const auto plant = nlohmann::json::parse(Roterr(dir, "blocks --json simbody_quadrotor_plant").out);
   EXPECT_EQ(plant[0]["params"][0]["name"], "mass_kg");
