@@ -289,6 +289,10 @@ class Context {
   /// Changes whenever anything in the cache is invalidated (for the
   /// simulator).
   uint64_t epoch() const { return epoch_; }
+  /// Changes whenever time, continuous state, parameters, fixed inputs or
+  /// abstract state change, but not with discrete state alone: a value
+  /// computed from time and continuous state is current while it stays.
+  uint64_t continuous_epoch() const { return xc_epoch_; }
 
   /// Switches the cache's lazy reuse off: every value is computed again
   /// after any change of the context, whatever it depends on (a value read

@@ -258,7 +258,9 @@ void Simulator::IntegrateTo(double t_target, bool events_follow) {
         if (stopped_) return;
         continue;
       }
-      if (last) context_->SetTime(t_target);
+      // Only when rounding left it off: setting the same time again would
+      // throw away the outputs computed at this state (a witness's).
+      if (last && context_->time() != t_target) context_->SetTime(t_target);
     }
     return;
   }
@@ -285,7 +287,9 @@ void Simulator::IntegrateTo(double t_target, bool events_follow) {
         if (stopped_) return;
         continue;
       }
-      if (last) context_->SetTime(t_target);
+      // Only when rounding left it off: setting the same time again would
+      // throw away the outputs computed at this state (a witness's).
+      if (last && context_->time() != t_target) context_->SetTime(t_target);
     } else {
       ++num_rejected_;
       const bool finite_trial = std::isfinite(err);
@@ -607,17 +611,6 @@ void Simulator::EvalWitnesses(std::vector<double>* values) {
   }
 }
 
-bool Simulator::Crossed(int i, double before, double after) const {
-  const bool rising = before < 0 && after >= 0;
-  const bool falling = before > 0 && after <= 0;
-  switch (witnesses_[i].direction) {
-    case WitnessDirection::kRising: return rising;
-    case WitnessDirection::kFalling: return falling;
-    case WitnessDirection::kBoth: return rising || falling;
-  }
-  return false;
-}
-
 void Simulator::TrialStep(double t0, double tau) {
   for (Eigen::VectorXd& k : w_k_) k.resize(w_x0_.size());
   auto f = [&](double t, const Eigen::VectorXd& x, Eigen::VectorXd* k) {
@@ -653,46 +646,83 @@ void Simulator::TrialStep(double t0, double tau) {
 
 bool Simulator::HandleWitnesses(double t0, double h) {
   EvalWitnesses(&w_now_);
-  bool any = false;
-  for (size_t i = 0; i < witnesses_.size(); ++i)
-    any = any || Crossed(static_cast<int>(i), w_prev_[i], w_now_[i]);
-  if (!any) {
+  bool any_leaf = false, any_observer = false;
+  for (size_t i = 0; i < witnesses_.size(); ++i) {
+    if (!Crossed(static_cast<int>(i), w_prev_[i], w_now_[i])) continue;
+    (witnesses_[i].leaf >= 0 ? any_leaf : any_observer) = true;
+  }
+  if (!any_leaf && !any_observer) {
     w_prev_.swap(w_now_);
     return false;
   }
-  // Bisect the step for the first crossing: lo has none yet, hi has one.
   w_x0_ = x0_;
-  double lo = 0.0, hi = h;
+  w_end_ = context_->continuous_state();
   const double tol = options_.witness_time_tolerance_s;
-  bool at_hi = true;  // the context holds the state at t0 + hi
-  while (hi - lo > tol) {
-    const double mid = 0.5 * (lo + hi);
-    if (!(mid > lo && mid < hi)) break;  // no double between: as close as time allows
-    TrialStep(t0, mid);
-    EvalWitnesses(&w_trial_);
-    bool crossed = false;
-    for (size_t i = 0; i < witnesses_.size(); ++i)
-      crossed = crossed || Crossed(static_cast<int>(i), w_prev_[i], w_trial_[i]);
-    if (crossed) {
-      hi = mid;
-      at_hi = true;
-      w_now_.swap(w_trial_);
-    } else {
-      lo = mid;
-      at_hi = false;
+  // The first crossing among `which` witnesses in (0, hi], bisected from
+  // the step's start; returns its time offset (the context is left there).
+  auto first_crossing = [&](auto&& which, double hi) {
+    double lo = 0.0;
+    bool at_hi = false;
+    while (hi - lo > tol) {
+      const double mid = 0.5 * (lo + hi);
+      if (!(mid > lo && mid < hi)) break;  // no double between: as close as time allows
+      TrialStep(t0, mid);
+      EvalWitnesses(&w_trial_);
+      bool crossed = false;
+      for (size_t i = 0; i < witnesses_.size(); ++i)
+        crossed = crossed ||
+                  (which(static_cast<int>(i)) && Crossed(static_cast<int>(i), w_prev_[i], w_trial_[i]));
+      if (crossed) {
+        hi = mid;
+        at_hi = true;
+      } else {
+        lo = mid;
+        at_hi = false;
+      }
     }
+    if (!at_hi) TrialStep(t0, hi);
+    return hi;
+  };
+  // A leaf's witness ends the step at its first crossing; observers only
+  // watch, so without one the step stands as the integrator took it.
+  double t_end = h;
+  if (any_leaf) {
+    t_end = first_crossing([&](int i) { return witnesses_[i].leaf >= 0; }, h);
+    EvalWitnesses(&w_now_);  // every witness's value at the leaf's crossing
   }
-  if (!at_hi) {
-    TrialStep(t0, hi);
-    EvalWitnesses(&w_now_);
+  if (any_observer) {
+    // Each observer that crossed by t_end, at its own crossing, in time order.
+    std::vector<std::pair<double, int>> times;
+    const std::vector<double> at_end = w_now_;
+    for (size_t i = 0; i < witnesses_.size(); ++i) {
+      if (witnesses_[i].leaf >= 0 || !Crossed(static_cast<int>(i), w_prev_[i], at_end[i]))
+        continue;
+      const int k = static_cast<int>(i);
+      times.push_back({first_crossing([k](int j) { return j == k; }, t_end), k});
+    }
+    std::sort(times.begin(), times.end());
+    for (const auto& [tau, i] : times) {
+      TrialStep(t0, tau);
+      ++num_crossings_;
+      witnesses_[i].on_crossing(t0 + tau, *context_);
+    }
+    w_now_ = at_end;
   }
-  const double t_cross = t0 + hi;
+  if (!any_leaf) {
+    // Back to the step's own end, bit for bit (its FSAL derivative and
+    // checks still hold).
+    context_->SetTimeAndContinuousState(t0 + h, w_end_);
+    w_prev_.swap(w_now_);
+    return false;
+  }
+  TrialStep(t0, t_end);
+  const double t_cross = t0 + t_end;
   fsal_valid_ = false;
   if (options_.check_finite) CheckFinite(kCheckContinuous | kCheckOutputs);
-  // Fire what crossed there, in block order (observers after the leaves'
-  // own, in the order they were added).
+  // Fire the leaves' witnesses that crossed there, in block order.
   for (size_t i = 0; i < witnesses_.size(); ++i)
-    if (Crossed(static_cast<int>(i), w_prev_[i], w_now_[i])) FireWitness(static_cast<int>(i), t_cross);
+    if (witnesses_[i].leaf >= 0 && Crossed(static_cast<int>(i), w_prev_[i], w_now_[i]))
+      FireWitness(static_cast<int>(i), t_cross);
   if (options_.check_finite) CheckFinite(kCheckAll);
   outputs_unchecked_ = false;
   fsal_valid_ = false;

@@ -97,12 +97,13 @@ class Simulator {
     return options_.integrator == IntegratorType::kRk4 ? options_.step_s : h_next_;
   }
 
-  /// Watches `value(context)` (a scalar of the context that the simulator
-  /// must not change) like a leaf's witness function: at each crossing in
-  /// `direction`, located within witness_time_tolerance_s, the step ends
-  /// just past it and `on_crossing(t, context)` is called with the context
-  /// there, before the run goes on. For measures that need exact times,
-  /// such as when an error enters a band. Add before AdvanceTo.
+  /// Watches `value(context)`, a scalar of the context: at each crossing in
+  /// `direction`, located within witness_time_tolerance_s like a leaf's
+  /// witness function's, `on_crossing(t, context)` is called with the
+  /// context at the crossing, which it must not change. Observers do not
+  /// end the step: the run goes on from the step's own end, bit for bit
+  /// the run without them. For measures that need exact times, such as
+  /// when an error enters a band. Add before AdvanceTo.
   void AddWitness(std::string name, WitnessDirection direction,
                   std::function<double(const Context&)> value,
                   std::function<void(double, const Context&)> on_crossing);
@@ -139,7 +140,16 @@ class Simulator {
                        Eigen::VectorXd* xdot);
   // Witness values at the context now, into *values.
   void EvalWitnesses(std::vector<double>* values);
-  bool Crossed(int i, double before, double after) const;
+  bool Crossed(int i, double before, double after) const {
+    const bool rising = before < 0 && after >= 0;
+    const bool falling = before > 0 && after <= 0;
+    switch (witnesses_[i].direction) {
+      case WitnessDirection::kRising: return rising;
+      case WitnessDirection::kFalling: return falling;
+      case WitnessDirection::kBoth: return rising || falling;
+    }
+    return false;
+  }
   // After a step of h from (t0, x0_): when a witness crossed, ends the step
   // just past the first crossing, fires it and returns true.
   bool HandleWitnesses(double t0, double h);
@@ -207,7 +217,7 @@ class Simulator {
   bool stopped_ = false;
   std::string stop_reason_;
   int64_t num_crossings_ = 0;
-  Eigen::VectorXd w_x0_, w_xt_;
+  Eigen::VectorXd w_x0_, w_xt_, w_end_;
   Eigen::VectorXd w_k_[7];
   // Scratch, allocated once.
   Eigen::VectorXd x0_, xt_, k1_, k2_, k3_, k4_, k5_, k6_, k7_, xnew_, err_;

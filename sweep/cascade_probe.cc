@@ -189,42 +189,53 @@ void CascadeProbe::Read(const Context& c, const Limits& limits, MeasureSample* s
 }
 
 void CascadeProbe::AddBandWitnesses(Simulator* sim, const Limits& limits,
-                                    const MeasureSettings& settings) const {
-  // One sample per state the four witnesses look at: kept while the
-  // context's cache epoch (anything changed) and time stay the same.
+                                    const MeasureSettings& settings,
+                                    std::function<void(const MeasureSample&)> add) const {
+  // The four band values from the four outputs they need (the position,
+  // R_WB, R_WD and the reference), computed once per state the witnesses
+  // look at: kept while time and continuous state stay the same (the
+  // events between steps change discrete state only). Those outputs are
+  // the derivatives' own, so the next step reuses them. Should one of them
+  // read discrete state (an estimator behind a hold), its jump at an
+  // event is seen in the next step as a crossing at the step's start,
+  // which is where it happened.
   struct Cache {
     uint64_t epoch = 0;
     double t = NAN;
-    MeasureSample s;
+    double v[4] = {0, 0, 0, 0};
   };
   auto cache = std::make_shared<Cache>();
-  auto sample = [this, cache, limits](const Context& c) -> const MeasureSample& {
-    if (cache->epoch != c.epoch() || cache->t != c.time()) {
-      Read(c, limits, &cache->s);
-      cache->epoch = c.epoch();
-      cache->t = c.time();
-    }
-    return cache->s;
-  };
   const double cos_tol = std::cos(settings.tilt_tolerance_deg * M_PI / 180.0);
   const double pos2 = settings.position_tolerance_m * settings.position_tolerance_m;
   const double tube2 = settings.tube_m * settings.tube_m;
   const Eigen::Vector3d goal = limits.goal_W;
-  auto none = [](double, const Context&) {};
-  sim->AddWitness("position_band", WitnessDirection::kBoth, [=](const Context& c) {
-    return pos2 - (sample(c).p_W - goal).squaredNorm();
-  }, none);
-  sim->AddWitness("tilt_band", WitnessDirection::kBoth, [=](const Context& c) {
-    const MeasureSample& m = sample(c);
-    return m.R_WD.col(2).dot(m.R_WB.col(2)) - cos_tol;
-  }, none);
-  sim->AddWitness("level_band", WitnessDirection::kBoth, [=](const Context& c) {
-    return sample(c).R_WB(2, 2) - cos_tol;
-  }, none);
-  sim->AddWitness("tube", WitnessDirection::kBoth, [=](const Context& c) {
-    const MeasureSample& m = sample(c);
-    return tube2 - (m.p_W - m.p_ref_W).squaredNorm();
-  }, none);
+  auto band = [this, cache, cos_tol, pos2, tube2, goal](const Context& c, int k) {
+    if (cache->epoch != c.continuous_epoch() || cache->t != c.time()) {
+      const Eigen::Map<const Eigen::Vector3d> p(c.EvalGlobalOutput(p_i_));
+      const Eigen::Map<const Eigen::Matrix3d> R(c.EvalGlobalOutput(R_i_));
+      const Eigen::Map<const Eigen::Matrix3d> Rd(c.EvalGlobalOutput(Rd_i_));
+      const Eigen::Vector3d p_ref =
+          constant_reference_ ? goal
+                              : Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(
+                                    c.EvalGlobalOutput(p_ref_i_)));
+      cache->v[0] = pos2 - (p - goal).squaredNorm();
+      cache->v[1] = Rd.col(2).dot(R.col(2)) - cos_tol;
+      cache->v[2] = R(2, 2) - cos_tol;
+      cache->v[3] = tube2 - (p - p_ref).squaredNorm();
+      cache->epoch = c.continuous_epoch();
+      cache->t = c.time();
+    }
+    return cache->v[k];
+  };
+  auto sample_here = [this, limits, add](double, const Context& c) {
+    MeasureSample s;
+    Read(c, limits, &s);
+    add(s);
+  };
+  const char* names[] = {"position_band", "tilt_band", "level_band", "tube"};
+  for (int k = 0; k < 4; ++k)
+    sim->AddWitness(names[k], WitnessDirection::kBoth,
+                    [band, k](const Context& c) { return band(c, k); }, sample_here);
 }
 
 }  // namespace roterr

@@ -7,6 +7,7 @@
 // into the position controller's p_des_W). Used by the sweep runner and by
 // `roterr run`.
 
+#include <functional>
 #include <string>
 
 #include <Eigen/Core>
@@ -41,15 +42,16 @@ class CascadeProbe {
   Limits LimitsIn(const Context& context, double duration_s) const;
   /// The sample of `context`'s current time and state.
   void Read(const Context& context, const Limits& limits, MeasureSample* s) const;
-  /// Makes `sim` (running `context`'s diagram) end a step exactly, within
-  /// its witness tolerance, wherever a sample crosses the border of a band
+  /// Watches, with observer witnesses of `sim`, the borders of the bands
   /// the measures time: the position tolerance about the goal, the tilt
   /// tolerance, level (R_WB(2,2) against the tilt tolerance) and the tube
-  /// about the reference. The accumulator's settling, tilt-settling, level
-  /// and tube times are then the crossing times, not the first step's end
-  /// after them, and agree across step sizes.
-  void AddBandWitnesses(Simulator* sim, const Limits& limits,
-                        const MeasureSettings& settings) const;
+  /// about the reference. At each crossing, located within the witness
+  /// tolerance, `add` gets the sample there, between the samples of the
+  /// step's start and end, so the accumulator's settling, tilt-settling,
+  /// level and tube times are crossing times, the same at any step size.
+  /// The run itself is not changed.
+  void AddBandWitnesses(Simulator* sim, const Limits& limits, const MeasureSettings& settings,
+                        std::function<void(const MeasureSample&)> add) const;
   const std::string& plant() const { return plant_; }
   /// The reference does not change with time (a set point).
   bool constant_reference() const { return constant_reference_; }

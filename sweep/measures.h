@@ -22,7 +22,10 @@ struct RunMeasures {
   /// Within the position and tilt tolerances from settling_time_s to the end.
   bool converged = false;
   /// The first sample time from which every later sample is within the
-  /// tolerances; NaN when the run did not converge.
+  /// tolerances; NaN when the run did not converge. With the band
+  /// witnesses (CascadeProbe::AddBandWitnesses, which sweeps and roterr
+  /// run add), steps end at each band crossing, so this and the other
+  /// band times below are crossing times.
   double settling_time_s = NAN;
   /// The first sample time from which the tilt error stays below the tilt
   /// tolerance (position not considered): how fast the attitude settles.

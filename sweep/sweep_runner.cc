@@ -289,6 +289,10 @@ RunMeasures SweepRunner::Measure(Simulator* simulator, const CascadeProbe& probe
     // Steps shortened to land on events make the spacing uneven, so the
     // time-weighted measures weigh by the time between samples.
     sim.set_monitor(sample, 1);
+    // A sample at each crossing of a band the measures time: exact times.
+    probe.AddBandWitnesses(&sim, limits, spec_.measures, [&](const MeasureSample& c) {
+      if (!acc.Add(c)) throw StopRun{};
+    });
     sim.AdvanceTo(duration_s);
     sample(sim);
   } catch (const StopRun&) {

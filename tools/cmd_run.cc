@@ -121,7 +121,6 @@ struct RunOptions {
   std::string progress = "auto";
   bool view = false;
   std::string startup_s = "0", tube_m = "0.02";
-  bool exact_crossings = false;
 };
 
 // A measure setting given as an option: a finite number, >= 0 or > 0.
@@ -186,7 +185,9 @@ void Run(const RunOptions& o) {
   if (probe) {
     limits = probe->LimitsIn(sim.context(), t_end);
     acc = std::make_unique<MeasureAccumulator>(measure_settings, limits.goal_W, limits.goal_yaw);
-    if (o.exact_crossings) probe->AddBandWitnesses(&sim, limits, measure_settings);
+    // A sample at each crossing of a band the measures time: exact times.
+    probe->AddBandWitnesses(&sim, limits, measure_settings,
+                            [&acc](const MeasureSample& c) { acc->Add(c); });
   }
   // Progress from the simulator's step monitor, which sees every step (also
   // the steps of an adaptive run that crawls between two events) and does
@@ -262,6 +263,7 @@ void Run(const RunOptions& o) {
                                   : nlohmann::ordered_json();
   j["steps"] = sim.num_steps();
   j["rejected_steps"] = sim.num_rejected_steps();
+  j["witness_crossings"] = sim.num_witness_crossings();
   j["derivative_evaluations"] = sim.num_derivative_evaluations();
   j["wall_time_s"] = wall;
   j["non_finite_values"] = non_finite;
@@ -429,9 +431,6 @@ void AddDiagramCommands(CLI::App& app) {
                 "the measures give the time from which the position error stays within M")
       ->type_name("M")
       ->capture_default_str();
-  r->add_flag("--exact-crossings", run.exact_crossings,
-              "time the measures' band entries (settling, tilt settling, level, tube) at the "
-              "exact crossing, located by witness functions, not at the next step's end");
   r->callback([]() { Run(run); });
 
   static DiagramOptions validate;

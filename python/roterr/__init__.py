@@ -409,9 +409,11 @@ def _columns(log, names, what):
 
 
 def summarize(log, reference, yaw_rad=0.0, **settings):
-    """The run measures of a logged run: the same numbers as `roterr run`'s
-    summary and a sweep's row (docs/sweeps.md#measures), computed by the
-    same C++ code. Returns {measure: value}.
+    """The run measures of a logged run: those of `roterr run`'s summary
+    and a sweep's row (docs/sweeps.md#measures), computed by the same C++
+    code from the log's samples. Returns {measure: value}. Those tools also
+    sample each band crossing exactly, so here the band times (settling,
+    tilt settling, level, tube) are the first logged sample at or after it.
 
     log: simulate()'s record of a cascade diagram (the paper's files log
     what is needed: "state.px".. "state.qz", "R_WD.R00".., "thrust_N"), or

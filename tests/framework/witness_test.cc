@@ -187,6 +187,19 @@ TEST(WitnessTest, ObserverCrossingIsTheSameAtTwoStepSizes) {
     sim.AdvanceTo(1.0);
     crossings.push_back(t_cross);
   }
+  // Observers do not end steps: the run is bit for bit the run without one.
+  {
+    Simulator with(osc), without(osc);
+    with.AddWitness(
+        "band", WitnessDirection::kBoth,
+        [](const Context& c) { return c.continuous_state()[0] - 0.3; },
+        [](double, const Context&) {});
+    with.AdvanceTo(1.0);
+    without.AdvanceTo(1.0);
+    EXPECT_GT(with.num_witness_crossings(), 0);
+    EXPECT_EQ(with.num_steps(), without.num_steps());
+    EXPECT_EQ(with.context().continuous_state(), without.context().continuous_state());
+  }
   const double exact = std::acos(0.3) / 2.0;
   EXPECT_NEAR(crossings[0], exact, 1e-9);
   EXPECT_NEAR(crossings[1], exact, 1e-7);  // RK4's own error at 5 ms

@@ -309,11 +309,22 @@ def test_summarize_gives_roterr_runs_measures(tmp_path):
     log = roterr.simulate(roterr.load_diagram(EXP2, set=RIGID))
     mine = roterr.summarize(log, reference=[0.0, 3.0, 0.0], yaw_rad=0.0)
     assert set(mine) == set(theirs)
+    # roterr run samples each band crossing too (witness functions): its
+    # band times are the crossings, the log's the first sample after them.
+    band = {"settling_time_s", "tilt_settling_time_s", "level_time_s", "tube_time_s"}
+    weighted = {"rms_position_error_m", "mean_attitude_error_deg", "mean_thrust_N"}
     for k, v in theirs.items():
         if v is None:
             assert math.isnan(mine[k]), k
         elif isinstance(v, (bool, str)):
             assert mine[k] == v, k
+        elif k in band:
+            assert v <= mine[k] < v + 1e-3, k  # within the 1 ms log period
+            assert abs(mine[k] / 1e-3 - round(mine[k] / 1e-3)) < 1e-6, k  # a sample time
+        elif k in weighted:
+            assert mine[k] == pytest.approx(v, rel=1e-5), k
+        elif k == "samples":
+            assert mine[k] < v, k  # run.json's has the crossings' samples too
         else:
             assert mine[k] == pytest.approx(v, rel=1e-12, abs=1e-15), k
     assert mine["converged"] and mine["settling_time_s"] == pytest.approx(1.757)

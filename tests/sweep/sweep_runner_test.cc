@@ -39,7 +39,10 @@ TEST(SweepRunnerTest, MeasuresMatchTheRunsOwnLog) {
   EXPECT_GT(m.settling_time_s, 0.5);
   EXPECT_LT(m.settling_time_s, 3.0);
   EXPECT_FALSE(m.diverged);
-  EXPECT_EQ(m.samples, 3001);
+  // One sample per step (3000 of 1 ms), the end, and one at each crossing
+  // of a band the measures time (a few).
+  EXPECT_GE(m.samples, 3001);
+  EXPECT_LT(m.samples, 3001 + 40);
   // The final position and the lowest altitude from log.csv's state.
   std::ifstream in(dir + "/log.csv");
   std::string line, last;

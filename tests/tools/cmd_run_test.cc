@@ -43,7 +43,9 @@ TEST(CmdRunTest, RunWritesTheLogAndTheResolvedConfiguration) {
   EXPECT_EQ(j["roterr_version"], "0.1.0");
   EXPECT_TRUE(j.contains("git_revision"));
   EXPECT_GT(j["wall_time_s"].get<double>(), 0);
+  // The band witnesses of the measures watch without ending steps.
   EXPECT_EQ(j["steps"], 4000);
+  EXPECT_GT(j["witness_crossings"].get<int>(), 0);
   EXPECT_EQ(j["overrides"][0], "metric.type=A");
   EXPECT_EQ(j["outputs"]["log"], "log.csv");
   // Resolved: the override applied, every default written.

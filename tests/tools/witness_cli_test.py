@@ -46,10 +46,10 @@ check(j.get("stopped_by") is None and j.get("simulated_time_s") == 3,
       "a ground never reached leaves the run to its end")
 
 # The settling times at two step sizes (control and log at 200 Hz in both,
-# so only the integration step differs), with --exact-crossings; without
-# it they are step ends, which differ by up to a step.
+# so only the integration step differs): crossing times, located by the
+# band witnesses, where step ends would differ by up to a step.
 exp1 = "diagrams/paper/exp1_direction_change.json"
-common = ["--exact-crossings", "--set", "metric.type=metric_A", "--set", "thrust_hold.period_s=0.005",
+common = ["--set", "metric.type=metric_A", "--set", "thrust_hold.period_s=0.005",
           "--set", "torque_hold.period_s=0.005", "--set", "log.period_s=0.005"]
 fine = run("fine", exp1, *common, "--set", "simulation.step_s=0.001")["measures"]
 coarse = run("coarse", exp1, *common, "--set", "simulation.step_s=0.005")["measures"]
@@ -59,8 +59,4 @@ for name in ("settling_time_s", "tilt_settling_time_s", "level_time_s", "tube_ti
           f"{name} is the same at 1 ms and 5 ms steps within 1e-6 s ({a} vs {b})")
     off_grid = abs(b / 0.005 - round(b / 0.005)) > 1e-3
     check(off_grid, f"{name} at 5 ms steps is a crossing time, not a step's end ({b})")
-plain = run("plain", exp1, *common[1:], "--set", "simulation.step_s=0.005")["measures"]
-t = plain["settling_time_s"]
-check(abs(t / 0.005 - round(t / 0.005)) < 1e-6,
-      f"without --exact-crossings the settling time is a step's end ({t})")
 finish()
